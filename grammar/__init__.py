@@ -1,0 +1,1 @@
+"""The navlang grammar (`navlang.lark`), shipped inside the package as `navlang.grammar`."""

@@ -1,0 +1,49 @@
+"""The `navlang` command line: the only place that prints, writes files and picks exit codes.
+
+Each subcommand lives in its own module with `register(subparsers)`; heavy imports (numpy,
+scipy, cv2) happen inside the command functions so `navlang check` stays fast.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from navlang.cli.common import EXIT_USAGE, UsageError, internal_error
+
+# One module per subcommand, in the order `navlang --help` lists them.
+COMMANDS = ("check", "fmt", "graph")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="navlang",
+        description="Compile robot navigation programs over named landmarks.",
+    )
+    parser.add_argument("--version", action="version", version="navlang 0.1.0")
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for name in COMMANDS:
+        importlib.import_module(f"navlang.cli.{name}").register(subparsers)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        code: int = args.run(args)
+    except UsageError as exc:
+        print(f"navlang: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print("navlang: interrupted", file=sys.stderr)
+        return EXIT_USAGE
+    except Exception:
+        return internal_error(getattr(args, "debug", False))
+    return code
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

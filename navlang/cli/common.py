@@ -1,0 +1,122 @@
+"""Shared command-line plumbing: common options, diagnostic output, exit codes, atomic writes."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+import traceback
+from collections.abc import Iterable
+from pathlib import Path
+
+from navlang.diagnostics import Diagnostic, Severity, Sink
+from navlang.report import FORMATS, Sources, render, summary_line, use_colour
+
+EXIT_OK = 0
+EXIT_INPUT = 1
+EXIT_USAGE = 2
+EXIT_INTERNAL = 2
+
+
+class UsageError(Exception):
+    """A bad command line, a path on it that does not exist, or a failed write (exit 2)."""
+
+
+def add_common(parser: argparse.ArgumentParser, *, diagnostic_format: bool = False) -> None:
+    """Options every command takes. On commands whose output is diagnostics, `--format`
+    is an alias of `--error-format` (DECISIONS: Command line)."""
+    parser.add_argument(
+        "--error-format",
+        choices=FORMATS,
+        default=None,
+        help="how diagnostics are printed (default: text)",
+    )
+    if diagnostic_format:
+        parser.add_argument("--format", dest="format", choices=FORMATS, default=None,
+                            help="diagnostic format (same as --error-format)")
+    parser.add_argument("--debug", action="store_true", help="show tracebacks of internal errors")
+
+
+def error_format(args: argparse.Namespace) -> str:
+    chosen = getattr(args, "error_format", None)
+    if chosen is None and getattr(args, "format", None) in FORMATS:
+        chosen = args.format
+    return chosen or "text"
+
+
+def emit(
+    args: argparse.Namespace,
+    diagnostics: Iterable[Diagnostic],
+    sources: Sources | None = None,
+    *,
+    summary: bool = True,
+) -> int:
+    """Print diagnostics to stderr in the chosen format; return the exit code they imply."""
+    sink = diagnostics if isinstance(diagnostics, Sink) else _sink(diagnostics)
+    shown, omitted = sink.capped()
+    fmt = error_format(args)
+    stream = sys.stderr
+    if shown or fmt != "text":
+        colour = fmt == "text" and use_colour(stream.isatty())
+        text = render(shown, fmt, sources, colour=colour, omitted=omitted)
+        if text:
+            stream.write(text)
+    if summary and fmt == "text":
+        line = summary_line(sink.error_count(), sink.warning_count())
+        if line:
+            stream.write(f"{line}\n")
+    return EXIT_INPUT if sink.has_errors else EXIT_OK
+
+
+def _sink(diagnostics: Iterable[Diagnostic]) -> Sink:
+    sink = Sink()
+    sink.extend(diagnostics)
+    return sink
+
+
+def has_errors(diagnostics: Iterable[Diagnostic]) -> bool:
+    return any(d.severity is Severity.ERROR for d in diagnostics)
+
+
+def existing_path(text: str) -> Path:
+    path = Path(text)
+    if not path.exists():
+        raise UsageError(f"no such file or folder: {text}")
+    return path
+
+
+def write_atomic(path: Path, data: bytes | str) -> None:
+    """Write via a temporary file in the same folder and rename, so a reader (or a crash)
+    never sees a half-written file. A failed write is a usage/I-O error (exit 2)."""
+    payload = data.encode("utf-8") if isinstance(data, str) else data
+    directory = path.parent if str(path.parent) else Path(".")
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=directory)
+        try:
+            with os.fdopen(fd, "wb") as handle:
+                handle.write(payload)
+                handle.flush()
+                os.fsync(handle.fileno())
+            os.replace(tmp, path)
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
+    except OSError as exc:
+        raise UsageError(f"cannot write {path}: {exc.strerror or exc}") from exc
+
+
+def internal_error(debug: bool) -> int:
+    if debug:
+        traceback.print_exc()
+    else:
+        exc = sys.exc_info()[1]
+        print(
+            f"navlang: internal error: {type(exc).__name__}: {exc}\n"
+            "this is a bug in navlang, not in your input: please report it to the navlang "
+            "maintainers with the command you ran and its input files "
+            "(run again with --debug to see the traceback)",
+            file=sys.stderr,
+        )
+    return EXIT_INTERNAL

@@ -1,0 +1,121 @@
+"""Typed data of a loaded world. Readers fill these; the roadmap, compiler and tools read them.
+
+Node ids are the pose graph's own vertex ids everywhere (DECISIONS: Positions, spans, ids).
+Array fields are numpy arrays, typed loosely here so this module stays cheap to import.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+
+@dataclass(frozen=True)
+class RoadmapParams:
+    k: int = 5
+    radius: float = 1.5
+    collision_check: bool = True
+    robot_radius: float = 0.0
+    unknown_is_obstacle: bool = False
+
+
+@dataclass(frozen=True)
+class TurnParams:
+    min_angle: float = 30.0
+    max_angle: float = 150.0
+
+
+@dataclass(frozen=True)
+class WorldConfig:
+    """`world.toml`, with every path resolved against the file's folder."""
+
+    path: Path
+    posegraph: Path
+    posegraph_format: str = "auto"
+    map: Path | None = None
+    landmarks: Path | None = None
+    rig: Path | None = None
+    keyframes: Path | None = None
+    keyframes_are_panoramas: bool = False
+    up: str = "z"
+    map_from_world: tuple[tuple[float, ...], ...] = (
+        (1.0, 0.0, 0.0, 0.0),
+        (0.0, 1.0, 0.0, 0.0),
+        (0.0, 0.0, 1.0, 0.0),
+        (0.0, 0.0, 0.0, 1.0),
+    )
+    frame: str = "map"
+    roadmap: RoadmapParams = field(default_factory=RoadmapParams)
+    turns: TurnParams = field(default_factory=TurnParams)
+
+    @property
+    def folder(self) -> Path:
+        return self.path.parent
+
+
+@dataclass(frozen=True)
+class PoseGraph:
+    """`ids` (n,) int64 vertex ids in file order; `positions` (n, 3) float64 in world
+    coordinates; `edges` (m, 2) int64 pairs of vertex ids as the file lists them (may hold
+    self-loops and duplicates; the roadmap cleans them). `skipped` counts ignored tags."""
+
+    source: Path
+    ids: Any
+    positions: Any
+    edges: Any
+    skipped: dict[str, int] = field(default_factory=dict)
+    indefinite_information: int = 0
+
+
+@dataclass(frozen=True)
+class OccupancyMap:
+    """A ROS map_server map. `grid` is (rows, cols) int8 with row 0 the *bottom* row of the
+    image (cell (0, 0) is the lower-left pixel): 100 occupied, 0 free, -1 unknown."""
+
+    source: Path
+    image: Path
+    resolution: float
+    origin: tuple[float, float, float]
+    grid: Any
+
+
+@dataclass(frozen=True)
+class Landmark:
+    """One entry of the landmark file. `node` is the roadmap node (defaults to the keyframe's
+    node); `line` is its line in the landmark file, for diagnostics."""
+
+    name: str
+    node: int
+    line: int
+    keyframe: int | None = None
+    label: str | None = None
+    camera: int | None = None
+    bbox: tuple[float, float, float, float] | None = None
+    thumbnail: str | None = None
+
+
+@dataclass(frozen=True)
+class Camera:
+    name: str
+    width: int
+    height: int
+    K: tuple[float, float, float, float]
+    R: Any
+    t: Any
+    dist: tuple[float, ...] = ()
+
+
+@dataclass(frozen=True)
+class Rig:
+    source: Path
+    cameras: tuple[Camera, ...]
+
+
+@dataclass(frozen=True)
+class World:
+    config: WorldConfig
+    posegraph: PoseGraph
+    landmarks: dict[str, Landmark]
+    map: OccupancyMap | None = None
+    rig: Rig | None = None
