@@ -94,7 +94,8 @@ def _text_one(d: Diagnostic, sources: Sources, colour: bool) -> str:
         primary = index == 0 and d.primary is not None
         span = label.span
         arrow = "-->" if primary else ":::"
-        lines.append(f"{gutter}{_paint(arrow, _BLUE, colour)} {span.file}:{span.line}:{span.column}")
+        where = f"{span.file}:{span.line}:{span.column}"
+        lines.append(f"{gutter}{_paint(arrow, _BLUE, colour)} {where}")
         source = sources.get(span.file)
         text = source.line_text(span.line) if source else ""
         if not text:

@@ -33,8 +33,13 @@ def add_common(parser: argparse.ArgumentParser, *, diagnostic_format: bool = Fal
         help="how diagnostics are printed (default: text)",
     )
     if diagnostic_format:
-        parser.add_argument("--format", dest="format", choices=FORMATS, default=None,
-                            help="diagnostic format (same as --error-format)")
+        parser.add_argument(
+            "--format",
+            dest="format",
+            choices=FORMATS,
+            default=None,
+            help="diagnostic format (same as --error-format)",
+        )
     parser.add_argument("--debug", action="store_true", help="show tracebacks of internal errors")
 
 

@@ -12,13 +12,13 @@ Scoped avoids are lowered to a `avoid_begin` / `avoid_end` pair around their bod
 from __future__ import annotations
 
 from dataclasses import dataclass
-from enum import Enum
+from enum import StrEnum
 from functools import cached_property
 
 from navlang.source import Span
 
 
-class Kind(str, Enum):
+class Kind(StrEnum):
     START = "start at"
     GOTO = "go to"
     STOP = "stop at"
@@ -38,7 +38,7 @@ class Kind(str, Enum):
         return self in (Kind.AVOID, Kind.LEFT, Kind.RIGHT)
 
 
-class Op(str, Enum):
+class Op(StrEnum):
     LT = "<"
     LE = "<="
     EQ = "=="
