@@ -118,4 +118,3 @@ class World:
     posegraph: PoseGraph
     landmarks: dict[str, Landmark]
     map: OccupancyMap | None = None
-    rig: Rig | None = None
