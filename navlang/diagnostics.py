@@ -163,10 +163,15 @@ class Sink:
 
 def did_you_mean(name: str, candidates: Iterable[str], limit: int = 3) -> list[str]:
     """Close matches among names in scope, best first, ties broken by name."""
-    pool = sorted(set(candidates))
-    lowered = {c.lower(): c for c in pool}
-    matches = difflib.get_close_matches(name.lower(), list(lowered), n=limit, cutoff=0.6)
-    return [lowered[m] for m in matches]
+    target = name.lower()
+    scored = []
+    for candidate in set(candidates):
+        matcher = difflib.SequenceMatcher(None, target, candidate.lower())
+        if matcher.real_quick_ratio() >= 0.6 and matcher.quick_ratio() >= 0.6:
+            score = matcher.ratio()
+            if score >= 0.6:
+                scored.append((-score, candidate))
+    return [candidate for _, candidate in sorted(scored)[:limit]]
 
 
 def suggestion_help(name: str, candidates: Iterable[str]) -> str | None:
