@@ -97,6 +97,11 @@ class Landmark:
 
 @dataclass(frozen=True)
 class Camera:
+    """One camera of the rig (`navlang/world/rig.py`). `K` is (fx, fy, cx, cy) in pixels with
+    pixel centres at integer coordinates; `R` (3, 3), `t` (3,) take reference-camera (camera 0)
+    coordinates into this camera's; `dist` is OpenCV's (k1, k2, p1, p2[, k3[, k4, k5, k6]]);
+    `line` is the camera's line in the rig file, for diagnostics."""
+
     name: str
     width: int
     height: int
@@ -104,12 +109,17 @@ class Camera:
     R: Any
     t: Any
     dist: tuple[float, ...] = ()
+    line: int = 0
 
 
 @dataclass(frozen=True)
 class Rig:
+    """`sphere_radius` is the paper's r: the distance (metres) at which the cameras' images
+    are stitched, so objects at that distance line up exactly between cameras."""
+
     source: Path
     cameras: tuple[Camera, ...]
+    sphere_radius: float = 5.0
 
 
 @dataclass(frozen=True)
