@@ -1,0 +1,419 @@
+"""`world.toml`: discovery, keys and their checks.
+
+tomllib keeps no positions, so the keys are located in the text by a small line scanner; it
+only has to find `[table]` headers and `key =` lines, which is all `world.toml` uses.
+No numpy here: `navlang check` reads the config.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+import tomllib
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from navlang.diagnostics import Diagnostic, DiagnosticError, Sink, error, suggestion_help
+from navlang.source import SourceFile, Span
+from navlang.world.files import display_name, read_text
+from navlang.world.model import RoadmapParams, TurnParams, WorldConfig
+
+FILENAME = "world.toml"
+POSEGRAPH_FORMATS = ("auto", "g2o", "tum", "kitti", "navlang-json")
+UP_AXES = ("z", "-z", "y", "-y", "x", "-x")
+
+# Keys per table; the value says whether the key names a file ("file"), a folder ("dir").
+WORLD_KEYS = (
+    "posegraph",
+    "posegraph_format",
+    "map",
+    "landmarks",
+    "rig",
+    "keyframes",
+    "keyframes_are_panoramas",
+    "up",
+    "map_from_world",
+    "frame",
+)
+ROADMAP_KEYS = ("k", "radius", "collision_check", "robot_radius", "unknown_is_obstacle")
+TURN_KEYS = ("min_angle", "max_angle")
+TABLES = {"world": WORLD_KEYS, "roadmap": ROADMAP_KEYS, "turns": TURN_KEYS}
+FILE_KEYS = ("posegraph", "map", "landmarks", "rig")
+
+
+def find_world(start: Path) -> Path | None:
+    """The nearest `world.toml` in `start` (a folder) or `start`'s folder, then its parents.
+    A relative `start` gives a path relative to the current folder."""
+    folder = start if start.is_dir() else start.parent
+    here = folder.absolute()
+    for candidate in (here, *here.parents):
+        found = candidate / FILENAME
+        if found.is_file():
+            if start.is_absolute():
+                return found
+            return Path(os.path.relpath(found))
+    return None
+
+
+@dataclass(frozen=True)
+class _Place:
+    key: Span
+    value: Span
+
+
+class _Locator:
+    """Where each `table.key` sits in the text (key and value spans)."""
+
+    _HEADER = re.compile(r"\s*\[\s*([A-Za-z0-9_.\-]+)\s*\]\s*(#.*)?$")
+    _KEY = re.compile(r"\s*([A-Za-z0-9_\-]+(?:\s*\.\s*[A-Za-z0-9_\-]+)*)\s*=\s*")
+
+    def __init__(self, source: SourceFile) -> None:
+        self.source = source
+        self.places: dict[tuple[str, ...], _Place] = {}
+        self.tables: dict[str, Span] = {}
+        table: tuple[str, ...] = ()
+        depth = 0
+        for number in range(1, source.line_count + 1):
+            text = source.line_text(number)
+            start = source.line_starts[number - 1]
+            if depth > 0:
+                depth = max(0, depth + _bracket_balance(text))
+                continue
+            header = self._HEADER.match(text)
+            if header:
+                table = tuple(p.strip() for p in header.group(1).split("."))
+                self.tables.setdefault(".".join(table), self._span(start, header.span(1)))
+                continue
+            key = self._KEY.match(text)
+            if not key:
+                continue
+            path = table + tuple(p.strip() for p in key.group(1).split("."))
+            value_text = _strip_comment(text[key.end() :])
+            value = (start + key.end(), start + key.end() + max(1, len(value_text)))
+            self.places.setdefault(
+                path, _Place(self._span(start, key.span(1)), source.span(*value))
+            )
+            depth = max(0, _bracket_balance(text[key.end() :]))
+
+    def _span(self, line_start: int, cols: tuple[int, int]) -> Span:
+        return self.source.span(line_start + cols[0], line_start + cols[1])
+
+    def key(self, path: tuple[str, ...]) -> Span | None:
+        place = self.places.get(path)
+        if place:
+            return place.key
+        return self.tables.get(".".join(path))
+
+    def value(self, path: tuple[str, ...]) -> Span | None:
+        place = self.places.get(path)
+        return place.value if place else self.key(path)
+
+
+def _strip_comment(text: str) -> str:
+    quote = ""
+    for index, char in enumerate(text):
+        if quote:
+            if char == quote:
+                quote = ""
+        elif char in "\"'":
+            quote = char
+        elif char == "#":
+            return text[:index].rstrip()
+    return text.rstrip()
+
+
+def _bracket_balance(text: str) -> int:
+    text = _strip_comment(text)
+    quote = ""
+    balance = 0
+    for char in text:
+        if quote:
+            if char == quote:
+                quote = ""
+        elif char in "\"'":
+            quote = char
+        elif char in "[{":
+            balance += 1
+        elif char in "]}":
+            balance -= 1
+    return balance
+
+
+_TOML_POSITION = re.compile(r"\(at line (\d+), column (\d+)\)")
+
+
+def load_config(path: Path) -> WorldConfig:
+    """Read and check `world.toml`; paths inside are joined to its folder. Raises
+    `DiagnosticError` with every problem found."""
+    display = display_name(path)
+    text = read_text(path, display)
+    source = SourceFile(display, text)
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise DiagnosticError([_syntax_error(source, exc)]) from None
+    checker = _Checker(path, source, _Locator(source), data)
+    return checker.config()
+
+
+def _syntax_error(source: SourceFile, exc: tomllib.TOMLDecodeError) -> Diagnostic:
+    message = str(exc)
+    found = _TOML_POSITION.search(message)
+    reason = _TOML_POSITION.sub("", message).strip().rstrip(".")
+    reason = reason[:1].lower() + reason[1:]
+    if not found:
+        return error("E301", f"`world.toml` is not valid TOML: {reason}", file=source.name)
+    line, column = int(found.group(1)), int(found.group(2))
+    line = min(line, source.line_count)
+    offset = source.line_starts[line - 1] + column - 1
+    return error(
+        "E301", f"`world.toml` is not valid TOML: {reason}", source.span(offset, offset + 1)
+    )
+
+
+class _Checker:
+    def __init__(
+        self, path: Path, source: SourceFile, where: _Locator, data: dict[str, Any]
+    ) -> None:
+        self.path = path
+        self.source = source
+        self.where = where
+        self.data = data
+        self.sink = Sink()
+
+    # --- diagnostics ---
+
+    def _problem(
+        self,
+        code: str,
+        message: str,
+        path: tuple[str, ...],
+        label: str = "",
+        *,
+        on_value: bool = True,
+        help: str | None = None,
+    ) -> None:
+        span = self.where.value(path) if on_value else self.where.key(path)
+        if span is None:
+            self.sink.add(error(code, message, help=help, file=self.source.name))
+        else:
+            self.sink.add(error(code, message, span, label, help=help))
+
+    def _unknown_keys(self) -> None:
+        for name in sorted(self.data):
+            value = self.data[name]
+            if name not in TABLES:
+                self._problem(
+                    "E302",
+                    f"unknown table `[{name}]` in `world.toml`",
+                    (name,),
+                    "not a table navlang knows",
+                    on_value=False,
+                    help=suggestion_help(name, TABLES),
+                )
+                continue
+            if not isinstance(value, dict):
+                self._problem("E303", f"`{name}` must be a table", (name,), "expected `[...]`")
+                continue
+            for key in sorted(value):
+                if key not in TABLES[name]:
+                    self._problem(
+                        "E302",
+                        f"unknown key `{key}` in `[{name}]`",
+                        (name, key),
+                        "not a key of this table",
+                        on_value=False,
+                        help=suggestion_help(key, TABLES[name]),
+                    )
+
+    def _get(self, table: str, key: str, default: Any, check: Callable[[Any], str | None]) -> Any:
+        section = self.data.get(table)
+        if not isinstance(section, dict) or key not in section:
+            return default
+        value = section[key]
+        problem = check(value)
+        if problem:
+            self._problem("E303", f"`{table}.{key}` {problem}", (table, key), _found(value))
+            return default
+        return value
+
+    def _file(self, key: str, *, folder: bool = False) -> Path | None:
+        name = self._get("world", key, None, _text)
+        if name is None:
+            return None
+        joined = self.path.parent / name
+        exists = joined.is_dir() if folder else joined.is_file()
+        if not exists:
+            what = "folder" if folder else "file"
+            self._problem(
+                "E305",
+                f"{what} `{name}` named by `world.{key}` does not exist",
+                ("world", key),
+                f"no such {what}",
+                help=f"paths are relative to the folder of `{self.source.name}`",
+            )
+        return joined
+
+    # --- the config ---
+
+    def config(self) -> WorldConfig:
+        self._unknown_keys()
+        world = self.data.get("world")
+        posegraph = self._file("posegraph")
+        if posegraph is None and not (isinstance(world, dict) and "posegraph" in world):
+            where = self.where.key(("world",))
+            message = "`world.toml` has no `posegraph`"
+            help = 'add `posegraph = "FILE"` under `[world]`'
+            if where:
+                self.sink.add(error("E304", message, where, "in this table", help=help))
+            else:
+                self.sink.add(error("E304", message, help=help, file=self.source.name))
+        options = {
+            "posegraph_format": self._get(
+                "world", "posegraph_format", "auto", _choice(POSEGRAPH_FORMATS)
+            ),
+            "map": self._file("map"),
+            "landmarks": self._file("landmarks"),
+            "rig": self._file("rig"),
+            "keyframes": self._file("keyframes", folder=True),
+            "keyframes_are_panoramas": self._get(
+                "world", "keyframes_are_panoramas", False, _boolean
+            ),
+            "up": self._get("world", "up", "z", _choice(UP_AXES)),
+            "map_from_world": _as_matrix(self._get("world", "map_from_world", None, _matrix4)),
+            "frame": self._get("world", "frame", "map", _text),
+        }
+        defaults = RoadmapParams()
+        roadmap = RoadmapParams(
+            k=self._get("roadmap", "k", defaults.k, _positive_int),
+            radius=float(self._get("roadmap", "radius", defaults.radius, _positive_number)),
+            collision_check=self._get(
+                "roadmap", "collision_check", defaults.collision_check, _boolean
+            ),
+            robot_radius=float(
+                self._get("roadmap", "robot_radius", defaults.robot_radius, _non_negative)
+            ),
+            unknown_is_obstacle=self._get(
+                "roadmap", "unknown_is_obstacle", defaults.unknown_is_obstacle, _boolean
+            ),
+        )
+        turns = self._turns()
+        self.sink.raise_if_errors()
+        assert posegraph is not None
+        if options["map_from_world"] is None:
+            del options["map_from_world"]
+        return WorldConfig(
+            path=self.path, posegraph=posegraph, roadmap=roadmap, turns=turns, **options
+        )
+
+    def _turns(self) -> TurnParams:
+        defaults = TurnParams()
+        low = float(self._get("turns", "min_angle", defaults.min_angle, _angle))
+        high = float(self._get("turns", "max_angle", defaults.max_angle, _angle))
+        if low >= high:
+            self._problem(
+                "E303",
+                f"`turns.min_angle` ({_shown(low)}) must be below `turns.max_angle` "
+                f"({_shown(high)})",
+                ("turns", "min_angle"),
+                "not below `max_angle`",
+            )
+        return TurnParams(min_angle=low, max_angle=high)
+
+
+# --- value checks: each returns what is wrong, or None ---
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def _shown(value: Any) -> str:
+    if isinstance(value, str):
+        return f'"{value}"'
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float) and value.is_integer():
+        return str(int(value)) if abs(value) < 1e15 else repr(value)
+    return str(value)
+
+
+def _found(value: Any) -> str:
+    if isinstance(value, bool):
+        return "found a boolean"
+    if _is_number(value):
+        return f"found `{_shown(value)}`"
+    if isinstance(value, str):
+        return "found a string"
+    if isinstance(value, list):
+        return "found a list"
+    if isinstance(value, dict):
+        return "found a table"
+    return "found a date or time"
+
+
+def _text(value: Any) -> str | None:
+    if not isinstance(value, str):
+        return "must be a string"
+    return None if value.strip() else "must not be empty"
+
+
+def _boolean(value: Any) -> str | None:
+    return None if isinstance(value, bool) else "must be `true` or `false`"
+
+
+def _choice(options: tuple[str, ...]) -> Callable[[Any], str | None]:
+    def check(value: Any) -> str | None:
+        if isinstance(value, str) and value in options:
+            return None
+        return "must be one of " + ", ".join(f'"{o}"' for o in options)
+
+    return check
+
+
+def _positive_int(value: Any) -> str | None:
+    if not isinstance(value, int) or isinstance(value, bool):
+        return "must be a whole number"
+    return None if value >= 1 else "must be at least 1"
+
+
+def _positive_number(value: Any) -> str | None:
+    if not _is_number(value) or not math.isfinite(value):
+        return "must be a number"
+    return None if value > 0 else "must be positive"
+
+
+def _non_negative(value: Any) -> str | None:
+    if not _is_number(value) or not math.isfinite(value):
+        return "must be a number"
+    return None if value >= 0 else "must not be negative"
+
+
+def _angle(value: Any) -> str | None:
+    if not _is_number(value) or not math.isfinite(value):
+        return "must be a number of degrees"
+    return None if 0 <= value <= 180 else "must be between 0 and 180 degrees"
+
+
+def _matrix4(value: Any) -> str | None:
+    rows_ok = (
+        isinstance(value, list)
+        and len(value) == 4
+        and all(isinstance(row, list) and len(row) == 4 for row in value)
+    )
+    if not rows_ok:
+        return "must be a 4x4 matrix (4 lists of 4 numbers)"
+    if not all(_is_number(x) and math.isfinite(x) for row in value for x in row):
+        return "must hold finite numbers only"
+    if [float(x) for x in value[3]] != [0.0, 0.0, 0.0, 1.0]:
+        return "must have last row [0, 0, 0, 1]"
+    return None
+
+
+def _as_matrix(value: list[list[float]] | None) -> tuple[tuple[float, ...], ...] | None:
+    if value is None:
+        return None
+    return tuple(tuple(float(x) for x in row) for row in value)

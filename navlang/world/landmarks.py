@@ -1,0 +1,362 @@
+"""The landmark file: a top-level `landmarks:` mapping from name to entry.
+
+Read with ruamel.yaml's round-trip loader so tools can edit the file in place with its comments
+and key order, and so every key has a line. Duplicate keys are found on the composed node tree
+first, where both occurrences are still visible. No numpy here: `navlang check` reads this.
+Validation against the pose graph and the rig happens in `navlang.world.load`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ruamel.yaml import YAML
+from ruamel.yaml.error import MarkedYAMLError, YAMLError
+from ruamel.yaml.nodes import MappingNode, Node, SequenceNode
+
+from navlang.diagnostics import DiagnosticError, Label, Sink, error, suggestion_help
+from navlang.source import SourceFile, Span
+from navlang.world.files import display_name, read_text
+
+ENTRY_KEYS = ("keyframe", "node", "label", "camera", "bbox", "thumbnail")
+TOP_KEYS = ("landmarks",)
+
+
+@dataclass(frozen=True)
+class LandmarkEntry:
+    """One entry as written, types checked. `span` is the name's span; `fields` the span of
+    each key's value, so later checks can point at the offending value."""
+
+    name: str
+    span: Span
+    keyframe: int | None = None
+    node: int | None = None
+    label: str | None = None
+    camera: int | None = None
+    bbox: tuple[float, float, float, float] | None = None
+    thumbnail: str | None = None
+    fields: dict[str, Span] = field(default_factory=dict)
+
+    @property
+    def line(self) -> int:
+        return self.span.line
+
+    def where(self, key: str) -> Span:
+        return self.fields.get(key, self.span)
+
+
+@dataclass(frozen=True)
+class LandmarkFile:
+    """`entries` and `spans` are in file order; `document` is the ruamel round-trip data for
+    in-place edits (None for an empty file)."""
+
+    path: Path
+    display: str
+    entries: dict[str, LandmarkEntry]
+    spans: dict[str, Span]
+    document: Any = None
+
+    @property
+    def names(self) -> list[str]:
+        return list(self.entries)
+
+
+def round_trip_yaml() -> YAML:
+    """The YAML reader/writer for landmark files: round trip, quotes kept as written."""
+    yaml = YAML(typ="rt")
+    yaml.preserve_quotes = True
+    return yaml
+
+
+def read_landmark_file(path: Path) -> LandmarkFile:
+    """Parse and type-check the landmark file. Raises `DiagnosticError` with every problem."""
+    display = display_name(path)
+    source = SourceFile(display, read_text(path, display))
+    yaml = round_trip_yaml()
+    try:
+        tree = yaml.compose(source.text)
+        sink = Sink()
+        if tree is not None:
+            _duplicates(tree, source, (), sink)
+        sink.raise_if_errors()
+        document = yaml.load(source.text)
+    except MarkedYAMLError as exc:
+        raise DiagnosticError([_yaml_error(source, exc)]) from None
+    except YAMLError as exc:
+        raise DiagnosticError(
+            [error("E330", f"landmark file is not valid YAML: {exc}", file=display)]
+        ) from None
+    entries = _Reader(source).read(document)
+    return LandmarkFile(
+        path=path,
+        display=display,
+        entries=entries,
+        spans={name: entry.span for name, entry in entries.items()},
+        document=document,
+    )
+
+
+def _yaml_error(source: SourceFile, exc: MarkedYAMLError) -> Any:
+    mark = exc.problem_mark or exc.context_mark
+    problem = (exc.problem or exc.context or "cannot parse").strip()
+    message = f"landmark file is not valid YAML: {problem}"
+    if mark is None:
+        return error("E330", message, file=source.name)
+    return error("E330", message, _mark_span(source, mark.line, mark.column, 1))
+
+
+def _mark_span(source: SourceFile, line0: int, column0: int, length: int) -> Span:
+    line0 = min(line0, source.line_count - 1)
+    text = source.line_text(line0 + 1)
+    start = source.line_starts[line0] + min(column0, len(text))
+    return source.span(start, start + max(1, min(length, len(text) - column0)))
+
+
+def _key_text(node: Node) -> str:
+    return str(node.value) if not isinstance(node, MappingNode | SequenceNode) else "?"
+
+
+def _duplicates(node: Node, source: SourceFile, path: tuple[str, ...], sink: Sink) -> None:
+    if isinstance(node, SequenceNode):
+        for item in node.value:
+            _duplicates(item, source, path, sink)
+        return
+    if not isinstance(node, MappingNode):
+        return
+    first: dict[str, Node] = {}
+    for key, value in node.value:
+        name = _key_text(key)
+        here = _mark_span(source, key.start_mark.line, key.start_mark.column, len(name))
+        if name in first:
+            before = first[name]
+            there = _mark_span(source, before.start_mark.line, before.start_mark.column, len(name))
+            if path == ("landmarks",):
+                message = f"landmark `{name}` is defined twice"
+            elif path:
+                message = f"key `{name}` appears twice in `{'.'.join(path)}`"
+            else:
+                message = f"key `{name}` appears twice"
+            sink.add(
+                error(
+                    "E331",
+                    message,
+                    here,
+                    "defined again here",
+                    secondary=[Label(there, f"first defined here, on line {there.line}")],
+                    help="rename or remove one of them",
+                )
+            )
+        else:
+            first[name] = key
+        _duplicates(value, source, (*path, name), sink)
+
+
+class _Reader:
+    def __init__(self, source: SourceFile) -> None:
+        self.source = source
+        self.sink = Sink()
+
+    def _key_span(self, mapping: Any, key: Any) -> Span:
+        line0, col0 = mapping.lc.key(key)
+        return _mark_span(self.source, line0, col0, len(str(key)))
+
+    def _value_span(self, mapping: Any, key: Any) -> Span:
+        line0, col0 = mapping.lc.value(key)
+        text = self.source.line_text(line0 + 1)[col0:]
+        cut = text.find(" #")
+        value = (text[:cut] if cut >= 0 else text).rstrip()
+        return _mark_span(self.source, line0, col0, len(value))
+
+    def _whole(self) -> Span:
+        return Span.whole_line(self.source.name, 1, len(self.source.line_text(1)))
+
+    def read(self, document: Any) -> dict[str, LandmarkEntry]:
+        if document is None:
+            self.sink.add(
+                error(
+                    "E332",
+                    "landmark file is empty",
+                    file=self.source.name,
+                    help="start it with `landmarks:` followed by one entry per landmark",
+                )
+            )
+            self.sink.raise_if_errors()
+        if not isinstance(document, dict):
+            self.sink.add(
+                error(
+                    "E332",
+                    "landmark file must be a mapping with a `landmarks:` key",
+                    self._whole(),
+                    f"found {_kind(document)}",
+                )
+            )
+            self.sink.raise_if_errors()
+        for key in document:
+            if key not in TOP_KEYS:
+                self.sink.add(
+                    error(
+                        "E333",
+                        f"unknown top-level key `{key}` in the landmark file",
+                        self._key_span(document, key),
+                        "not a key navlang knows",
+                        help=suggestion_help(str(key), TOP_KEYS),
+                    )
+                )
+        entries: dict[str, LandmarkEntry] = {}
+        if "landmarks" not in document:
+            self.sink.add(
+                error(
+                    "E332",
+                    "landmark file has no `landmarks:` mapping",
+                    self._whole(),
+                    help="put the entries under a top-level `landmarks:` key",
+                )
+            )
+        else:
+            table = document["landmarks"]
+            if table is None:
+                table = {}
+            if not isinstance(table, dict):
+                self.sink.add(
+                    error(
+                        "E332",
+                        "`landmarks` must map names to entries",
+                        self._value_span(document, "landmarks"),
+                        f"found {_kind(table)}",
+                    )
+                )
+            else:
+                for name in table:
+                    entry = self._entry(table, name)
+                    if entry is not None:
+                        entries[entry.name] = entry
+        self.sink.raise_if_errors()
+        return entries
+
+    def _entry(self, table: Any, name: Any) -> LandmarkEntry | None:
+        span = self._key_span(table, name)
+        if not isinstance(name, str) or not name.strip():
+            self.sink.add(
+                error(
+                    "E332",
+                    f"landmark name `{name}` must be text",
+                    span,
+                    f"found {_kind(name)}",
+                    help=f'quote it: `"{name}":`',
+                )
+            )
+            return None
+        body = table[name]
+        if not isinstance(body, dict):
+            self.sink.add(
+                error(
+                    "E332",
+                    f"landmark `{name}` must be a mapping of keys such as `keyframe`",
+                    self._value_span(table, name) if body is not None else span,
+                    f"found {_kind(body)}",
+                )
+            )
+            return None
+        values: dict[str, Any] = {}
+        fields: dict[str, Span] = {}
+        for key in body:
+            if key not in ENTRY_KEYS:
+                self.sink.add(
+                    error(
+                        "E333",
+                        f"unknown key `{key}` in landmark `{name}`",
+                        self._key_span(body, key),
+                        "not a landmark key",
+                        help=suggestion_help(str(key), ENTRY_KEYS),
+                    )
+                )
+                continue
+            where = self._value_span(body, key)
+            problem, value = _CHECKS[key](body[key])
+            if problem:
+                self.sink.add(
+                    error(
+                        "E332",
+                        f"`{key}` of landmark `{name}` {problem}",
+                        where,
+                        f"found {_kind(body[key])}",
+                    )
+                )
+                continue
+            values[key] = value
+            fields[key] = where
+        if "keyframe" not in body and "node" not in body:
+            self.sink.add(
+                error(
+                    "E334",
+                    f"landmark `{name}` has neither `keyframe` nor `node`",
+                    span,
+                    "needs a keyframe or a node",
+                    help="add `keyframe: ID` (a pose-graph vertex id) or `node: ID`",
+                )
+            )
+        return LandmarkEntry(name=name, span=span, fields=fields, **values)
+
+
+def _kind(value: Any) -> str:
+    if value is None:
+        return "nothing"
+    if isinstance(value, bool):
+        return "a boolean"
+    if isinstance(value, int):
+        return f"`{value}`"
+    if isinstance(value, float):
+        return f"`{value:g}`"
+    if isinstance(value, str):
+        return "text"
+    if isinstance(value, dict):
+        return "a mapping"
+    if isinstance(value, list):
+        return f"a list of {len(value)}"
+    return f"a {type(value).__name__}"
+
+
+def _integer(minimum: int | None) -> Any:
+    def check(value: Any) -> tuple[str | None, Any]:
+        if not isinstance(value, int) or isinstance(value, bool):
+            return "must be a whole number", None
+        if minimum is not None and value < minimum:
+            return f"must be at least {minimum}", None
+        return None, int(value)
+
+    return check
+
+
+def _string(value: Any) -> tuple[str | None, Any]:
+    if not isinstance(value, str):
+        return "must be text", None
+    return None, str(value)
+
+
+def _bbox(value: Any) -> tuple[str | None, Any]:
+    numbers = (
+        isinstance(value, list)
+        and len(value) == 4
+        and all(isinstance(x, int | float) and not isinstance(x, bool) for x in value)
+    )
+    if not numbers:
+        return "must be `[x, y, w, h]` (4 numbers)", None
+    box = tuple(float(x) for x in value)
+    if not all(math.isfinite(x) for x in box):
+        return "must hold finite numbers", None
+    if box[2] <= 0 or box[3] <= 0:
+        return "must have positive width and height", None
+    return None, box
+
+
+_CHECKS = {
+    "keyframe": _integer(None),
+    "node": _integer(None),
+    "label": _string,
+    "camera": _integer(0),
+    "bbox": _bbox,
+    "thumbnail": _string,
+}
