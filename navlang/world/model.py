@@ -10,6 +10,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from navlang.diagnostics import Diagnostic
+
 
 @dataclass(frozen=True)
 class RoadmapParams:
@@ -124,7 +126,13 @@ class Rig:
 
 @dataclass(frozen=True)
 class World:
+    """A loaded world. `posegraph.positions` are in frame coordinates (after
+    `map_from_world`); `up` is the unit up vector in frame coordinates; `warnings` holds the
+    non-fatal findings of loading (e.g. indefinite information matrices)."""
+
     config: WorldConfig
     posegraph: PoseGraph
     landmarks: dict[str, Landmark]
     map: OccupancyMap | None = None
+    up: tuple[float, float, float] = (0.0, 0.0, 1.0)
+    warnings: list[Diagnostic] = field(default_factory=list)
