@@ -1,0 +1,180 @@
+"""Segments against the occupancy grid: the supercover test of roadmap edges.
+
+Grid coordinates: with the map origin (ox, oy, yaw) and resolution s, a frame point p has
+continuous grid coordinates (u, v) = R(-yaw) (p - (ox, oy)) / s; cell (row r, column c) is the
+closed square [c, c+1] x [r, r+1] (row 0 is the bottom of the image, as in ROS). A segment
+*touches* a cell when it meets that closed square, so a segment through a grid corner touches
+all four cells there and one along a grid line touches both sides (DECISIONS: the supercover,
+corners included). Cells within 1e-9 of a cell width of the segment count as touched, so
+float rounding never lets a segment slip through a corner.
+
+Blocked cells: occupied (value >= 100) cells, plus unknown ones (< 0) with
+`unknown_is_obstacle`, then inflated by `robot_radius`: a cell is blocked when the centre of a
+blocked cell is within `robot_radius` of its centre. Cells outside the map are unknown.
+
+The test is vectorised by columns: a segment is walked along its longer grid axis, and for
+each column it crosses, the span of rows it touches is looked up in a per-column prefix sum of
+blocked cells, so each (segment, column) pair costs O(1) whatever the span.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from navlang.world.model import OccupancyMap, RoadmapParams
+
+_EPS = 1e-9
+_OCCUPIED = 100
+# (segment, column) pairs handled at once: bounds the temporary arrays.
+_CHUNK = 1 << 21
+
+FloatArray = npt.NDArray[np.float64]
+BoolArray = npt.NDArray[np.bool_]
+
+
+@dataclass(frozen=True)
+class Obstacles:
+    """Blocked cells of one map, ready for segment queries."""
+
+    occupancy: OccupancyMap
+    blocked: BoolArray  # (rows, cols)
+    outside_blocked: bool  # cells outside the map (unknown) block
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        rows, cols = self.blocked.shape
+        return int(rows), int(cols)
+
+
+def obstacles(occupancy: OccupancyMap, params: RoadmapParams) -> Obstacles:
+    grid = np.asarray(occupancy.grid).astype(np.int16)
+    blocked = grid >= _OCCUPIED
+    if params.unknown_is_obstacle:
+        blocked |= grid < 0
+    reach = params.robot_radius / occupancy.resolution
+    if reach > 0 and blocked.size:
+        blocked = _inflate(blocked, reach, params.unknown_is_obstacle)
+    return Obstacles(occupancy, blocked, params.unknown_is_obstacle)
+
+
+def _inflate(blocked: BoolArray, reach: float, border_blocked: bool) -> BoolArray:
+    """Cells whose centre is within `reach` cells of a blocked cell's centre (exact disc,
+    via the Euclidean distance transform). With a blocking outside, the border counts."""
+    from scipy.ndimage import distance_transform_edt
+
+    pad = math.ceil(reach) if border_blocked else 0
+    free = ~np.pad(blocked, pad, constant_values=border_blocked)
+    if not (~free).any():
+        return blocked
+    d2 = distance_transform_edt(free) ** 2
+    inflated: BoolArray = d2 <= reach * reach + _EPS
+    rows, cols = blocked.shape
+    return inflated[pad : pad + rows, pad : pad + cols]
+
+
+def grid_coordinates(occupancy: OccupancyMap, xy: FloatArray) -> FloatArray:
+    """(n, 2) frame x, y → (n, 2) continuous grid (u = column, v = row) coordinates."""
+    ox, oy, yaw = occupancy.origin
+    c, s = math.cos(yaw), math.sin(yaw)
+    dx = xy[:, 0] - ox
+    dy = xy[:, 1] - oy
+    u = (c * dx + s * dy) / occupancy.resolution
+    v = (-s * dx + c * dy) / occupancy.resolution
+    return np.stack([u, v], axis=1)
+
+
+def segments_blocked(obs: Obstacles, a: FloatArray, b: FloatArray) -> BoolArray:
+    """Whether each frame segment a[i]–b[i] ((n, 2) or (n, 3); z is ignored) touches a
+    blocked cell."""
+    if a.shape[0] == 0:
+        return np.zeros(0, dtype=bool)
+    ga = grid_coordinates(obs.occupancy, np.asarray(a, dtype=np.float64)[:, :2])
+    gb = grid_coordinates(obs.occupancy, np.asarray(b, dtype=np.float64)[:, :2])
+    steep = np.abs(gb[:, 1] - ga[:, 1]) > np.abs(gb[:, 0] - ga[:, 0])
+    result = np.zeros(a.shape[0], dtype=bool)
+    flat = ~steep
+    if flat.any():
+        result[flat] = _walk(_prefix(obs.blocked), obs.outside_blocked, ga[flat], gb[flat])
+    if steep.any():
+        # Walk steep segments by rows: swap the axes of the points and the grid.
+        result[steep] = _walk(
+            _prefix(obs.blocked.T), obs.outside_blocked, ga[steep][:, ::-1], gb[steep][:, ::-1]
+        )
+    return result
+
+
+def cells_touched(obs: Obstacles, a: FloatArray, b: FloatArray) -> set[tuple[int, int]]:
+    """The (row, column) cells one segment touches, inside or outside the map: the same walk
+    as `segments_blocked`, spelled out (used by the tests and the docs)."""
+    ga, gb = grid_coordinates(obs.occupancy, np.asarray([a[:2], b[:2]], dtype=np.float64))
+    steep = abs(gb[1] - ga[1]) > abs(gb[0] - ga[0])
+    if steep:
+        ga, gb = ga[::-1], gb[::-1]
+    cols, lo, hi = _spans(ga[None, :], gb[None, :])[1:]
+    cells = {(r, int(c)) for c, r0, r1 in zip(cols, lo, hi, strict=True) for r in range(r0, r1 + 1)}
+    return {(c, r) for r, c in cells} if steep else cells
+
+
+def _prefix(blocked: BoolArray) -> npt.NDArray[np.int32]:
+    """prefix[r, c] = blocked cells in rows 0..r-1 of column c."""
+    rows, cols = blocked.shape
+    prefix = np.zeros((rows + 1, cols), dtype=np.int32)
+    np.cumsum(blocked, axis=0, dtype=np.int32, out=prefix[1:])
+    return prefix
+
+
+def _spans(
+    a: FloatArray, b: FloatArray
+) -> tuple[
+    npt.NDArray[np.int64], npt.NDArray[np.int64], npt.NDArray[np.int64], npt.NDArray[np.int64]
+]:
+    """For segments with |du| >= |dv|: (segment, column, first row, last row) of every column
+    each touches."""
+    u0 = np.minimum(a[:, 0], b[:, 0])
+    u1 = np.maximum(a[:, 0], b[:, 0])
+    first = np.ceil(u0 - _EPS).astype(np.int64) - 1
+    last = np.floor(u1 + _EPS).astype(np.int64)
+    counts = last - first + 1
+    seg = np.repeat(np.arange(a.shape[0], dtype=np.int64), counts)
+    offsets = np.arange(seg.shape[0], dtype=np.int64) - np.repeat(
+        np.cumsum(counts) - counts, counts
+    )
+    col = first[seg] + offsets
+    du = b[:, 0] - a[:, 0]
+    slope = np.divide(b[:, 1] - a[:, 1], du, out=np.zeros_like(du), where=du != 0)
+    ua = np.maximum(col, u0[seg])
+    ub = np.minimum(col + 1, u1[seg])
+    va = a[seg, 1] + (ua - a[seg, 0]) * slope[seg]
+    vb = a[seg, 1] + (ub - a[seg, 0]) * slope[seg]
+    lo = np.ceil(np.minimum(va, vb) - _EPS).astype(np.int64) - 1
+    hi = np.floor(np.maximum(va, vb) + _EPS).astype(np.int64)
+    return seg, col, lo, hi
+
+
+def _walk(
+    prefix: npt.NDArray[np.int32], outside_blocked: bool, a: FloatArray, b: FloatArray
+) -> BoolArray:
+    rows = prefix.shape[0] - 1
+    cols = prefix.shape[1]
+    result = np.zeros(a.shape[0], dtype=bool)
+    per_segment = np.floor(np.abs(b[:, 0] - a[:, 0])).astype(np.int64) + 3
+    bounds = np.searchsorted(np.cumsum(per_segment), np.arange(0, per_segment.sum(), _CHUNK))
+    starts = [*bounds.tolist(), a.shape[0]]
+    for start, stop in itertools.pairwise(starts):
+        if start == stop:
+            continue
+        seg, col, lo, hi = _spans(a[start:stop], b[start:stop])
+        inside = (col >= 0) & (col < cols)
+        c = np.clip(col, 0, cols - 1)
+        top = np.clip(hi, -1, rows - 1) + 1
+        bottom = np.clip(lo, 0, rows)
+        hits = np.where(inside & (top > bottom), prefix[top, c] - prefix[bottom, c], 0) > 0
+        if outside_blocked:
+            hits |= ~inside | (lo < 0) | (hi >= rows)
+        result[start:stop] = np.bincount(seg[hits], minlength=stop - start) > 0
+    return result

@@ -1,0 +1,142 @@
+"""Algorithm 1 against the networkx + brute-force reference, and the CSR invariants."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from roadmap_reference import edge_set, reference_roadmap
+from scipy.spatial import cKDTree
+
+from navlang.diagnostics import DiagnosticError
+from navlang.roadmap.build import build_from_arrays
+from navlang.roadmap.knn import nearest_pairs
+from navlang.roadmap.model import EDGE_KINDS, Roadmap
+from navlang.world.model import RoadmapParams
+
+
+def roadmap_edges(roadmap: Roadmap) -> set[tuple[int, int, str, float]]:
+    a, b, kinds = roadmap.edge_arrays()
+    upper = roadmap.rows < roadmap.indices
+    weights = roadmap.weights[upper]
+    ids = roadmap.ids
+    return {
+        (min(int(ids[i]), int(ids[j])), max(int(ids[i]), int(ids[j])), EDGE_KINDS[int(t)], float(w))
+        for i, j, t, w in zip(a.tolist(), b.tolist(), kinds.tolist(), weights.tolist(), strict=True)
+    }
+
+
+def check_csr(roadmap: Roadmap) -> None:
+    n = roadmap.node_count
+    assert roadmap.indptr[0] == 0 and roadmap.indptr[-1] == roadmap.indices.shape[0]
+    for i in range(n):
+        row = roadmap.neighbours(i)
+        assert np.all(np.diff(row) > 0), "rows sorted, no duplicates"
+        assert i not in row.tolist(), "no self-loops"
+    mates = roadmap.mates
+    assert np.array_equal(roadmap.indices[mates], roadmap.rows)
+    assert np.array_equal(roadmap.weights[mates], roadmap.weights)
+    assert np.array_equal(roadmap.kinds[mates], roadmap.kinds)
+
+
+def compare(ids, positions, edges, k, radius) -> Roadmap:
+    roadmap = build_from_arrays(
+        np.array(ids, dtype=np.int64),
+        np.array(positions, dtype=np.float64).reshape(-1, 3),
+        np.array(edges, dtype=np.int64).reshape(-1, 2),
+        RoadmapParams(k=k, radius=radius),
+    )
+    check_csr(roadmap)
+    reference = reference_roadmap(ids, [tuple(p) for p in positions], edges, k, radius)
+    assert roadmap_edges(roadmap) == edge_set(reference)
+    return roadmap
+
+
+def test_small_example() -> None:
+    ids = [10, 11, 12, 13, 14]
+    positions = [(0, 0, 0), (1, 0, 0), (1, 0, 0), (2, 0, 0), (5, 0, 0)]
+    roadmap = compare(ids, positions, [(10, 11), (11, 10), (12, 12)], k=2, radius=1.5)
+    assert roadmap.stats == {
+        "pose_graph_edges": 1,
+        "self_loops_dropped": 1,
+        "duplicate_pose_graph_edges_merged": 1,
+        "added_edges": 4,
+        "dropped_by_collision_check": 0,
+        "pose_graph_edges_through_obstacles": 0,
+    }
+    # 11 and 12 coincide: a zero-length added edge.
+    assert float(roadmap.weights[roadmap.entries(roadmap.index(11))][1]) == 0.0
+
+
+def test_ties_at_the_kth_distance_go_to_the_smaller_id() -> None:
+    # Six nodes at exactly distance 1 from the centre: with k = 3 the centre picks the three
+    # smallest ids, whatever order the kd-tree returns them in.
+    axes = [(1, 0, 0), (0, 1, 0), (-1, 0, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)]
+    ids = np.array([50, 17, 3, 9, 5, 12, 8])
+    positions = np.array([(0, 0, 0), *axes], dtype=np.float64)
+    rows, cols = nearest_pairs(positions, ids, cKDTree(positions), 3, 1.01)
+    assert ids[cols[rows == 0]].tolist() == [3, 5, 8]
+    compare(ids.tolist(), positions.tolist(), [], k=3, radius=1.01)
+
+
+def test_many_coincident_nodes() -> None:
+    ids = list(range(40, 0, -1))
+    positions = [(1.0, 2.0, 0.0)] * 30 + [(1.0, 2.5, 0.0)] * 10
+    compare(ids, positions, [(40, 39)], k=5, radius=1.5)
+
+
+def test_radius_is_strict() -> None:
+    roadmap = compare([0, 1], [(0, 0, 0), (1.5, 0, 0)], [], k=5, radius=1.5)
+    assert roadmap.edge_count == 0
+
+
+def test_empty_and_single() -> None:
+    assert build_from_arrays([], np.zeros((0, 3)), [], RoadmapParams()).edge_count == 0
+    assert build_from_arrays([7], [[0, 0, 0]], [], RoadmapParams()).edge_count == 0
+
+
+@pytest.mark.parametrize(
+    ("ids", "positions", "edges", "message"),
+    [
+        ([1, 1], [[0, 0, 0], [1, 0, 0]], [], "vertex id `1` appears more than once"),
+        ([1, 2], [[0, 0, 0], [np.nan, 0, 0]], [], "node `2` has a position that is not finite"),
+        ([1, 2], [[0, 0, 0], [1, 0, 0]], [[1, 5]], "an edge names unknown vertex `5`"),
+        ([1, 2], [[0, 0], [1, 0]], [], "positions have shape (2, 2), expected (2, 3)"),
+    ],
+)
+def test_bad_arrays(ids, positions, edges, message) -> None:
+    with pytest.raises(DiagnosticError) as caught:
+        build_from_arrays(ids, positions, edges, RoadmapParams())
+    assert caught.value.diagnostics[0].code == "E401"
+    assert message in caught.value.diagnostics[0].message
+
+
+coordinate = st.floats(-3, 3, allow_nan=False).map(lambda x: round(x * 4) / 4)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    points=st.lists(st.tuples(coordinate, coordinate, st.sampled_from([0.0, 0.25])), max_size=40),
+    k=st.integers(0, 6),
+    radius=st.sampled_from([0.5, 1.0, 1.5, 2.5]),
+    seed=st.integers(0, 2**32 - 1),
+)
+def test_differential_random_points(points, k, radius, seed) -> None:
+    # Points on a quarter grid: many exact ties and coincident nodes, the hard cases.
+    rng = np.random.default_rng(seed)
+    ids = rng.permutation(1000)[: len(points)].tolist()
+    edges = (
+        [(ids[i], ids[j]) for i, j in rng.integers(0, len(points), (len(points), 2))]
+        if points
+        else []
+    )
+    compare(ids, points, edges, k, radius)
+
+
+@settings(max_examples=20, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), n=st.integers(2, 300))
+def test_differential_random_floats(seed, n) -> None:
+    rng = np.random.default_rng(seed)
+    positions = rng.uniform(0, 6, (n, 3)) * [1, 1, 0.1]
+    compare(list(range(n)), positions.tolist(), [(i, i + 1) for i in range(n - 1)], 5, 1.5)
