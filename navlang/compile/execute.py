@@ -1,0 +1,630 @@
+"""Path generation (paper Algorithm 2): walk the motion-command graph M over the roadmap R.
+
+The walk follows M's edges and visit-count conditions, not the source text. State: the current
+node, the path so far, the pending edits (blocked CSR entries for the next search only) and a
+stack of active scoped avoids (blocked for every search inside their body).
+
+Errors do not stop the walk when later commands can still be checked: a failed search moves
+the robot to its target anyway (so the rest of the program is checked from there) and forgets
+the heading until the next successful move. Any error means no path is returned.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+import numpy.typing as npt
+
+from navlang.compile.path import CompiledPath, Segment, Waypoint
+from navlang.diagnostics import Diagnostic, Label, error, suggestion_help, warning
+from navlang.lang.motion import Edge, Kind, MotionGraph, Node
+from navlang.roadmap.components import components
+from navlang.roadmap.model import Roadmap
+from navlang.roadmap.search import edge_entries, incident_entries, shortest_path, within
+from navlang.world.model import TurnParams, World
+
+Vector = tuple[float, float, float]
+IntArray = npt.NDArray[np.int64]
+
+# Displacements shorter than this (metres, after projection) have no direction.
+MIN_MOVE = 1e-9
+
+
+@dataclass(frozen=True)
+class StartFrom:
+    """Where `start at` searches from (`--from`): a roadmap node index and how to name it."""
+
+    index: int
+    name: str
+    landmark: str | None = None
+
+
+@dataclass(frozen=True)
+class ExecResult:
+    path: CompiledPath | None
+    diagnostics: list[Diagnostic]
+
+
+@dataclass(frozen=True)
+class _Edit:
+    """Edges one command blocks. `avoided` is the avoided node set (avoids only)."""
+
+    command: Node
+    entries: IntArray
+    avoided: IntArray | None = None
+
+
+@dataclass
+class _State:
+    current: int | None = None
+    here: str = ""
+    nodes: list[int] = field(default_factory=list)
+    labels: list[str | None] = field(default_factory=list)
+    segments: list[Segment] = field(default_factory=list)
+    pending: list[_Edit] = field(default_factory=list)
+    scopes: list[tuple[int, _Edit | None]] = field(default_factory=list)
+    # False after a failed search: position known, heading not.
+    heading_known: bool = True
+
+
+class _Stop(Exception):
+    """The walk cannot go on (ambiguous transition, step budget, malformed graph)."""
+
+
+def execute(
+    graph: MotionGraph,
+    world: World,
+    roadmap: Roadmap,
+    *,
+    start_from: StartFrom | None = None,
+    max_steps: int = 100_000,
+) -> ExecResult:
+    """Run Algorithm 2. The path is None when any error was found."""
+    run = _Run(graph, world, roadmap, start_from)
+    with contextlib.suppress(_Stop):
+        run.walk(max_steps)
+    state = run.state
+    if not run.has_errors and not state.nodes:
+        run.report(
+            error("E512", "nothing to drive: the program never runs `start at`", file=graph.program)
+        )
+    if run.has_errors:
+        return ExecResult(None, run.diagnostics)
+    positions = roadmap.positions
+    waypoints = tuple(
+        Waypoint(
+            int(roadmap.ids[i]),
+            (float(positions[i, 0]), float(positions[i, 1]), float(positions[i, 2])),
+            label,
+        )
+        for i, label in zip(state.nodes, state.labels, strict=True)
+    )
+    path = CompiledPath(graph.program, world.config.frame, waypoints, tuple(state.segments))
+    return ExecResult(path, run.diagnostics)
+
+
+class _Run:
+    def __init__(
+        self, graph: MotionGraph, world: World, roadmap: Roadmap, start_from: StartFrom | None
+    ) -> None:
+        self.graph = graph
+        self.world = world
+        self.roadmap = roadmap
+        self.start_from = start_from
+        self.up = _unit(world.up)
+        self.turns: TurnParams = world.config.turns
+        self.visits: dict[int, int] = {}
+        self.state = _State()
+        self.diagnostics: list[Diagnostic] = []
+        self.has_errors = False
+        # One report per (code, command): a loop would otherwise repeat it every iteration.
+        self._reported: set[tuple[str, int]] = set()
+
+    # --- reporting -------------------------------------------------------------------------
+
+    def report(self, diagnostic: Diagnostic, node: Node | None = None) -> None:
+        if node is not None:
+            key = (diagnostic.code, node.id)
+            if key in self._reported:
+                return
+            self._reported.add(key)
+            where = self.where(node)
+            if where:
+                diagnostic = Diagnostic(
+                    diagnostic.code,
+                    diagnostic.severity,
+                    diagnostic.message,
+                    diagnostic.primary,
+                    diagnostic.secondary,
+                    (where, *diagnostic.notes),
+                    diagnostic.help,
+                    diagnostic.file,
+                )
+        self.diagnostics.append(diagnostic)
+        if diagnostic.severity.value == "error":
+            self.has_errors = True
+
+    def where(self, node: Node) -> str:
+        """`in iteration 2 of `loop 3` at 4:1`, innermost loop first."""
+        parts = []
+        for head_id in reversed(node.loops):
+            head = self.graph.node(head_id)
+            parts.append(
+                f"iteration {self.visits.get(head_id, 0)} of `loop {head.count}` "
+                f"at {head.span.at()}"
+            )
+        return ("in " + ", ".join(parts)) if parts else ""
+
+    def iterations(self, node: Node) -> tuple[int, ...]:
+        return tuple(self.visits.get(h, 0) for h in node.loops)
+
+    # --- the walk (Algorithm 2's outer loop) -----------------------------------------------
+
+    def walk(self, max_steps: int) -> None:
+        self.check_graph()
+        current = self.graph.entry
+        commands = idle = 0
+        while current is not None:
+            node = self.graph.node(current)
+            self.visits[current] = self.visits.get(current, 0) + 1
+            if node.kind.is_search or node.kind.is_edit:
+                commands, idle = commands + 1, 0
+            else:
+                idle += 1
+            if commands > max_steps or idle > max_steps:
+                self.report(
+                    error(
+                        "E508",
+                        f"the program runs more than {max_steps} steps",
+                        node.span,
+                        "still running here",
+                        help="a program this long needs a larger `--max-steps`; a graph "
+                        "that loops forever needs a condition on its cycle",
+                    ),
+                    node,
+                )
+                raise _Stop
+            self.run_command(node)
+            if node.kind is Kind.STOP:
+                return
+            current = self.next_node(node)
+
+    def next_node(self, node: Node) -> int | None:
+        taken = [e for e in self.graph.out_edges(node.id) if self.holds(e)]
+        if len(taken) > 1:
+            notes = [
+                f"to `{self.graph.node(e.target).text}` at "
+                f"{self.graph.node(e.target).span.at()}{self.describe(e)}"
+                for e in taken
+            ]
+            self.report(
+                error(
+                    "E509",
+                    f"invalid motion command sequence: {len(taken)} transitions out of "
+                    f"`{node.text}` hold at once",
+                    node.span,
+                    "the next command is ambiguous",
+                    secondary=[
+                        Label(self.graph.node(e.target).span, "one candidate") for e in taken
+                    ],
+                    notes=notes,
+                ),
+                node,
+            )
+            raise _Stop
+        if not taken:
+            return None
+        for reset in taken[0].resets:
+            self.visits[reset] = 0
+        return taken[0].target
+
+    def holds(self, edge: Edge) -> bool:
+        c = edge.condition
+        return c is None or c.op.holds(self.visits.get(c.node, 0), c.value)
+
+    def describe(self, edge: Edge) -> str:
+        c = edge.condition
+        if c is None:
+            return " (unconditional)"
+        return f" (visits of `{self.graph.node(c.node).text}` {c.op.value} {c.value})"
+
+    def check_graph(self) -> None:
+        known = {n.id for n in self.graph.nodes}
+        bad: list[str] = []
+        if self.graph.entry is not None and self.graph.entry not in known:
+            bad.append(f"the entry node {self.graph.entry} does not exist")
+        for e in self.graph.edges:
+            refs = [e.source, e.target, *e.resets]
+            if e.condition is not None:
+                refs.append(e.condition.node)
+            missing = sorted({r for r in refs if r not in known})
+            if missing:
+                bad.append(f"edge {e.source} -> {e.target} names missing node {missing[0]}")
+        if bad:
+            self.report(
+                error(
+                    "E513",
+                    f"malformed motion-command graph: {bad[0]}",
+                    notes=bad[1:4],
+                    file=self.graph.program,
+                )
+            )
+            raise _Stop
+
+    # --- commands ---------------------------------------------------------------------------
+
+    def run_command(self, node: Node) -> None:
+        kind = node.kind
+        if kind.is_search:
+            self.search_command(node)
+        elif kind is Kind.AVOID:
+            self.avoid(node)
+        elif kind in (Kind.LEFT, Kind.RIGHT):
+            self.turn(node)
+        elif kind is Kind.AVOID_BEGIN:
+            self.avoid_begin(node)
+        elif kind is Kind.AVOID_END:
+            self.avoid_end(node)
+
+    def landmark(self, node: Node) -> int | None:
+        """Roadmap index of the command's landmark (reports E510 when there is none)."""
+        name = node.landmark or ""
+        entry = self.world.landmarks.get(name)
+        if entry is not None and self.roadmap.has_node(entry.node):
+            return self.roadmap.index(entry.node)
+        if entry is None:
+            message = f"no landmark `{name}` in the world"
+            label = "not in the landmark file"
+            hint = suggestion_help(name, self.world.landmarks)
+        else:
+            message = f"landmark `{name}` is on node {entry.node}, which the roadmap lacks"
+            label = "not on the roadmap"
+            hint = None
+        self.report(error("E510", message, node.span, label, help=hint), node)
+        return None
+
+    def search_command(self, node: Node) -> None:
+        state = self.state
+        target = self.landmark(node)
+        name = node.landmark or ""
+        if state.current is None and node.kind is Kind.START and self.start_from is None:
+            # Only sets the start; it still ends the pending edits' one search.
+            state.pending = []
+            if target is not None:
+                self.begin_path(target, name)
+                self.add_segment(node, 0, 0, 0.0)
+            return
+        if state.current is None and node.kind is Kind.START and self.start_from is not None:
+            self.begin_path(self.start_from.index, self.start_from.landmark)
+            state.here = self.start_from.name
+        if state.current is None:
+            self.report(
+                error(
+                    "E511",
+                    f"`{node.text}` before `start at`: the robot has no position yet",
+                    node.span,
+                    "no start position",
+                    help="begin the program with `start at LANDMARK`",
+                ),
+                node,
+            )
+            state.pending = []
+            return
+        edits = [*state.pending, *(e for _, e in state.scopes if e is not None)]
+        state.pending = []
+        if target is None:
+            self.lose_track(None, name)
+            return
+        for edit in edits:
+            if edit.avoided is not None and bool(np.any(edit.avoided == target)):
+                self.report(
+                    error(
+                        "E507",
+                        f"`{name}` is inside the area avoided by `{edit.command.text}`",
+                        node.span,
+                        "this search ends on an avoided node",
+                        secondary=[Label(edit.command.span, "avoided here")],
+                    ),
+                    node,
+                )
+                self.lose_track(target, name)
+                return
+        source = state.current
+        start = len(state.nodes) - 1
+        if source == target:
+            self.report(
+                warning(
+                    "W501",
+                    f"the robot is already at `{name}`",
+                    node.span,
+                    "this segment has zero length",
+                ),
+                node,
+            )
+            state.labels[-1] = state.labels[-1] or name
+            self.add_segment(node, start, start, 0.0)
+            state.here = f"`{name}`"
+            return
+        blocked = _blocked(edits)
+        route = shortest_path(self.roadmap, source, target, blocked)
+        if route is None:
+            self.explain_no_path(node, source, target, edits)
+            self.lose_track(target, name)
+            return
+        state.nodes.extend(route.nodes[1:])
+        state.labels.extend([None] * (len(route.nodes) - 2))
+        state.labels.append(name)
+        state.current = target
+        state.here = f"`{name}`"
+        state.heading_known = True
+        self.add_segment(node, start, len(state.nodes) - 1, float(route.length))
+
+    def begin_path(self, index: int, label: str | None) -> None:
+        state = self.state
+        state.current = index
+        state.nodes = [index]
+        state.labels = [label]
+        state.here = f"`{label}`" if label else f"node {int(self.roadmap.ids[index])}"
+        state.heading_known = True
+
+    def add_segment(self, node: Node, start: int, end: int, length: float) -> None:
+        self.state.segments.append(
+            Segment(
+                node.text,
+                node.span.line,
+                node.span.column,
+                self.iterations(node),
+                node.landmark or "",
+                start,
+                end,
+                length,
+            )
+        )
+
+    def lose_track(self, target: int | None, name: str) -> None:
+        """After a failed search: continue from its target, heading unknown."""
+        state = self.state
+        state.heading_known = False
+        if target is not None:
+            state.current = target
+            state.here = f"`{name}`"
+
+    def explain_no_path(self, node: Node, source: int, target: int, edits: Sequence[_Edit]) -> None:
+        name = node.landmark or ""
+        free = shortest_path(self.roadmap, source, target, None) if edits else None
+        if free is None:
+            labels, sizes = components(self.roadmap)
+            a, b = int(labels[source]), int(labels[target])
+            ids = self.roadmap.ids
+            self.report(
+                error(
+                    "E501",
+                    f"no path from {self.state.here} to `{name}`: they are in different parts "
+                    "of the roadmap",
+                    node.span,
+                    "no roadmap route reaches this landmark",
+                    notes=[
+                        f"{self.state.here} (node {int(ids[source])}) is in a part of "
+                        f"{_nodes(sizes[a])}, `{name}` (node {int(ids[target])}) in one of "
+                        f"{_nodes(sizes[b])}; the roadmap has {len(sizes)} separate parts",
+                    ],
+                    help="connect them: raise `[roadmap] k` or `radius` in `world.toml`, or "
+                    "attach the landmark to a node of the robot's part",
+                ),
+                node,
+            )
+            return
+        # The edits each of which alone, if dropped, lets a route through; else all of them.
+        culprits = [
+            edit
+            for i, edit in enumerate(edits)
+            if shortest_path(self.roadmap, source, target, _blocked([*edits[:i], *edits[i + 1 :]]))
+            is not None
+        ] or list(edits)
+        named = ", ".join(f"`{e.command.text}` at {e.command.span.at()}" for e in culprits)
+        self.report(
+            error(
+                "E502",
+                f"no path from {self.state.here} to `{name}`: {named} "
+                f"{'cuts' if len(culprits) == 1 else 'cut'} every route",
+                node.span,
+                "every route to this landmark is blocked",
+                secondary=[Label(e.command.span, "blocks edges here") for e in culprits],
+                notes=[f"without the edits the shortest route is {free.length:.2f} m"],
+            ),
+            node,
+        )
+
+    def avoid(self, node: Node) -> None:
+        edit = self.avoid_edit(node)
+        if edit is not None:
+            self.state.pending.append(edit)
+
+    def avoid_begin(self, node: Node) -> None:
+        self.state.scopes.append((node.id, self.avoid_edit(node)))
+
+    def avoid_end(self, node: Node) -> None:
+        scopes = self.state.scopes
+        if not scopes or scopes[-1][0] != node.scope:
+            self.report(
+                error(
+                    "E513",
+                    "malformed motion-command graph: an `avoid` block ends that is not open",
+                    node.span,
+                    "no matching `avoid ... <`",
+                ),
+                node,
+            )
+            raise _Stop
+        scopes.pop()
+
+    def avoid_edit(self, node: Node) -> _Edit | None:
+        """The avoided set and its blocked edges; None (after reporting) when unusable."""
+        state = self.state
+        centre = self.landmark(node)
+        if centre is None:
+            return None
+        avoided = np.sort(within(self.roadmap, centre, float(node.radius or 0.0)))
+        if state.current is not None and bool(np.any(avoided == state.current)):
+            self.report(
+                error(
+                    "E506",
+                    f"the robot is at {state.here}, inside the area `{node.text}` avoids",
+                    node.span,
+                    "the robot could not leave its node",
+                    help="move away first (`go to ...`), or shrink the `within` radius",
+                ),
+                node,
+            )
+            return None
+        return _Edit(node, incident_entries(self.roadmap, avoided), avoided)
+
+    def turn(self, node: Node) -> None:
+        state = self.state
+        name = node.landmark or ""
+        at = self.landmark(node)
+        if at is None:
+            return
+        if state.current is None:
+            self.report(
+                error(
+                    "E505",
+                    f"`{node.text}` before the robot has moved: no heading yet",
+                    node.span,
+                    "no heading",
+                    help=f"add `go to ...` before `{node.text}`",
+                ),
+                node,
+            )
+            return
+        if not state.heading_known:
+            return
+        if state.current != at:
+            self.report(
+                error(
+                    "E504",
+                    f"`{node.text}` while the robot is at {state.here}, not at `{name}`",
+                    node.span,
+                    f"the robot is not at `{name}`",
+                    help=f"add `go to {name}` before it",
+                ),
+                node,
+            )
+            return
+        heading = self.heading()
+        if heading is None:
+            self.report(
+                error(
+                    "E505",
+                    f"`{node.text}` before the robot has moved: no heading yet",
+                    node.span,
+                    "no heading",
+                    notes=["a turn is relative to the robot's last non-zero move"],
+                    help=f"approach `{name}` from somewhere else first",
+                ),
+                node,
+            )
+            return
+        exits = self.exits(at, heading)
+        lo, hi = self.turns.min_angle, self.turns.max_angle
+        left = node.kind is Kind.LEFT
+        keep = [n for n, a in exits if a is not None and _on_side(a, lo, hi, left=left)]
+        if not keep:
+            other = [n for n, a in exits if a is not None and _on_side(a, lo, hi, left=not left)]
+            ids = self.roadmap.ids
+            listed = (
+                ", ".join(
+                    f"node {int(ids[n])} "
+                    + (f"at {a:.1f}° ({_side(a, lo, hi)})" if a is not None else "(same position)")
+                    for n, a in exits
+                )
+                or "none"
+            )
+            flip = "right at" if left else "left at"
+            self.report(
+                error(
+                    "E503",
+                    f"cannot turn {'left' if left else 'right'} at `{name}`",
+                    node.span,
+                    f"no exit between {lo:g}° and {hi:g}° to the {'left' if left else 'right'}",
+                    notes=[
+                        f"exits at `{name}`, angles counter-clockwise from the heading: {listed}"
+                    ],
+                    help=f"`{flip} {name}` is possible" if other else None,
+                ),
+                node,
+            )
+            return
+        others = np.array(sorted(n for n, _ in exits if n not in keep), dtype=np.int64)
+        if others.size:
+            self.state.pending.append(_Edit(node, edge_entries(self.roadmap, at, others)))
+
+    def heading(self) -> npt.NDArray[np.float64] | None:
+        """The last non-zero (projected) displacement of the path."""
+        positions = self.roadmap.positions
+        nodes = self.state.nodes
+        for i in range(len(nodes) - 1, 0, -1):
+            move = self.project(positions[nodes[i]] - positions[nodes[i - 1]])
+            if float(np.linalg.norm(move)) > MIN_MOVE:
+                return move
+        return None
+
+    def project(self, v: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+        up = self.up
+        return v - float(np.dot(v, up)) * up
+
+    def exits(self, at: int, heading: npt.NDArray[np.float64]) -> list[tuple[int, float | None]]:
+        """Each neighbour of `at` with its turn angle in degrees (None at zero distance)."""
+        positions = self.roadmap.positions
+        out: list[tuple[int, float | None]] = []
+        for n in self.roadmap.neighbours(at).tolist():
+            out.append(
+                (int(n), turn_angle(heading, self.project(positions[n] - positions[at]), self.up))
+            )
+        return out
+
+
+def turn_angle(
+    heading: npt.NDArray[np.float64], move: npt.NDArray[np.float64], up: npt.NDArray[np.float64]
+) -> float | None:
+    """Signed angle from heading to move, counter-clockwise about up, in degrees."""
+    if float(np.linalg.norm(move)) <= MIN_MOVE:
+        return None
+    h = [float(x) for x in heading]
+    m = [float(x) for x in move]
+    u = [float(x) for x in up]
+    cross = (h[1] * m[2] - h[2] * m[1], h[2] * m[0] - h[0] * m[2], h[0] * m[1] - h[1] * m[0])
+    sin = cross[0] * u[0] + cross[1] * u[1] + cross[2] * u[2]
+    cos = h[0] * m[0] + h[1] * m[1] + h[2] * m[2]
+    return math.degrees(math.atan2(sin, cos))
+
+
+def _on_side(angle: float, lo: float, hi: float, *, left: bool) -> bool:
+    return lo <= angle <= hi if left else -hi <= angle <= -lo
+
+
+def _side(angle: float, lo: float, hi: float) -> str:
+    if _on_side(angle, lo, hi, left=True):
+        return "left"
+    if _on_side(angle, lo, hi, left=False):
+        return "right"
+    return "ahead" if abs(angle) < lo else "behind"
+
+
+def _blocked(edits: Sequence[_Edit]) -> IntArray | None:
+    if not edits:
+        return None
+    return np.unique(np.concatenate([e.entries for e in edits]).astype(np.int64))
+
+
+def _unit(v: Sequence[float]) -> npt.NDArray[np.float64]:
+    arr = np.asarray(v, dtype=np.float64)
+    return arr / float(np.linalg.norm(arr))
+
+
+def _nodes(count: int) -> str:
+    return f"{count} node{'s' if count != 1 else ''}"

@@ -1,0 +1,57 @@
+"""The compiled path: the waypoints a robot drives and the command that produced each stretch.
+
+Plain Python data (no numpy) so writers and tests can read it without the roadmap.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True, slots=True)
+class Waypoint:
+    """A roadmap node on the path: its vertex id, position in frame coordinates, and the
+    landmark a command targeted there (None for nodes passed on the way)."""
+
+    node: int
+    position: tuple[float, float, float]
+    landmark: str | None
+
+
+@dataclass(frozen=True, slots=True)
+class Segment:
+    """One executed search-type command (`start at` included). `start`/`end` index the
+    waypoints (equal for a zero-length segment); `iterations` gives the iteration of each
+    enclosing loop, outermost first."""
+
+    command: str
+    line: int
+    column: int
+    iterations: tuple[int, ...]
+    landmark: str
+    start: int
+    end: int
+    length: float
+
+
+@dataclass(frozen=True)
+class CompiledPath:
+    """`program` is the display name of the source; `frame` the world's output frame."""
+
+    program: str
+    frame: str
+    waypoints: tuple[Waypoint, ...]
+    segments: tuple[Segment, ...]
+
+    @property
+    def length(self) -> float:
+        """Metres driven: the sum of the segment lengths in execution order."""
+        return sum((s.length for s in self.segments), 0.0)
+
+    def summary(self) -> str:
+        """`23 waypoints, 4 segments, 31.4 m`, for the command line."""
+        w, s = len(self.waypoints), len(self.segments)
+        return (
+            f"{w} waypoint{'s' if w != 1 else ''}, {s} segment{'s' if s != 1 else ''}, "
+            f"{self.length:.1f} m"
+        )

@@ -1,0 +1,230 @@
+"""Path file writers: json (canonical `navlang.path/1`), csv, geojson, nav2-yaml, ros-path.
+
+Every writer is a pure function of the path and the context and returns text that is the same
+bytes on every machine and hash seed: floats rounded to 1e-6, keys in a fixed order, `\\n` line
+ends and a final newline.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from navlang.compile.path import CompiledPath, Waypoint
+
+FORMAT = "navlang.path/1"
+
+
+@dataclass(frozen=True)
+class WriteContext:
+    """`program` and `world` as they appear in the file: POSIX paths relative to the output
+    file's folder (DECISIONS: Positions, spans, ids)."""
+
+    program: str
+    world: str
+
+
+def num(x: float) -> float:
+    """Rounded to 1e-6, without negative zero."""
+    return round(float(x), 6) + 0.0
+
+
+def _dump(value: object) -> str:
+    return json.dumps(value, ensure_ascii=False, allow_nan=False)
+
+
+def _lines(items: list[object], indent: str) -> str:
+    """A JSON array with one compact item per line (diff-friendly)."""
+    if not items:
+        return "[]"
+    body = ",\n".join(f"{indent}  {_dump(item)}" for item in items)
+    return f"[\n{body}\n{indent}]"
+
+
+def write_json(path: CompiledPath, ctx: WriteContext) -> str:
+    waypoints: list[object] = [
+        {"node": w.node, "position": [num(c) for c in w.position], "landmark": w.landmark}
+        for w in path.waypoints
+    ]
+    segments: list[object] = [
+        {
+            "command": s.command,
+            "line": s.line,
+            "column": s.column,
+            "iterations": list(s.iterations),
+            "landmark": s.landmark,
+            "from": s.start,
+            "to": s.end,
+            "length": num(s.length),
+        }
+        for s in path.segments
+    ]
+    head = [
+        ("format", FORMAT),
+        ("program", ctx.program),
+        ("world", ctx.world),
+        ("frame", path.frame),
+        ("length", num(path.length)),
+    ]
+    out = ["{"]
+    out += [f"  {_dump(k)}: {_dump(v)}," for k, v in head]
+    out.append(f'  "waypoints": {_lines(waypoints, "  ")},')
+    out.append(f'  "segments": {_lines(segments, "  ")}')
+    out.append("}")
+    return "\n".join(out) + "\n"
+
+
+def write_csv(path: CompiledPath, ctx: WriteContext) -> str:
+    """One row per waypoint; `command`/`line` name the command whose segment ends there."""
+    ends = {s.end: s for s in path.segments}
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(["index", "node", "x", "y", "z", "landmark", "command", "line"])
+    for i, w in enumerate(path.waypoints):
+        seg = ends.get(i)
+        writer.writerow(
+            [
+                i,
+                w.node,
+                *(repr(num(c)) for c in w.position),
+                w.landmark or "",
+                seg.command if seg else "",
+                seg.line if seg else "",
+            ]
+        )
+    return buffer.getvalue()
+
+
+def write_geojson(path: CompiledPath, ctx: WriteContext) -> str:
+    """The path as a LineString and each landmark waypoint as a Point. Coordinates are x, y in
+    metres in the map frame (as Nav2's route graphs use them), not longitude/latitude."""
+    line = [[num(w.position[0]), num(w.position[1])] for w in path.waypoints]
+    features: list[object] = [
+        {
+            "type": "Feature",
+            "geometry": {"type": "LineString", "coordinates": line},
+            "properties": {"kind": "path", "length": num(path.length)},
+        }
+    ]
+    seen: set[tuple[str, int]] = set()
+    for w in path.waypoints:
+        if w.landmark is None or (w.landmark, w.node) in seen:
+            continue
+        seen.add((w.landmark, w.node))
+        features.append(
+            {
+                "type": "Feature",
+                "geometry": {
+                    "type": "Point",
+                    "coordinates": [num(w.position[0]), num(w.position[1])],
+                },
+                "properties": {"kind": "landmark", "name": w.landmark, "node": w.node},
+            }
+        )
+    head = [
+        ("type", "FeatureCollection"),
+        ("name", ctx.program),
+        (
+            "navlang",
+            {
+                "format": FORMAT,
+                "world": ctx.world,
+                "frame": path.frame,
+                "units": "m",
+                "coordinates": f"x, y in metres in the `{path.frame}` frame, not longitude and "
+                "latitude",
+            },
+        ),
+    ]
+    out = ["{"]
+    out += [f"  {_dump(k)}: {_dump(v)}," for k, v in head]
+    out.append(f'  "features": {_lines(features, "  ")}')
+    out.append("}")
+    return "\n".join(out) + "\n"
+
+
+def yaws(waypoints: tuple[Waypoint, ...]) -> list[float]:
+    """Heading of each waypoint towards the next one (about +z); a waypoint with no later move
+    keeps the previous heading, and a path that never moves faces +x."""
+    out: list[float] = []
+    for i, w in enumerate(waypoints):
+        yaw = None
+        for nxt in waypoints[i + 1 :]:
+            dx, dy = nxt.position[0] - w.position[0], nxt.position[1] - w.position[1]
+            if math.hypot(dx, dy) > 1e-9:
+                yaw = math.atan2(dy, dx)
+                break
+        out.append(yaw if yaw is not None else (out[-1] if out else 0.0))
+    return out
+
+
+def quaternion(yaw: float) -> tuple[float, float, float, float]:
+    """(w, x, y, z) of a rotation by `yaw` about +z."""
+    return (num(math.cos(yaw / 2)), 0.0, 0.0, num(math.sin(yaw / 2)))
+
+
+def write_nav2_yaml(path: CompiledPath, ctx: WriteContext) -> str:
+    """The RViz Nav2 panel's waypoints file (`waypoints: {waypointN: {pose, orientation}}`,
+    orientation as [w, x, y, z]) facing the next waypoint."""
+    out = [
+        f"# navlang path of {ctx.program} (world {ctx.world}), frame `{path.frame}`, metres",
+        "waypoints:",
+    ]
+    for i, (w, yaw) in enumerate(zip(path.waypoints, yaws(path.waypoints), strict=True)):
+        pose = ", ".join(repr(num(c)) for c in w.position)
+        orientation = ", ".join(repr(c) for c in quaternion(yaw))
+        out += [
+            f"  waypoint{i}:",
+            f"    pose: [{pose}]",
+            f"    orientation: [{orientation}]",
+        ]
+    if not path.waypoints:
+        out[-1] = "waypoints: {}"
+    return "\n".join(out) + "\n"
+
+
+def write_ros_path(path: CompiledPath, ctx: WriteContext) -> str:
+    """A nav_msgs/Path message as JSON (zero stamps: the path is not tied to a time)."""
+    header = {"stamp": {"sec": 0, "nanosec": 0}, "frame_id": path.frame}
+    poses: list[object] = []
+    for w, yaw in zip(path.waypoints, yaws(path.waypoints), strict=True):
+        qw, qx, qy, qz = quaternion(yaw)
+        poses.append(
+            {
+                "header": header,
+                "pose": {
+                    "position": {
+                        "x": num(w.position[0]),
+                        "y": num(w.position[1]),
+                        "z": num(w.position[2]),
+                    },
+                    "orientation": {"x": qx, "y": qy, "z": qz, "w": qw},
+                },
+            }
+        )
+    out = ["{", f'  "header": {_dump(header)},', f'  "poses": {_lines(poses, "  ")}', "}"]
+    return "\n".join(out) + "\n"
+
+
+Writer = Callable[[CompiledPath, WriteContext], str]
+
+WRITERS: dict[str, Writer] = {
+    "json": write_json,
+    "csv": write_csv,
+    "geojson": write_geojson,
+    "nav2-yaml": write_nav2_yaml,
+    "ros-path": write_ros_path,
+}
+
+# The file suffix each format gets when the output name is chosen for the user.
+SUFFIXES: dict[str, str] = {
+    "json": ".path.json",
+    "csv": ".path.csv",
+    "geojson": ".path.geojson",
+    "nav2-yaml": ".waypoints.yaml",
+    "ros-path": ".ros-path.json",
+}
