@@ -15,6 +15,7 @@ those rows are redone exactly with a ball query.
 
 from __future__ import annotations
 
+import itertools
 from typing import Any
 
 import numpy as np
@@ -24,6 +25,8 @@ import numpy.typing as npt
 # distances (a few ulps), far below any meaningful length.
 _REL = 1e-9
 _ABS = 1e-12
+# Points gathered per ball query when re-ranking rows with ties.
+_BALL_CHUNK = 1 << 20
 
 IntArray = npt.NDArray[np.int64]
 FloatArray = npt.NDArray[np.float64]
@@ -109,8 +112,30 @@ def _exact_rows(
     radius: float,
     workers: int,
 ) -> tuple[IntArray, IntArray]:
-    """The rule applied to every point within `reach` of each row (ball query)."""
-    lists = tree.query_ball_point(positions[rows], reach, workers=workers)
+    """The rule applied to every point within `reach` of each row (ball queries, in chunks
+    of about _BALL_CHUNK points so a big cluster of coincident nodes stays in memory)."""
+    counts = tree.query_ball_point(positions[rows], reach, workers=workers, return_length=True)
+    ends = np.cumsum(counts)
+    cuts = np.searchsorted(ends, np.arange(0, int(ends[-1]), _BALL_CHUNK), side="right")
+    bounds = sorted({0, *cuts.tolist(), rows.shape[0]})
+    out_rows, out_cols = [], []
+    for start, stop in itertools.pairwise(bounds):
+        r, c = _exact_chunk(positions, ids, tree, rows[start:stop], reach[start:stop], k, radius)
+        out_rows.append(r)
+        out_cols.append(c)
+    return np.concatenate(out_rows), np.concatenate(out_cols)
+
+
+def _exact_chunk(
+    positions: FloatArray,
+    ids: IntArray,
+    tree: Any,
+    rows: IntArray,
+    reach: FloatArray,
+    k: int,
+    radius: float,
+) -> tuple[IntArray, IntArray]:
+    lists = tree.query_ball_point(positions[rows], reach)
     counts = np.fromiter((len(x) for x in lists), dtype=np.int64, count=len(lists))
     cols = np.fromiter((j for x in lists for j in x), dtype=np.int64, count=int(counts.sum()))
     owner = np.repeat(rows, counts)

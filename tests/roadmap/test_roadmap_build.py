@@ -6,38 +6,14 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from roadmap_reference import edge_set, reference_roadmap
+from roadmap_reference import check_csr, edge_set, reference_roadmap, roadmap_edges
 from scipy.spatial import cKDTree
 
 from navlang.diagnostics import DiagnosticError
 from navlang.roadmap.build import build_from_arrays
 from navlang.roadmap.knn import nearest_pairs
-from navlang.roadmap.model import EDGE_KINDS, Roadmap
+from navlang.roadmap.model import Roadmap
 from navlang.world.model import RoadmapParams
-
-
-def roadmap_edges(roadmap: Roadmap) -> set[tuple[int, int, str, float]]:
-    a, b, kinds = roadmap.edge_arrays()
-    upper = roadmap.rows < roadmap.indices
-    weights = roadmap.weights[upper]
-    ids = roadmap.ids
-    return {
-        (min(int(ids[i]), int(ids[j])), max(int(ids[i]), int(ids[j])), EDGE_KINDS[int(t)], float(w))
-        for i, j, t, w in zip(a.tolist(), b.tolist(), kinds.tolist(), weights.tolist(), strict=True)
-    }
-
-
-def check_csr(roadmap: Roadmap) -> None:
-    n = roadmap.node_count
-    assert roadmap.indptr[0] == 0 and roadmap.indptr[-1] == roadmap.indices.shape[0]
-    for i in range(n):
-        row = roadmap.neighbours(i)
-        assert np.all(np.diff(row) > 0), "rows sorted, no duplicates"
-        assert i not in row.tolist(), "no self-loops"
-    mates = roadmap.mates
-    assert np.array_equal(roadmap.indices[mates], roadmap.rows)
-    assert np.array_equal(roadmap.weights[mates], roadmap.weights)
-    assert np.array_equal(roadmap.kinds[mates], roadmap.kinds)
 
 
 def compare(ids, positions, edges, k, radius) -> Roadmap:
