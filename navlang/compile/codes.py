@@ -90,6 +90,12 @@ CODES: dict[str, CodeDoc] = {
         "open. A graph produced by `navlang graph` never does this; a hand-edited one may.",
         'an edge with "target": 99 in a graph with five nodes',
     ),
+    "E514": CodeDoc(
+        "no world for the program",
+        "Compiling needs the world the program runs in: `world.toml` is looked for in the "
+        "program's folder and then its parents. None was found; give one with `--world`.",
+        "navlang compile /tmp/lost.nav   # no world.toml in /tmp or above",
+    ),
     "W501": CodeDoc(
         "the robot is already at the landmark",
         "A `go to L` or `stop at L` runs while the robot stands on L's node: the segment "

@@ -1,0 +1,281 @@
+"""`navlang compile`: programs (or a motion-graph JSON) → path files.
+
+Several programs in one call share one loaded world and roadmap per distinct `world.toml`.
+Nothing is written for a program with errors; every file is written atomically.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from navlang.cli.common import UsageError, add_common, emit, write_atomic
+from navlang.diagnostics import Diagnostic, DiagnosticError, error
+from navlang.report import Sources
+
+if TYPE_CHECKING:
+    from navlang.compile.execute import StartFrom
+    from navlang.compile.path import CompiledPath
+    from navlang.lang.names import LandmarkTable
+    from navlang.roadmap.model import Roadmap
+    from navlang.world.model import World, WorldConfig
+
+FORMATS = ("json", "csv", "geojson", "nav2-yaml", "ros-path")
+
+
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    parser = subparsers.add_parser(
+        "compile",
+        help="compile programs into waypoint path files",
+        description="Compile navlang programs into the waypoint path a robot drives (paper "
+        "Algorithm 2). Folders are searched for *.nav. By default each program X.nav gets "
+        "X.path.json beside it.",
+    )
+    parser.add_argument("programs", nargs="*", metavar="PROGRAM", help=".nav files or folders")
+    parser.add_argument("--world", help="world.toml (or its folder); default: found upward")
+    parser.add_argument("-o", "--output", help="output file (one program only); - for stdout")
+    parser.add_argument("--out-dir", help="write the path files under this folder")
+    parser.add_argument("--format", choices=FORMATS, default="json", help="path file format")
+    parser.add_argument("--graph", help="compile a motion-graph JSON (from `navlang graph`)")
+    parser.add_argument(
+        "--from",
+        dest="start_from",
+        metavar="LANDMARK|node:ID",
+        help="where the robot is: `start at` then searches from here",
+    )
+    parser.add_argument(
+        "--max-steps", type=int, default=100_000, help="executed-command budget (default 100000)"
+    )
+    add_common(parser)
+    parser.set_defaults(run=run)
+
+
+@dataclass
+class LoadedWorld:
+    """One world.toml and what was built from it (None where loading failed)."""
+
+    path: Path
+    config: WorldConfig | None = None
+    table: LandmarkTable | None = None
+    world: World | None = None
+    roadmap: Roadmap | None = None
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+    loaded: bool = False
+
+
+@dataclass
+class Outcome:
+    """The result of compiling one program: the path (None on errors) and its world."""
+
+    path: CompiledPath | None
+    diagnostics: list[Diagnostic]
+    world: Path | None = None
+
+
+class Session:
+    """Compiles programs, loading each distinct world (and its roadmap) once."""
+
+    def __init__(self, world: str | None, start_from: str | None, max_steps: int) -> None:
+        self.world_override = _world_file(Path(world)) if world else None
+        self.start_from = start_from
+        self.max_steps = max_steps
+        self.sources = Sources()
+        self.worlds: dict[Path, LoadedWorld] = {}
+
+    def world_of(self, near: Path) -> LoadedWorld | None:
+        from navlang.world.config import find_world, load_config
+
+        path = self.world_override or find_world(near)
+        if path is None:
+            return None
+        key = path.resolve()
+        if key not in self.worlds:
+            entry = self.worlds[key] = LoadedWorld(path)
+            try:
+                entry.config = load_config(path)
+                entry.table = _landmark_table(entry.config)
+            except DiagnosticError as exc:
+                entry.diagnostics.extend(exc.diagnostics)
+        return self.worlds[key]
+
+    def load(self, entry: LoadedWorld) -> None:
+        """Pose graph, map and roadmap: only once a program of this world needs them."""
+        if entry.loaded or entry.config is None:
+            return
+        from navlang.roadmap.build import build_roadmap
+        from navlang.world.load import load_world
+
+        entry.loaded = True
+        try:
+            entry.world = load_world(entry.config)
+            entry.diagnostics.extend(entry.world.warnings)
+            entry.roadmap = build_roadmap(entry.world)
+        except DiagnosticError as exc:
+            entry.diagnostics.extend(exc.diagnostics)
+
+    def compile(self, program: Path, display: str, *, graph_input: bool = False) -> Outcome:
+        from navlang.compile.execute import execute
+        from navlang.lang.graph_json import load_graph
+        from navlang.lang.pipeline import front_end
+        from navlang.lang.reader import read_source
+
+        found: list[Diagnostic] = []
+        entry = self.world_of(program)
+        if entry is None:
+            found.append(
+                error(
+                    "E514",
+                    f"no `world.toml` for `{display}` in its folder or any parent",
+                    file=display,
+                    help="give the world with `--world PATH`",
+                )
+            )
+        try:
+            if graph_input:
+                graph = load_graph(program.read_text(encoding="utf-8"), display)
+            else:
+                source = read_source(program, display)
+                self.sources.add(source)
+                result = front_end(
+                    source,
+                    landmarks=entry.table if entry else None,
+                    max_steps=self.max_steps,
+                )
+                found.extend(result.diagnostics)
+                graph = result.graph
+        except DiagnosticError as exc:
+            return Outcome(None, [*found, *exc.diagnostics])
+        except (OSError, UnicodeDecodeError) as exc:
+            raise UsageError(f"cannot read {program}: {exc}") from exc
+        if entry is None or graph is None:
+            return Outcome(None, found)
+        self.load(entry)
+        if entry.world is None or entry.roadmap is None:
+            return Outcome(None, [*found, *entry.diagnostics], entry.path)
+        start = _start_from(self.start_from, entry.world, entry.roadmap)
+        ran = execute(graph, entry.world, entry.roadmap, start_from=start, max_steps=self.max_steps)
+        return Outcome(ran.path, [*found, *entry.diagnostics, *ran.diagnostics], entry.path)
+
+
+def run(args: argparse.Namespace) -> int:
+    from navlang.compile.writers import SUFFIXES, WRITERS, WriteContext
+
+    jobs = _jobs(args)
+    if args.output and len(jobs) != 1:
+        raise UsageError("-o/--output takes exactly one program; use --out-dir for several")
+    if args.output and args.out_dir:
+        raise UsageError("give -o/--output or --out-dir, not both")
+    if args.max_steps < 1:
+        raise UsageError("--max-steps must be at least 1")
+    session = Session(args.world, args.start_from, args.max_steps)
+    diagnostics: list[Diagnostic] = []
+    for program, display, base in jobs:
+        outcome = session.compile(program, display, graph_input=bool(args.graph))
+        diagnostics.extend(outcome.diagnostics)
+        if outcome.path is None or outcome.world is None:
+            continue
+        target = _output(args, program, base, SUFFIXES[args.format])
+        folder = Path.cwd() if target is None else target.parent
+        context = WriteContext(relative(program, folder), relative(outcome.world, folder))
+        text = WRITERS[args.format](outcome.path, context)
+        if target is None:
+            sys.stdout.write(text)
+            continue
+        write_atomic(target, text)
+        print(f"wrote {target.as_posix()}: {outcome.path.summary()}", flush=True)
+    return emit(args, diagnostics, session.sources)
+
+
+def relative(path: Path, folder: Path) -> str:
+    """`path` as a POSIX path relative to `folder` (the output file's folder)."""
+    return Path(os.path.relpath(path.resolve(), folder.resolve())).as_posix()
+
+
+def find_programs(paths: list[str]) -> list[tuple[Path, str, Path | None]]:
+    """(program, display name, the folder it was found under) for files and folders given;
+    folders are searched recursively for *.nav, in sorted order."""
+    out: list[tuple[Path, str, Path | None]] = []
+    for text in paths:
+        path = Path(text)
+        if not path.exists():
+            raise UsageError(f"no such file or folder: {text}")
+        if path.is_dir():
+            out += [(p, p.as_posix(), path) for p in sorted(path.rglob("*.nav")) if p.is_file()]
+        else:
+            out.append((path, path.as_posix(), None))
+    return out
+
+
+def _jobs(args: argparse.Namespace) -> list[tuple[Path, str, Path | None]]:
+    if args.graph:
+        if args.programs:
+            raise UsageError("give programs or --graph, not both")
+        graph = Path(args.graph)
+        if not graph.is_file():
+            raise UsageError(f"no such file: {args.graph}")
+        return [(graph, graph.as_posix(), None)]
+    if not args.programs:
+        raise UsageError("no programs given")
+    jobs = find_programs(args.programs)
+    if not jobs:
+        raise UsageError("no .nav programs found in " + ", ".join(args.programs))
+    return jobs
+
+
+def _output(args: argparse.Namespace, program: Path, base: Path | None, suffix: str) -> Path | None:
+    """The file to write, or None for stdout."""
+    if args.output == "-":
+        return None
+    if args.output:
+        return Path(args.output)
+    stem = program.name.removesuffix(".json").removesuffix(".graph").removesuffix(".nav")
+    name = program.with_name(stem + suffix)
+    if args.out_dir:
+        inner = name.relative_to(base) if base is not None else Path(name.name)
+        return Path(args.out_dir) / inner
+    return name
+
+
+def _world_file(path: Path) -> Path:
+    if path.is_dir():
+        path = path / "world.toml"
+    if not path.is_file():
+        raise UsageError(f"no such world: {path}")
+    return path
+
+
+def _landmark_table(config: WorldConfig) -> LandmarkTable | None:
+    from navlang.lang.names import LandmarkTable
+    from navlang.world.landmarks import read_landmark_file
+
+    if config.landmarks is None:
+        return None
+    landmarks = read_landmark_file(config.landmarks)
+    return LandmarkTable(landmarks.display, dict(landmarks.spans))
+
+
+def _start_from(text: str | None, world: World, roadmap: Roadmap) -> StartFrom | None:
+    from navlang.compile.execute import StartFrom
+    from navlang.diagnostics import suggestion_help
+
+    if text is None:
+        return None
+    if text.startswith("node:"):
+        try:
+            node = int(text.removeprefix("node:"))
+        except ValueError:
+            raise UsageError(f"--from {text}: expected node:ID with an integer id") from None
+        if not roadmap.has_node(node):
+            raise UsageError(f"--from {text}: the roadmap has no node {node}")
+        return StartFrom(roadmap.index(node), f"node {node}")
+    landmark = world.landmarks.get(text)
+    if landmark is None:
+        hint = suggestion_help(text, world.landmarks)
+        raise UsageError(
+            f"--from: no landmark `{text}` in the world" + (f" ({hint})" if hint else "")
+        )
+    return StartFrom(roadmap.index(landmark.node), f"`{text}`", text)

@@ -1,0 +1,111 @@
+"""`navlang test`: golden-output runner for users' CI.
+
+Every `X.nav` with an expected file beside it is compiled and compared: `X.path.json` (the
+canonical path file) or `X.stderr` (a program expected to fail with exactly those text-format
+diagnostics). File names inside both are relative to the program's folder, so the expected
+files do not depend on where the command runs. `--bless` rewrites them from the actual output.
+"""
+
+from __future__ import annotations
+
+import argparse
+import difflib
+from pathlib import Path
+
+from navlang.cli.common import EXIT_INPUT, EXIT_OK, UsageError, add_common, write_atomic
+from navlang.cli.compile import Outcome, Session, find_programs, relative
+from navlang.diagnostics import Sink
+from navlang.report import render, summary_line
+
+PATH_SUFFIX = ".path.json"
+STDERR_SUFFIX = ".stderr"
+
+
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    parser = subparsers.add_parser(
+        "test",
+        help="check that committed path files and expected errors are current",
+        description="Compile every X.nav that has X.path.json or X.stderr beside it and compare "
+        "with that file; print a unified diff for each mismatch.",
+    )
+    parser.add_argument(
+        "paths", nargs="*", default=["."], metavar="PATH", help=".nav files or folders (default: .)"
+    )
+    parser.add_argument("--bless", action="store_true", help="rewrite the expected files")
+    parser.add_argument("--world", help="world.toml (or its folder); default: found upward")
+    parser.add_argument(
+        "--max-steps", type=int, default=100_000, help="executed-command budget (default 100000)"
+    )
+    add_common(parser)
+    parser.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.max_steps < 1:
+        raise UsageError("--max-steps must be at least 1")
+    session = Session(args.world, None, args.max_steps)
+    passed = failed = blessed = 0
+    for program, _, _ in find_programs(args.paths):
+        expected = [
+            program.with_name(program.name.removesuffix(".nav") + s)
+            for s in (PATH_SUFFIX, STDERR_SUFFIX)
+        ]
+        if not any(p.is_file() for p in expected):
+            continue
+        outcome = session.compile(program, program.name)
+        target, actual = _actual(outcome, session, program, expected)
+        old = target.read_text(encoding="utf-8") if target.is_file() else None
+        if old == actual:
+            passed += 1
+            continue
+        if args.bless:
+            write_atomic(target, actual)
+            for other in expected:
+                if other != target and other.is_file():
+                    other.unlink()
+            print(f"blessed {target.as_posix()}")
+            blessed += 1
+            continue
+        failed += 1
+        print(f"FAIL {program.as_posix()}")
+        before = old if old is not None else _other(expected, target)
+        print(
+            "".join(
+                difflib.unified_diff(
+                    before.splitlines(keepends=True),
+                    actual.splitlines(keepends=True),
+                    fromfile=f"{_existing(expected, target).as_posix()} (expected)",
+                    tofile=f"{target.as_posix()} (actual)",
+                )
+            ),
+            end="",
+        )
+    parts = [f"{passed} passed", f"{failed} failed"] + ([f"{blessed} blessed"] if blessed else [])
+    print(", ".join(parts))
+    return EXIT_INPUT if failed else EXIT_OK
+
+
+def _actual(
+    outcome: Outcome, session: Session, program: Path, expected: list[Path]
+) -> tuple[Path, str]:
+    """The expected file this outcome is compared with, and its actual text."""
+    from navlang.compile.writers import WriteContext, write_json
+
+    if outcome.path is not None and outcome.world is not None:
+        folder = program.parent
+        context = WriteContext(program.name, relative(outcome.world, folder))
+        return expected[0], write_json(outcome.path, context)
+    sink = Sink()
+    sink.extend(outcome.diagnostics)
+    shown, omitted = sink.capped()
+    text = render(shown, "text", session.sources, colour=False, omitted=omitted)
+    line = summary_line(sink.error_count(), sink.warning_count())
+    return expected[1], text + (f"{line}\n" if line else "")
+
+
+def _existing(expected: list[Path], target: Path) -> Path:
+    return target if target.is_file() else next(p for p in expected if p.is_file())
+
+
+def _other(expected: list[Path], target: Path) -> str:
+    return _existing(expected, target).read_text(encoding="utf-8")
