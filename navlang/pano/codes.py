@@ -1,0 +1,97 @@
+"""Diagnostic codes of the panorama and landmark tools (E6xx/W6xx), rig file included."""
+
+from __future__ import annotations
+
+from navlang.diagnostics import CodeDoc
+
+CODES: dict[str, CodeDoc] = {
+    "E600": CodeDoc(
+        "rig file missing or unreadable",
+        "The `rig` named in `world.toml` does not exist, cannot be read, or is not UTF-8 text.",
+        'rig = "rig.yaml"   # but there is no rig.yaml beside world.toml',
+    ),
+    "E601": CodeDoc(
+        "invalid rig file",
+        "The rig file must be YAML with a non-empty `cameras:` list; each camera has `name`, "
+        "`width`, `height` (positive integers), `K: [fx, fy, cx, cy]` with positive focal "
+        "lengths, optional `dist: [k1, k2, p1, p2, k3]`, a rotation `R` (3×3, orthonormal, "
+        "determinant +1) and `t: [x, y, z]`. Camera 0 is the reference camera (identity `R`, "
+        "zero `t`), names are unique file names, and every camera lies inside the stitching "
+        "sphere (`sphere_radius`, metres).",
+        "cameras:\n  - {name: front, width: 960, height: 600, K: [500, 500, 479.5, 299.5],\n"
+        "     R: [[1, 0, 0], [0, 1, 0], [0, 0, 0]], t: [0, 0, 0]}   # singular R",
+    ),
+    "E602": CodeDoc(
+        "keyframe image missing",
+        "Every camera of the rig needs its image of the keyframe, "
+        "`keyframes/<keyframe>/<camera name>.png` (or `.jpg`); a world with "
+        "`keyframes_are_panoramas = true` needs `keyframes/<keyframe>.png` (or `.jpg`).",
+        "navlang pano build --keyframe 12 -o pano.png   # keyframes/12/front.png is missing",
+    ),
+    "E603": CodeDoc(
+        "image cannot be read",
+        "A keyframe image exists but OpenCV cannot decode it: it is truncated, corrupt, or "
+        "not an image.",
+        "keyframes/12/front.png holds a few bytes of text",
+    ),
+    "E604": CodeDoc(
+        "image size differs from the rig",
+        "A camera image must have the `width` and `height` the rig file gives that camera, "
+        "because its intrinsics `K` are in those pixels.",
+        "keyframes/12/front.png is 640×480 but the rig says `front` is 960×600",
+    ),
+    "E605": CodeDoc(
+        "world has no rig or keyframes",
+        "The panorama tools need `keyframes` in `world.toml`, and `rig` unless "
+        "`keyframes_are_panoramas = true`; landmark editing needs `landmarks`.",
+        '[world]\nposegraph = "poses.g2o"   # no rig, no keyframes',
+    ),
+    "E610": CodeDoc(
+        "no camera sees the box",
+        "The panorama box lies where no camera of the rig looks (black in `navlang pano "
+        "build`), so there is no image to crop.",
+        "navlang landmark add lamp --keyframe 3 --pano-box 0.2,0.0,0.3,0.05   # the zenith",
+    ),
+    "E611": CodeDoc(
+        "box spans two cameras",
+        "A landmark is a box in one camera image, and no single camera sees the whole "
+        "panorama box. The box is not split: draw it inside one camera's view (the message "
+        "says which cameras see which share of it), or declare two landmarks.",
+        "navlang landmark add wall --keyframe 3 --pano-box 0.30,0.4,0.40,0.6",
+    ),
+    "E612": CodeDoc(
+        "box reaches behind the camera",
+        "Part of the panorama box lies behind the only camera that sees the rest of it, "
+        "so its image box is unbounded. Draw a smaller box.",
+        "navlang landmark add sky --keyframe 3 --pano-box 0.0,0.1,0.6,0.4",
+    ),
+    "E613": CodeDoc(
+        "landmark already exists",
+        "`navlang landmark add` refuses to overwrite an entry of the landmark file; pass "
+        "`--replace` to replace it in place.",
+        "navlang landmark add door --keyframe 3 --camera 0 --box 10,10,50,80   # door exists",
+    ),
+    "E614": CodeDoc(
+        "landmark file cannot be edited",
+        "The landmark file must be YAML whose top level is a `landmarks:` mapping of names to "
+        "entries, with no duplicate names, before an entry can be added to it.",
+        "landmarks:\n  - door   # a list, not a mapping",
+    ),
+    "E615": CodeDoc(
+        "unknown landmark",
+        "The landmark named on the command line is not in the world's landmark file.",
+        "navlang landmark show dor -o door.png   # did you mean `door`?",
+    ),
+    "E616": CodeDoc(
+        "landmark has no image region",
+        "`navlang landmark show` needs the landmark's `keyframe` and `bbox` (and `camera`, "
+        "unless keyframes are panoramas).",
+        "landmarks:\n  dock: {node: 4}   # no keyframe, no bbox",
+    ),
+    "W610": CodeDoc(
+        "box clipped to the image",
+        "Part of the box lies outside the camera image that sees the rest, and no other "
+        "camera sees that part; the landmark's box is clipped to the image.",
+        "navlang landmark add shelf --keyframe 3 --camera 0 --box 900,500,100,200",
+    ),
+}

@@ -1,0 +1,87 @@
+"""`landmark show`: the panorama with a landmark's region coloured, outlined and labelled.
+
+As in the paper, the region inside the box in I_i^k is mapped to the texture through the maps:
+a texel belongs to it when camera i sees it inside the box. For panorama keyframes the box is
+already in panorama pixels (scaled to the output width).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import cv2
+import numpy as np
+import numpy.typing as npt
+
+from navlang.pano import camera as cam
+from navlang.pano import sphere
+from navlang.world.model import Rig
+
+Mask = npt.NDArray[np.bool_]
+Image = npt.NDArray[Any]
+Region = tuple[float, float, float, float]
+TINT = (0, 200, 255)  # BGR amber: stands out on indoor greys, walls and sky alike
+ALPHA = 0.45
+
+
+def camera_region(rig: Rig, camera: int, bbox: Region, width: int) -> Mask:
+    """Texels (width / 2, width) whose direction camera `camera` sees inside `bbox`."""
+    chosen = rig.cameras[camera]
+    points = sphere.grid_directions(width, width // 2) * rig.sphere_radius
+    xy, valid = cam.project(chosen, points)
+    x, y, w, h = bbox
+    return np.asarray(
+        valid
+        & (xy[..., 0] >= x - 0.5)
+        & (xy[..., 0] < x + w - 0.5)
+        & (xy[..., 1] >= y - 0.5)
+        & (xy[..., 1] < y + h - 0.5)
+    )
+
+
+def panorama_region(bbox: Region, source_width: int, width: int) -> Mask:
+    """Texels of a panorama-pixel box (from an image `source_width` wide), wrapping at the seam."""
+    height = width // 2
+    scale = width / source_width
+    x, y, w, h = bbox
+    u, v = sphere.grid(width, height)
+    col = u[0] * width - 0.5
+    row = v[:, 0] * height - 0.5
+    start = (x - 0.5) * scale
+    cols = np.mod(col - start, width) < w * scale
+    rows = (row >= (y - 0.5) * scale) & (row < (y + h - 0.5) * scale)
+    return np.asarray(rows[:, np.newaxis] & cols[np.newaxis, :])
+
+
+def _label_anchor(mask: Mask) -> tuple[int, int]:
+    """Left end of the region's top row, read circularly so a region across the seam starts
+    at its true left edge rather than at column 0."""
+    columns = mask.any(axis=0)
+    top = int(np.flatnonzero(mask.any(axis=1))[0])
+    if columns.all():
+        return 0, top
+    starts = np.flatnonzero(columns & ~np.roll(columns, 1))
+    return int(starts[0]), top
+
+
+def highlight(panorama: Image, mask: Mask, text: str) -> Image:
+    """A copy of the panorama with the region tinted, outlined and labelled."""
+    out = panorama.copy()
+    if not mask.any():
+        return out
+    tint = np.array(TINT, dtype=np.float64)
+    region = out[mask].astype(np.float64)
+    out[mask] = np.rint(region * (1 - ALPHA) + tint * ALPHA).astype(np.uint8)
+    contours, _ = cv2.findContours(mask.astype(np.uint8), cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+    cv2.drawContours(out, contours, -1, TINT, thickness=2)
+    scale = max(0.5, panorama.shape[1] / 2048)
+    thickness = max(1, round(2 * scale))
+    (tw, th), base = cv2.getTextSize(text, cv2.FONT_HERSHEY_SIMPLEX, scale, thickness)
+    left, top = _label_anchor(mask)
+    left = min(left, panorama.shape[1] - tw - 4)
+    y = top - 6 if top - th - base - 6 >= 0 else top + th + 6
+    cv2.rectangle(out, (left, y - th - 4), (left + tw + 4, y + base), (0, 0, 0), thickness=-1)
+    cv2.putText(
+        out, text, (left + 2, y), cv2.FONT_HERSHEY_SIMPLEX, scale, TINT, thickness, cv2.LINE_AA
+    )
+    return out

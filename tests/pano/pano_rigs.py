@@ -1,0 +1,118 @@
+"""Synthetic rigs and worlds for the panorama tests, built in the test (no shipped data)."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from navlang.world.model import Camera, Rig
+
+
+def yaw_rotation(yaw_deg: float, pitch_deg: float = 0.0) -> np.ndarray:
+    """R taking reference coordinates into a camera turned `yaw` right and `pitch` down."""
+    a, b = math.radians(yaw_deg), math.radians(pitch_deg)
+    turn = np.array([[math.cos(a), 0, math.sin(a)], [0, 1, 0], [-math.sin(a), 0, math.cos(a)]])
+    tilt = np.array([[1, 0, 0], [0, math.cos(b), -math.sin(b)], [0, math.sin(b), math.cos(b)]])
+    # Columns of turn @ tilt are the camera axes in reference coordinates; R is its transpose.
+    return (turn @ tilt.T).T
+
+
+def camera(
+    name: str,
+    yaw: float,
+    *,
+    pitch: float = 0.0,
+    width: int = 320,
+    height: int = 200,
+    fov: float = 100.0,
+    offset: float = 0.0,
+    dist: tuple[float, ...] = (),
+) -> Camera:
+    focal = (width / 2) / math.tan(math.radians(fov) / 2)
+    rotation = yaw_rotation(yaw, pitch)
+    centre = offset * rotation[2]
+    return Camera(
+        name=name,
+        width=width,
+        height=height,
+        K=(focal, focal * 1.01, (width - 1) / 2 + 3.0, (height - 1) / 2 - 2.0),
+        R=rotation,
+        t=-rotation @ centre,
+        dist=dist,
+    )
+
+
+def ring(count: int = 4, *, fov: float = 100.0, offset: float = 0.0, **kw: object) -> Rig:
+    cams = tuple(
+        camera(f"cam{i}", 360.0 * i / count, fov=fov, offset=offset, **kw)  # type: ignore[arg-type]
+        for i in range(count)
+    )
+    return Rig(source=Path("rig.yaml"), cameras=cams, sphere_radius=4.0)
+
+
+def rig_yaml(rig: Rig) -> str:
+    lines = [f"sphere_radius: {rig.sphere_radius}", "cameras:"]
+    for c in rig.cameras:
+        rows = ", ".join("[" + ", ".join(f"{v:.12f}" for v in row) + "]" for row in c.R)
+        lines += [
+            f"  - name: {c.name}",
+            f"    width: {c.width}",
+            f"    height: {c.height}",
+            "    K: [" + ", ".join(f"{v:.12f}" for v in c.K) + "]",
+            f"    R: [{rows}]",
+            "    t: [" + ", ".join(f"{v:.12f}" for v in c.t) + "]",
+        ]
+        if c.dist:
+            lines.append("    dist: [" + ", ".join(str(v) for v in c.dist) + "]")
+    return "\n".join(lines) + "\n"
+
+
+def texture(camera: Camera, index: int) -> np.ndarray:
+    """A deterministic image per camera: a colour per camera plus a checker pattern."""
+    rng = np.random.default_rng(index)
+    base = rng.integers(40, 215, size=3)
+    y, x = np.mgrid[0 : camera.height, 0 : camera.width]
+    checker = (((x // 16) + (y // 16)) % 2 * 40).astype(np.int64)
+    image = base[np.newaxis, np.newaxis, :] + checker[..., np.newaxis]
+    return np.clip(image, 0, 255).astype(np.uint8)
+
+
+LANDMARKS = """# landmarks of the test world
+landmarks:
+  door:          # the front door
+    keyframe: 0
+    camera: 0
+    bbox: [10, 10, 40, 60]
+    label: "Front door"
+  # the pillar comes next
+  pillar: {keyframe: 1, camera: 1, bbox: [5, 5, 20, 20]}
+"""
+
+POSEGRAPH = """VERTEX_SE2 0 0 0 0
+VERTEX_SE2 1 1 0 0
+VERTEX_SE2 2 2 0 0
+EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1
+EDGE_SE2 1 2 1 0 0 1 0 0 1 0 1
+"""
+
+
+def write_world(folder: Path, rig: Rig, keyframes: tuple[int, ...] = (0, 1)) -> Path:
+    """A world folder with world.toml, pose graph, rig, landmarks and keyframe images."""
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "world.toml").write_text(
+        '[world]\nposegraph = "poses.g2o"\nlandmarks = "landmarks.yaml"\n'
+        'rig = "rig.yaml"\nkeyframes = "keyframes"\n',
+        encoding="utf-8",
+    )
+    (folder / "poses.g2o").write_text(POSEGRAPH, encoding="utf-8")
+    (folder / "rig.yaml").write_text(rig_yaml(rig), encoding="utf-8")
+    (folder / "landmarks.yaml").write_text(LANDMARKS, encoding="utf-8")
+    for keyframe in keyframes:
+        images = folder / "keyframes" / str(keyframe)
+        images.mkdir(parents=True, exist_ok=True)
+        for index, cam in enumerate(rig.cameras):
+            cv2.imwrite(str(images / f"{cam.name}.png"), texture(cam, index + 10 * keyframe))
+    return folder / "world.toml"
