@@ -58,9 +58,11 @@ class WorldConfig:
 
 @dataclass(frozen=True)
 class PoseGraph:
-    """`ids` (n,) int64 vertex ids in file order; `positions` (n, 3) float64 in world
-    coordinates; `edges` (m, 2) int64 pairs of vertex ids as the file lists them (may hold
-    self-loops and duplicates; the roadmap cleans them). `skipped` counts ignored tags."""
+    """`ids` (n,) int64 vertex ids in file order (sorted for an edges-only g2o file);
+    `positions` (n, 3) float64 (world coordinates as read; `World.posegraph` holds them in
+    frame coordinates); `edges` (m, 2) int64 pairs of vertex ids as the file lists them (may
+    hold self-loops and duplicates; the roadmap cleans them). `skipped` counts ignored g2o
+    tags; `format` is the format that was read; `warnings` the non-fatal findings."""
 
     source: Path
     ids: Any
@@ -68,6 +70,12 @@ class PoseGraph:
     edges: Any
     skipped: dict[str, int] = field(default_factory=dict)
     indefinite_information: int = 0
+    format: str = ""
+    warnings: tuple[Diagnostic, ...] = ()
+
+    def index(self) -> dict[int, int]:
+        """Vertex id -> row, for look-ups of a few ids (landmarks)."""
+        return {int(i): row for row, i in enumerate(self.ids.tolist())}
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,234 @@
+"""navlang JSON pose graphs (the paper's MFG keyposes).
+
+`{"keyposes": [{"id": 0, "R": [[...], [...], [...]], "t": [x, y, z]}, ...], "edges": [[0, 1]]}`
+with R, t the world-to-camera pose of the reference camera, so the position is -R^T t (paper
+Sec. III-D). Other keys inside a keypose are ignored. The file is read with the fast C parser;
+only when something is wrong is it read again with a parser that remembers where each object
+and list starts, so the error can name its line.
+"""
+
+from __future__ import annotations
+
+import json
+import json.decoder
+import json.scanner
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from navlang.diagnostics import Diagnostic, DiagnosticError, Label, error, suggestion_help
+from navlang.source import SourceFile, Span
+from navlang.world.model import PoseGraph
+from navlang.world.posecheck import bad_rotations
+from navlang.world.table import MAX_PROBLEMS
+
+TOP_KEYS = ("keyposes", "edges")
+# the pure-Python pieces of the json module, which take and return positions (untyped)
+_DECODER_MODULE: Any = json.decoder
+_SCANNER_MODULE: Any = json.scanner
+
+
+class _Object(dict[str, Any]):
+    offset = 0
+
+
+class _Array(list[Any]):
+    offset = 0
+
+
+def _positioned_loads(text: str) -> Any:
+    def parse_object(s_and_end: tuple[str, int], *rest: Any) -> tuple[_Object, int]:
+        value, end = _DECODER_MODULE.JSONObject(s_and_end, *rest)
+        out = _Object(value)
+        out.offset = s_and_end[1] - 1
+        return out, end
+
+    def parse_array(s_and_end: tuple[str, int], *rest: Any) -> tuple[_Array, int]:
+        value, end = _DECODER_MODULE.JSONArray(s_and_end, *rest)
+        out = _Array(value)
+        out.offset = s_and_end[1] - 1
+        return out, end
+
+    decoder: Any = json.JSONDecoder()
+    decoder.parse_object = parse_object
+    decoder.parse_array = parse_array
+    decoder.memo = {}
+    decoder.scan_once = _SCANNER_MODULE.py_make_scanner(decoder)
+    return decoder.decode(text)
+
+
+def read_navlang_json(path: Path, text: str, display: str) -> PoseGraph:
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        source = SourceFile(display, text)
+        at = source.line_starts[exc.lineno - 1] + exc.colno - 1
+        raise DiagnosticError(
+            [
+                error(
+                    "E317",
+                    f"pose graph is not valid JSON: {exc.msg.lower()}",
+                    source.span(at, at + 1),
+                )
+            ]
+        ) from None
+    try:
+        return _Reader(path, display, None).read(data)
+    except DiagnosticError:
+        source = SourceFile(display, text)
+        _Reader(path, display, source).read(_positioned_loads(text))
+        raise
+
+
+def _is_int(value: Any) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+class _Reader:
+    """Checks the decoded data; with `source`, diagnostics point at lines."""
+
+    def __init__(self, path: Path, display: str, source: SourceFile | None) -> None:
+        self.path = path
+        self.display = display
+        self.source = source
+        self.problems: list[Diagnostic] = []
+
+    def where(self, value: Any) -> Span | None:
+        offset = getattr(value, "offset", None)
+        if self.source is None or offset is None:
+            return None
+        return self.source.span(offset, offset + 1)
+
+    def problem(self, code: str, message: str, at: Any, label: str = "", **extra: Any) -> None:
+        span = at if isinstance(at, Span) else self.where(at)
+        if span is None:
+            self.problems.append(error(code, message, file=self.display, **extra))
+        else:
+            self.problems.append(error(code, message, span, label, **extra))
+        if len(self.problems) >= MAX_PROBLEMS:
+            self.stop()
+
+    def stop(self) -> None:
+        if self.problems:
+            raise DiagnosticError(self.problems)
+
+    def read(self, data: Any) -> PoseGraph:
+        if not isinstance(data, dict):
+            self.problem("E317", "pose graph JSON must be an object with `keyposes`", data)
+            self.stop()
+        for key in sorted(data):
+            if key not in TOP_KEYS:
+                self.problem(
+                    "E317",
+                    f"unknown key `{key}` in the pose graph JSON",
+                    data,
+                    "in this object",
+                    help=suggestion_help(key, TOP_KEYS),
+                )
+        keyposes = data.get("keyposes")
+        if keyposes is None:
+            self.problem("E317", "pose graph JSON has no `keyposes`", data, "in this object")
+        elif not isinstance(keyposes, list):
+            self.problem("E317", "`keyposes` must be a list of keyposes", data, "in this object")
+        elif not keyposes:
+            self.problem("E316", "pose graph has no keyposes", keyposes, "empty list")
+        self.stop()
+        ids, rotations, translations = [], [], []
+        for index, keypose in enumerate(keyposes):
+            checked = self._keypose(index, keypose)
+            if checked:
+                ids.append(checked[0])
+                rotations.append(checked[1])
+                translations.append(checked[2])
+        self.stop()
+        rotation = np.array(rotations, dtype=np.float64)
+        for row in bad_rotations(rotation)[:MAX_PROBLEMS]:
+            self.problem(
+                "E315",
+                f"keypose `{ids[row]}` has an `R` that is not a rotation",
+                keyposes[row].get("R"),
+                "not orthonormal with determinant 1",
+            )
+        id_array = np.array(ids, dtype=np.int64)
+        self._duplicates(id_array, keyposes)
+        edges = self._edges(data.get("edges", []), set(ids))
+        self.stop()
+        translation = np.array(translations, dtype=np.float64)
+        positions = -np.einsum("nji,nj->ni", rotation, translation)
+        return PoseGraph(
+            source=self.path, ids=id_array, positions=positions, edges=edges, format="navlang-json"
+        )
+
+    def _keypose(self, index: int, keypose: Any) -> tuple[int, Any, Any] | None:
+        if not isinstance(keypose, dict):
+            self.problem("E317", f"keypose {index} must be an object", keypose)
+            return None
+        ok = True
+        ident: Any = keypose.get("id")
+        if not _is_int(ident):
+            self.problem("E317", f"keypose {index} needs a whole-number `id`", keypose)
+            ok = False
+        checks: list[tuple[str, Callable[[Any], bool], str]] = [
+            ("R", _matrix3, "a 3x3 list of numbers"),
+            ("t", _vector3, "a list of 3 numbers"),
+        ]
+        for key, check, shape in checks:
+            value = keypose.get(key)
+            if not check(value):
+                name = f"`{ident}`" if _is_int(ident) else str(index)
+                at = value if isinstance(value, list) else keypose
+                self.problem("E317", f"`{key}` of keypose {name} must be {shape}", at)
+                ok = False
+            elif not np.isfinite(np.asarray(value, dtype=np.float64)).all():
+                self.problem("E312", f"`{key}` of keypose `{ident}` is not finite", value)
+                ok = False
+        return (int(ident), keypose["R"], keypose["t"]) if ok else None
+
+    def _duplicates(self, ids: Any, keyposes: list[Any]) -> None:
+        first: dict[int, int] = {}
+        for index, ident in enumerate(ids.tolist()):
+            if ident not in first:
+                first[ident] = index
+                continue
+            before = self.where(keyposes[first[ident]])
+            self.problem(
+                "E313",
+                f"duplicate keypose id `{ident}`",
+                keyposes[index],
+                "defined again here",
+                secondary=[Label(before, "first defined here")] if before else [],
+            )
+
+    def _edges(self, edges: Any, known: set[int]) -> Any:
+        if not isinstance(edges, list):
+            self.problem("E317", "`edges` must be a list of [i, j] pairs", edges)
+            return np.zeros((0, 2), dtype=np.int64)
+        pairs = []
+        for index, edge in enumerate(edges):
+            if not (isinstance(edge, list) and len(edge) == 2 and all(map(_is_int, edge))):
+                self.problem("E317", f"edge {index} must be a pair of keypose ids", edge)
+                continue
+            for end in edge:
+                if end not in known:
+                    self.problem(
+                        "E314",
+                        f"edge {index} refers to keypose `{end}`, which is not in the pose graph",
+                        edge,
+                        "unknown keypose",
+                    )
+            pairs.append(edge)
+        return np.array(pairs, dtype=np.int64).reshape(-1, 2)
+
+
+def _vector3(value: Any) -> bool:
+    return isinstance(value, list) and len(value) == 3 and all(map(_is_number, value))
+
+
+def _matrix3(value: Any) -> bool:
+    return isinstance(value, list) and len(value) == 3 and all(map(_vector3, value))
