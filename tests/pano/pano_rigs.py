@@ -28,29 +28,31 @@ def camera(
     width: int = 320,
     height: int = 200,
     fov: float = 100.0,
-    offset: float = 0.0,
+    centre: tuple[float, float, float] = (0.0, 0.0, 0.0),
     dist: tuple[float, ...] = (),
 ) -> Camera:
     focal = (width / 2) / math.tan(math.radians(fov) / 2)
     rotation = yaw_rotation(yaw, pitch)
-    centre = offset * rotation[2]
     return Camera(
         name=name,
         width=width,
         height=height,
         K=(focal, focal * 1.01, (width - 1) / 2 + 3.0, (height - 1) / 2 - 2.0),
         R=rotation,
-        t=-rotation @ centre,
+        t=-rotation @ np.array(centre),
         dist=dist,
     )
 
 
 def ring(count: int = 4, *, fov: float = 100.0, offset: float = 0.0, **kw: object) -> Rig:
-    cams = tuple(
-        camera(f"cam{i}", 360.0 * i / count, fov=fov, offset=offset, **kw)  # type: ignore[arg-type]
-        for i in range(count)
-    )
-    return Rig(source=Path("rig.yaml"), cameras=cams, sphere_radius=4.0)
+    """Cameras every 360/count degrees, `offset` metres out from the ring centre; camera 0
+    is the reference, so the centres are measured from it."""
+    cams = []
+    for i in range(count):
+        a = math.radians(360.0 * i / count)
+        centre = (offset * math.sin(a), 0.0, offset * (math.cos(a) - 1.0))
+        cams.append(camera(f"cam{i}", 360.0 * i / count, fov=fov, centre=centre, **kw))  # type: ignore[arg-type]
+    return Rig(source=Path("rig.yaml"), cameras=tuple(cams), sphere_radius=4.0)
 
 
 def rig_yaml(rig: Rig) -> str:

@@ -1,0 +1,149 @@
+"""Editing the landmark file in place: add or replace one entry, keeping comments, key order,
+quoting and indentation of everything else (ruamel.yaml round trip). Returns the new text;
+the command line writes it atomically."""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Mapping
+
+from ruamel.yaml import YAML
+from ruamel.yaml.comments import CommentedMap, CommentedSeq
+from ruamel.yaml.error import MarkedYAMLError
+from ruamel.yaml.tokens import CommentToken
+
+from navlang.diagnostics import DiagnosticError, error
+from navlang.source import Span
+
+Value = int | float | str | list[int] | list[float] | None
+
+
+def _yaml() -> YAML:
+    yaml = YAML(typ="rt")
+    yaml.preserve_quotes = True
+    yaml.width = 4096
+    return yaml
+
+
+def _node(value: Value) -> object:
+    if isinstance(value, list):
+        seq = CommentedSeq(value)
+        seq.fa.set_flow_style()
+        return seq
+    return value
+
+
+def _line_span(display: str, text: str, line: int) -> Span:
+    lines = text.splitlines()
+    length = len(lines[line - 1]) if 0 < line <= len(lines) else 0
+    return Span.whole_line(display, line, length)
+
+
+def _cannot(display: str, text: str, message: str, line: int | None) -> DiagnosticError:
+    span = _line_span(display, text, line) if line else None
+    return DiagnosticError([error("E614", message, span, file=None if span else display)])
+
+
+def set_landmark(
+    text: str, display: str, name: str, entry: Mapping[str, Value], *, replace: bool
+) -> str:
+    """The landmark file text with entry `name` added at the end, or (with `replace`) updated
+    where it stands. Keys of `entry` whose value is None are removed; keys the entry already
+    has and `entry` does not mention are kept, except `node` when the keyframe changes (it
+    would point at the old keyframe's node). Raises DiagnosticError: E613 when the name
+    exists and `replace` is false, E614 when the file is not an editable landmark file."""
+    yaml = _yaml()
+    try:
+        data = yaml.load(text)
+    except MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        reason = exc.problem or exc.context or "invalid YAML"
+        raise _cannot(
+            display,
+            text,
+            f"the landmark file is not valid YAML: {reason}",
+            mark.line + 1 if mark else None,
+        ) from None
+    prefix = ""
+    if data is None:
+        # Empty or only comments: ruamel would drop those comments, so keep the text as is.
+        prefix = text if not text or text.endswith("\n") else text + "\n"
+        data = CommentedMap()
+    if not isinstance(data, CommentedMap):
+        raise _cannot(display, text, "the landmark file must be a mapping with `landmarks:`", 1)
+    table = data.get("landmarks")
+    if table is None:
+        table = CommentedMap()
+        data["landmarks"] = table
+    if not isinstance(table, CommentedMap):
+        raise _cannot(
+            display,
+            text,
+            "`landmarks` must map names to entries",
+            int(data.lc.key("landmarks")[0]) + 1,
+        )
+    indent = 2
+    if len(table):
+        indent = max(1, int(table.lc.key(next(iter(table)))[1]))
+    if name in table:
+        existing = table[name]
+        if not replace:
+            line = int(table.lc.key(name)[0]) + 1
+            raise DiagnosticError(
+                [
+                    error(
+                        "E613",
+                        f"landmark `{name}` already exists",
+                        _line_span(display, text, line),
+                        "defined here",
+                        help="pass `--replace` to replace it",
+                    )
+                ]
+            )
+        if isinstance(existing, CommentedMap):
+            _update(existing, entry)
+        else:
+            table[name] = _fresh(entry, table)
+    else:
+        table[name] = _fresh(entry, table)
+    yaml.indent(mapping=indent, sequence=indent + 2, offset=indent)
+    out = io.StringIO()
+    yaml.dump(data, out)
+    return prefix + out.getvalue()
+
+
+def _update(existing: CommentedMap, entry: Mapping[str, Value]) -> None:
+    """Edit an entry where it stands. ruamel keeps the comment lines that follow an entry
+    (e.g. the one above the next landmark) on its last key; they move to the new last key so
+    they stay after the entry instead of vanishing with a removed key or landing mid-entry."""
+    last = next(reversed(existing)) if len(existing) else None
+    slot = existing.ca.items.get(last) if last is not None else None
+    token = slot[2] if slot and len(slot) > 2 else None
+    following = ""
+    if token is not None:
+        own, _, following = token.value.partition("\n")
+        token.value = own + "\n"
+    if "keyframe" in entry and existing.get("keyframe") != entry["keyframe"]:
+        existing.pop("node", None)
+    for key, value in entry.items():
+        if value is None:
+            existing.pop(key, None)
+        else:
+            existing[key] = _node(value)
+    if not following or not len(existing):
+        return
+    new_last = next(reversed(existing))
+    slot = existing.ca.items.setdefault(new_last, [None, None, None, None])
+    if slot[2] is None:
+        slot[2] = CommentToken("\n" + following, token.start_mark if token else None)
+    else:
+        slot[2].value = slot[2].value.rstrip("\n") + "\n" + following
+
+
+def _fresh(entry: Mapping[str, Value], table: CommentedMap) -> CommentedMap:
+    node = CommentedMap((k, _node(v)) for k, v in entry.items() if v is not None)
+    # Follow the file's style: when its last entry is written on one line, so is this one.
+    last = table[next(reversed(table))] if len(table) else None
+    if isinstance(last, CommentedMap) and last.fa.flow_style():
+        node.fa.set_flow_style()
+    return node
