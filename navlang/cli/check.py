@@ -1,0 +1,155 @@
+"""`navlang check PATHS...`: parse and check programs, with names resolved against the world's
+landmark file when there is one. Also the program and world lookup `fmt` and `graph` share."""
+
+from __future__ import annotations
+
+import argparse
+import os
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from navlang.cli.common import UsageError, add_common, emit, existing_path
+from navlang.diagnostics import Diagnostic, DiagnosticError
+from navlang.report import Sources
+
+if TYPE_CHECKING:
+    from navlang.lang.names import LandmarkTable
+    from navlang.source import SourceFile
+
+
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    parser = subparsers.add_parser(
+        "check",
+        help="check programs for errors without compiling them",
+        description="Parse and check .nav programs. Landmark names are checked against the "
+        "landmark file of the program's world (found from the program's folder upward), "
+        "of --world, or --landmarks.",
+    )
+    parser.add_argument("paths", nargs="+", metavar="PATH", help=".nav files or folders of them")
+    add_program_options(parser)
+    add_common(parser, diagnostic_format=True)
+    parser.set_defaults(run=run)
+
+
+def add_program_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--landmarks", metavar="FILE", help="landmark file to resolve names in")
+    parser.add_argument(
+        "--world", metavar="PATH", help="world.toml (or its folder) whose landmarks to use"
+    )
+    parser.add_argument(
+        "--max-steps",
+        type=positive_int,
+        default=100_000,
+        metavar="N",
+        help="most commands a program may execute (default: 100000)",
+    )
+
+
+def positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1: {text}")
+    return value
+
+
+def program_paths(texts: list[str]) -> list[tuple[Path, str]]:
+    """(path, display) of every program: files as given, folders searched for `*.nav` in
+    sorted order; display paths start with the text the user typed."""
+    found: list[tuple[Path, str]] = []
+    for text in texts:
+        path = existing_path(text)
+        if not path.is_dir():
+            found.append((path, text))
+            continue
+        inside = sorted(p.relative_to(path) for p in path.rglob("*.nav") if p.is_file())
+        if not inside:
+            raise UsageError(f"no .nav files in {text}")
+        found += [(path / rel, os.path.join(text, rel.as_posix())) for rel in inside]
+    return found
+
+
+def read_program(path: Path, display: str) -> SourceFile:
+    """Raises `DiagnosticError` for a bad file, `UsageError` when it cannot be read."""
+    from navlang.lang.reader import read_source
+
+    try:
+        return read_source(path, display)
+    except OSError as exc:
+        raise UsageError(f"cannot read {display}: {exc.strerror or exc}") from None
+
+
+class Landmarks:
+    """The landmark table for each program: from --landmarks, --world, or the program's own
+    world, each file read once. Problems reading them are collected in `diagnostics`."""
+
+    def __init__(self, args: argparse.Namespace) -> None:
+        self.diagnostics: list[Diagnostic] = []
+        self._by_world: dict[Path, LandmarkTable | None] = {}
+        self._fixed: LandmarkTable | None = None
+        self._has_fixed = False
+        if args.landmarks:
+            self._fixed = self._read(existing_path(args.landmarks))
+            self._has_fixed = True
+        elif args.world:
+            world = existing_path(args.world)
+            if world.is_dir():
+                world = world / "world.toml"
+                if not world.is_file():
+                    raise UsageError(f"no world.toml in {args.world}")
+            self._fixed = self._world(world)
+            self._has_fixed = True
+
+    def table(self, program: Path) -> LandmarkTable | None:
+        if self._has_fixed:
+            return self._fixed
+        from navlang.world.config import find_world
+
+        world = find_world(program)
+        return self._world(world) if world is not None else None
+
+    def _world(self, world: Path) -> LandmarkTable | None:
+        key = world.resolve()
+        if key not in self._by_world:
+            from navlang.world.config import load_config
+
+            try:
+                config = load_config(world)
+            except DiagnosticError as exc:
+                self.diagnostics += exc.diagnostics
+                self._by_world[key] = None
+            else:
+                self._by_world[key] = self._read(config.landmarks) if config.landmarks else None
+        return self._by_world[key]
+
+    def _read(self, path: Path) -> LandmarkTable | None:
+        from navlang.lang.names import LandmarkTable
+        from navlang.world.landmarks import read_landmark_file
+
+        try:
+            found = read_landmark_file(path)
+        except DiagnosticError as exc:
+            self.diagnostics += exc.diagnostics
+            return None
+        return LandmarkTable(found.display, dict(found.spans))
+
+
+def run(args: argparse.Namespace) -> int:
+    from navlang.lang.pipeline import front_end
+
+    programs = program_paths(args.paths)
+    landmarks = Landmarks(args)
+    sources = Sources()
+    diagnostics: list[Diagnostic] = []
+    for path, display in programs:
+        try:
+            source = read_program(path, display)
+        except DiagnosticError as exc:
+            diagnostics += exc.diagnostics
+            continue
+        sources.add(source)
+        result = front_end(source, landmarks=landmarks.table(path), max_steps=args.max_steps)
+        diagnostics += result.diagnostics
+    return emit(args, landmarks.diagnostics + diagnostics, sources)

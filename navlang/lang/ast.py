@@ -1,0 +1,118 @@
+"""The typed syntax tree of a navlang program: frozen dataclasses, a span on every node.
+
+Spans do not take part in equality, so `parse(fmt(x)) == parse(x)` compares meaning only.
+Numbers keep their (normalised) text, so `2.0` stays distinguishable from `2` (a loop count
+must be written as a whole number) and printing a tree gives back exactly its value.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+
+from navlang.lang.motion import Kind
+from navlang.source import Span
+
+# Words of the language. Any of them is still a landmark name where a name is expected.
+KEYWORDS = ("start", "at", "go", "to", "stop", "left", "right", "avoid", "loop", "within", "m")
+
+
+@dataclass(frozen=True, slots=True)
+class Name:
+    """A landmark name as the program means it (without quotes)."""
+
+    text: str
+    span: Span = field(compare=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Number:
+    """A number as written, normalised: no sign on zero, no leading zeros, no trailing zeros
+    after the point (but a written point keeps one digit: `2.00` -> `2.0`)."""
+
+    text: str
+    span: Span = field(compare=False)
+
+    @property
+    def is_whole(self) -> bool:
+        return "." not in self.text
+
+    @property
+    def value(self) -> float:
+        return float(self.text)
+
+
+@dataclass(frozen=True, slots=True)
+class Command:
+    """`start at`, `go to`, `stop at`, `left at` or `right at` a landmark."""
+
+    kind: Kind
+    landmark: Name
+    span: Span = field(compare=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Avoid:
+    """`avoid L [within R [m]]`: applies to the next move. `radius` is None without `within`."""
+
+    landmark: Name
+    radius: Number | None
+    span: Span = field(compare=False)
+
+
+@dataclass(frozen=True, slots=True)
+class AvoidBlock:
+    """`avoid L [within R [m]] < ... >`: applies to every move inside. `head` spans the words
+    before `<`; `open`/`close` the brackets."""
+
+    landmark: Name
+    radius: Number | None
+    body: tuple[Statement, ...]
+    span: Span = field(compare=False)
+    head: Span = field(compare=False)
+    open: Span = field(compare=False)
+    close: Span = field(compare=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Loop:
+    """`loop N < ... >`. `count` is checked later (whole, at least 1)."""
+
+    count: Number
+    body: tuple[Statement, ...]
+    span: Span = field(compare=False)
+    head: Span = field(compare=False)
+    open: Span = field(compare=False)
+    close: Span = field(compare=False)
+
+
+Statement = Command | Avoid | AvoidBlock | Loop
+Block = AvoidBlock | Loop
+
+
+@dataclass(frozen=True, slots=True)
+class Program:
+    statements: tuple[Statement, ...]
+    span: Span = field(compare=False)
+
+
+def walk(statements: tuple[Statement, ...]) -> Iterator[tuple[Statement, int]]:
+    """Every statement in source order with its block depth (0 = top level), without
+    recursion so any nesting depth is safe."""
+    stack: list[tuple[Iterator[Statement], int]] = [(iter(statements), 0)]
+    while stack:
+        items, depth = stack[-1]
+        statement = next(items, None)
+        if statement is None:
+            stack.pop()
+            continue
+        yield statement, depth
+        if isinstance(statement, AvoidBlock | Loop):
+            stack.append((iter(statement.body), depth + 1))
+
+
+def names(statements: tuple[Statement, ...]) -> Iterator[Name]:
+    """Every landmark name used, in source order."""
+    for statement, _ in walk(statements):
+        if not isinstance(statement, Loop):
+            yield statement.landmark

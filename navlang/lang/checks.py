@@ -1,0 +1,200 @@
+"""Structural checks that need no world: where `start at`/`stop at` may stand, loop counts,
+distances, empty blocks, and the executed-command budget (counted, never run)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+
+from navlang.diagnostics import Diagnostic, Label, error, warning
+from navlang.lang.ast import Avoid, AvoidBlock, Command, Loop, Program, Statement, walk
+from navlang.lang.motion import Kind
+from navlang.source import Span
+
+# More digits than this and a count is certainly beyond any budget (and `int()` may refuse it).
+_MAX_COUNT_DIGITS = 18
+# Step counts are capped here, so nested huge loops never build enormous integers.
+_CAP = 10**18
+
+
+def check_structure(program: Program, *, max_steps: int = 100_000) -> list[Diagnostic]:
+    out = list(_placement(program))
+    out += _values(program)
+    out += _budget(program, max_steps)
+    return out
+
+
+def _placement(program: Program) -> Iterator[Diagnostic]:
+    top = program.statements
+    if not top:
+        yield error(
+            "E100",
+            "the program is empty",
+            program.span if program.span.end > 0 else None,
+            help="a program begins with `start at LANDMARK`",
+            file=program.span.file,
+        )
+        return
+    first = top[0]
+    begins = isinstance(first, Command) and first.kind is Kind.START
+    if not begins:
+        yield error(
+            "E101",
+            "the program must begin with `start at`",
+            _head(first),
+            "the first statement is not `start at`",
+            help="begin with `start at LANDMARK`: the place the robot starts from",
+        )
+    stop_index = next(
+        (
+            i
+            for i, s in enumerate(top)
+            if isinstance(s, Command) and s.kind is Kind.STOP and i < len(top) - 1
+        ),
+        None,
+    )
+    if stop_index is not None:
+        stop = top[stop_index]
+        after = top[stop_index + 1]
+        yield error(
+            "E103",
+            "statements after `stop at` never run",
+            _head(after),
+            "unreachable",
+            secondary=[Label(stop.span, "the program ends here")],
+            help="`stop at` must be the last statement",
+        )
+    for statement, depth in walk(top):
+        if not isinstance(statement, Command):
+            continue
+        if statement.kind is Kind.START and not (statement is first and depth == 0):
+            yield error(
+                "E102",
+                "`start at` can only be the first statement",
+                statement.span,
+                "a second `start at`" if begins else "`start at` after other statements",
+                secondary=[Label(first.span, "the robot starts here")] if begins else [],
+                help="use `go to` to move the robot",
+            )
+        elif statement.kind is Kind.STOP and depth > 0:
+            yield error(
+                "E104",
+                "`stop at` cannot be inside a block",
+                statement.span,
+                "inside a block",
+                help="use `go to` inside the block and put `stop at` at the end of the program",
+            )
+
+
+def _head(statement: Statement) -> Span:
+    return statement.head if isinstance(statement, AvoidBlock | Loop) else statement.span
+
+
+def _values(program: Program) -> Iterator[Diagnostic]:
+    for statement, _ in walk(program.statements):
+        if isinstance(statement, Loop):
+            count = statement.count
+            if not count.is_whole:
+                yield error(
+                    "E106",
+                    f"loop count `{count.text}` is not a whole number",
+                    count.span,
+                    "expected a whole number of repetitions",
+                )
+            elif count.text.startswith("-") or count.text == "0":
+                yield error(
+                    "E107",
+                    f"loop count must be at least 1, found `{count.text}`",
+                    count.span,
+                    "at least 1",
+                    help="delete the block if it should not run",
+                )
+            elif count.text == "1":
+                yield warning(
+                    "W102",
+                    "`loop 1` runs its body once",
+                    statement.head,
+                    "this loop does not repeat",
+                    help="remove the `loop 1 <` and `>` around the body",
+                )
+        if isinstance(statement, Avoid | AvoidBlock) and statement.radius is not None:
+            radius = statement.radius
+            if radius.text.startswith("-") or not math.isfinite(radius.value):
+                yield error(
+                    "E108",
+                    f"avoid distance must be a non-negative number of metres, found "
+                    f"`{radius.text}`",
+                    radius.span,
+                    "not a usable distance",
+                )
+        if isinstance(statement, AvoidBlock | Loop) and not statement.body:
+            yield warning(
+                "W103",
+                "empty block does nothing",
+                statement.head,
+                "this block has no statements",
+                help="add statements between `<` and `>`, or delete the block",
+            )
+
+
+def _budget(program: Program, max_steps: int) -> list[Diagnostic]:
+    """Count executed commands bottom-up without running anything: a command counts 1, a
+    scoped avoid 2 plus its body, a loop of count N counts N + 1 (its head) plus N times its
+    body. Reports the innermost loops over the limit by themselves, else the whole program."""
+    over: list[Diagnostic] = []
+    cost: dict[int, int] = {}  # id(block) -> steps of one execution of the block
+    over_ids: set[int] = set()  # blocks over the limit, by themselves or through a child
+    blocks = [s for s, _ in walk(program.statements) if isinstance(s, AvoidBlock | Loop)]
+    for block in reversed(blocks):  # a block's children come after it in `walk` order
+        body = sum(cost.get(id(s), 1) for s in block.body)
+        if isinstance(block, Loop):
+            n = _budget_count(block, max_steps)
+            total = n + 1 + n * body
+        else:
+            total = 2 + body
+        cost[id(block)] = min(total, _CAP)
+        if any(id(s) in over_ids for s in block.body):
+            over_ids.add(id(block))
+        elif total > max_steps:
+            over_ids.add(id(block))
+            if isinstance(block, Loop):
+                over.append(_over_budget(block, total, max_steps))
+    if over:
+        return over
+    total = 0
+    for statement in program.statements:
+        total += cost.get(id(statement), 1)
+        if total > max_steps:
+            return [
+                error(
+                    "E022",
+                    f"the program would execute more than {max_steps} commands",
+                    _head(statement),
+                    f"the count passes {max_steps} here",
+                    help="shorten the program, or raise the limit with `--max-steps`",
+                )
+            ]
+    return []
+
+
+def _budget_count(loop: Loop, max_steps: int) -> int:
+    """The count for the budget: 0 for invalid counts (reported elsewhere), and just over the
+    limit for counts too long to convert."""
+    text = loop.count.text
+    if not loop.count.is_whole or text.startswith("-"):
+        return 0
+    if len(text) > _MAX_COUNT_DIGITS:
+        return max_steps + 1
+    return int(text)
+
+
+def _over_budget(loop: Loop, cost: int, max_steps: int) -> Diagnostic:
+    shown = str(cost) if cost < _CAP else f"more than {_CAP}"
+    count = loop.count.text if len(loop.count.text) <= 30 else loop.count.text[:27] + "..."
+    return error(
+        "E022",
+        f"`loop {count}` would execute {shown} commands, more than the limit of {max_steps}",
+        loop.head,
+        "this loop",
+        help="lower the count, or raise the limit with `--max-steps`",
+    )

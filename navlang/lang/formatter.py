@@ -1,0 +1,168 @@
+"""`navlang fmt`: one canonical layout that keeps every comment and never changes meaning.
+
+The style: one statement per line, blocks indented by four spaces with `>` on its own line,
+names quoted only when they must be (not an identifier, or equal to a keyword), numbers
+normalised, `within R m` always with its unit, at most one blank line where the source had
+blank lines, a comment after code two spaces after it. A block written on one line stays on one
+line (`loop 2 < go to a; go to b >`) when it holds only simple statements and no comments and
+fits in 100 columns. Formatting its own output changes nothing.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+from navlang.lang.ast import KEYWORDS, Avoid, AvoidBlock, Command, Loop, Program, Statement
+from navlang.lang.grammar import parser as lark_parser
+from navlang.source import SourceFile
+
+INDENT = "    "
+WIDTH = 100
+_IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_\-]*")
+_KEYWORDS = frozenset(KEYWORDS)
+
+
+def quote(name: str) -> str:
+    if _IDENTIFIER.fullmatch(name) and name not in _KEYWORDS:
+        return name
+    return f'"{name}"'
+
+
+def head_text(statement: Statement) -> str:
+    """A statement's words before any `<`, in canonical form."""
+    if isinstance(statement, Command):
+        return f"{statement.kind.value} {quote(statement.landmark.text)}"
+    if isinstance(statement, Loop):
+        return f"loop {statement.count.text}"
+    text = f"avoid {quote(statement.landmark.text)}"
+    return f"{text} within {statement.radius.text} m" if statement.radius else text
+
+
+@dataclass
+class _Line:
+    """One output line and the source lines it came from."""
+
+    depth: int
+    text: str
+    first: int
+    last: int
+    role: str = "statement"  # statement | open | close | comment
+    comment: str = ""
+
+
+@dataclass(frozen=True)
+class _Comment:
+    text: str
+    line: int
+    offset: int
+    trailing: bool
+
+
+def format_program(program: Program, source: SourceFile) -> str:
+    comments = _comments(source)
+    offsets = [c.offset for c in comments]
+    lines = _layout(program, offsets)
+    entries = _place_comments(lines, comments)
+    out: list[str] = []
+    previous: _Line | None = None
+    for entry in entries:
+        if (
+            previous is not None
+            and entry.first > previous.last + 1
+            and previous.role != "open"
+            and entry.role != "close"
+        ):
+            out.append("")
+        text = INDENT * entry.depth + entry.text
+        if entry.comment:
+            text += "  " + entry.comment
+        out.append(text)
+        previous = entry
+    return "".join(line + "\n" for line in out)
+
+
+def _comments(source: SourceFile) -> list[_Comment]:
+    found: list[_Comment] = []
+    code_line = 0  # the last line that has a token other than a comment or a line end
+    for token in lark_parser().lex(source.text, dont_ignore=True):
+        if token.type == "COMMENT":
+            line = token.line or 0
+            text = str(token).rstrip()
+            found.append(_Comment(text, line, token.start_pos or 0, code_line == line))
+        elif token.type != "_NEWLINE" and not token.type.startswith("__IGNORE"):
+            code_line = token.end_line or 0
+    return found
+
+
+def _inline(block: AvoidBlock | Loop, depth: int, comments: list[int]) -> str | None:
+    """The one-line form of a block, or None when it must be laid out over lines."""
+    if block.span.line != block.span.end_line:
+        return None
+    if not all(isinstance(s, Command | Avoid) for s in block.body):
+        return None
+    if any(block.span.start <= c < block.span.end for c in comments):
+        return None
+    body = "; ".join(head_text(s) for s in block.body)
+    text = f"{head_text(block)} < {body} >" if body else f"{head_text(block)} < >"
+    return text if len(INDENT * depth + text) <= WIDTH else None
+
+
+def _layout(program: Program, comments: list[int]) -> list[_Line]:
+    lines: list[_Line] = []
+    stack: list[tuple[list[Statement], int, AvoidBlock | Loop | None]] = [
+        (list(reversed(program.statements)), 0, None)
+    ]
+    while stack:
+        pending, depth, block = stack[-1]
+        if not pending:
+            stack.pop()
+            if block is not None:
+                close = block.close.line
+                lines.append(_Line(depth - 1, ">", close, close, "close"))
+            continue
+        statement = pending.pop()
+        span = statement.span
+        if isinstance(statement, Command | Avoid):
+            lines.append(_Line(depth, head_text(statement), span.line, span.end_line))
+            continue
+        one_line = _inline(statement, depth, comments)
+        if one_line is not None:
+            lines.append(_Line(depth, one_line, span.line, span.end_line))
+            continue
+        opened = statement.open.line
+        lines.append(_Line(depth, f"{head_text(statement)} <", span.line, opened, "open"))
+        stack.append((list(reversed(statement.body)), depth + 1, statement))
+    return lines
+
+
+def _place_comments(lines: list[_Line], comments: list[_Comment]) -> list[_Line]:
+    """Trailing comments go after the last output line that ends on their source line; a
+    comment on its own line goes before the next output line, indented like it (one level
+    deeper when that line closes a block)."""
+    by_last: dict[int, _Line] = {}
+    for line in lines:
+        by_last[line.last] = line
+    before: dict[int, list[_Line]] = {}
+    tail: list[_Line] = []
+    starts = [line.first for line in lines]
+    cursor = 0
+    for comment in comments:
+        owner = by_last.get(comment.line) if comment.trailing else None
+        if owner is not None:
+            owner.comment = comment.text
+            continue
+        while cursor < len(lines) and starts[cursor] <= comment.line:
+            cursor += 1
+        entry = _Line(0, comment.text, comment.line, comment.line, "comment")
+        if cursor == len(lines):
+            tail.append(entry)
+            continue
+        nxt = lines[cursor]
+        entry.depth = nxt.depth + (1 if nxt.role == "close" else 0)
+        before.setdefault(cursor, []).append(entry)
+    out: list[_Line] = []
+    for index, line in enumerate(lines):
+        out += before.get(index, [])
+        out.append(line)
+    return out + tail

@@ -1,0 +1,247 @@
+"""The motion-command graph as JSON (`navlang.graph/1`): written by `navlang graph`, read back
+by the compiler (`navlang compile --graph`). docs/formats.md describes the format.
+
+One node or edge per line keeps the files diffable; keys are always present (null when
+unset), so the bytes depend on the graph only.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import posixpath
+from typing import Any
+
+from navlang.diagnostics import Diagnostic, DiagnosticError, error
+from navlang.lang.motion import Condition, Edge, Kind, MotionGraph, Node, Op
+from navlang.source import SourceFile, Span
+
+FORMAT = "navlang.graph/1"
+
+
+def dump_graph(graph: MotionGraph) -> str:
+    """The JSON text; `graph.program` is written as it is (the CLI makes it relative to the
+    output file's folder)."""
+    program = graph.program.replace(os.sep, "/")
+    nodes = ",\n".join(f"    {_compact(_node_json(n))}" for n in graph.nodes)
+    edges = ",\n".join(f"    {_compact(_edge_json(e))}" for e in graph.edges)
+    return (
+        "{\n"
+        f'  "format": "{FORMAT}",\n'
+        f'  "program": {_compact(program)},\n'
+        f'  "entry": {_compact(graph.entry)},\n'
+        f'  "nodes": [{chr(10) + nodes + chr(10) + "  " if nodes else ""}],\n'
+        f'  "edges": [{chr(10) + edges + chr(10) + "  " if edges else ""}]\n'
+        "}\n"
+    )
+
+
+def _compact(value: object) -> str:
+    return json.dumps(value, ensure_ascii=False, separators=(", ", ": "))
+
+
+def _node_json(node: Node) -> dict[str, object]:
+    s = node.span
+    return {
+        "id": node.id,
+        "kind": node.kind.value,
+        "text": node.text,
+        "landmark": node.landmark,
+        "radius": node.radius,
+        "count": node.count,
+        "scope": node.scope,
+        "loops": list(node.loops),
+        "span": [s.line, s.column, s.end_line, s.end_column, s.start, s.end],
+    }
+
+
+def _edge_json(edge: Edge) -> dict[str, object]:
+    condition = edge.condition
+    return {
+        "source": edge.source,
+        "target": edge.target,
+        "condition": None
+        if condition is None
+        else {"node": condition.node, "op": condition.op.value, "value": condition.value},
+        "resets": list(edge.resets),
+    }
+
+
+def load_graph(text: str, name: str) -> MotionGraph:
+    """Parse and validate a graph file named `name` (its display path). The program path in
+    it is taken relative to the file's folder. Raises `DiagnosticError` naming what is wrong."""
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        span = SourceFile(name, text).span(exc.pos, exc.pos + 1)
+        raise DiagnosticError(
+            [error("E040", f"graph file is not valid JSON: {exc.msg.lower()}", span, "here")]
+        ) from None
+    return _Loader(name).graph(data)
+
+
+class _Loader:
+    def __init__(self, name: str) -> None:
+        self.name = name
+        self.problems: list[Diagnostic] = []
+
+    def fail(self, path: str, message: str) -> None:
+        self.problems.append(error("E041", f"`{path}` {message}", file=self.name))
+
+    def field(self, obj: dict[str, Any], key: str, path: str, kinds: tuple[type, ...]) -> Any:
+        if key not in obj:
+            self.fail(f"{path}.{key}", "is missing")
+            return None
+        value = obj[key]
+        if value is not None and isinstance(value, bool) and bool not in kinds:
+            value = _WRONG
+        if value is None and type(None) in kinds:
+            return None
+        if value is _WRONG or not isinstance(value, kinds):
+            wanted = " or ".join(_TYPE_NAMES[k] for k in kinds if k is not type(None))
+            self.fail(f"{path}.{key}", f"must be {wanted}")
+            return None
+        return value
+
+    def graph(self, data: Any) -> MotionGraph:
+        if not isinstance(data, dict):
+            raise DiagnosticError(
+                [error("E041", "graph file must hold a JSON object", file=self.name)]
+            )
+        fmt = data.get("format")
+        if fmt != FORMAT:
+            shown = json.dumps(fmt) if fmt is not None else "missing"
+            raise DiagnosticError(
+                [
+                    error(
+                        "E042",
+                        f"unsupported graph format {shown}: this navlang reads `{FORMAT}`",
+                        file=self.name,
+                    )
+                ]
+            )
+        program = self.field(data, "program", "$", (str,)) or ""
+        folder = posixpath.dirname(self.name.replace(os.sep, "/"))
+        if folder and not posixpath.isabs(program):
+            program = posixpath.normpath(posixpath.join(folder, program))
+        entry = self.field(data, "entry", "$", (int, type(None)))
+        raw_nodes = self.field(data, "nodes", "$", (list,)) or []
+        raw_edges = self.field(data, "edges", "$", (list,)) or []
+        nodes = [
+            n for i, r in enumerate(raw_nodes) if (n := self.node(r, f"$.nodes[{i}]", program))
+        ]
+        ids = {n.id: n for n in nodes}
+        if len(ids) != len(nodes):
+            self.fail("$.nodes", "has two nodes with the same `id`")
+        edges = [e for i, r in enumerate(raw_edges) if (e := self.edge(r, f"$.edges[{i}]"))]
+        self.references(nodes, edges, ids, entry)
+        if self.problems:
+            raise DiagnosticError(self.problems)
+        return MotionGraph(program, entry, tuple(nodes), tuple(edges))
+
+    def node(self, raw: Any, path: str, program: str) -> Node | None:
+        if not isinstance(raw, dict):
+            self.fail(path, "must be an object")
+            return None
+        before = len(self.problems)
+        node_id = self.field(raw, "id", path, (int,))
+        kind_text = self.field(raw, "kind", path, (str,))
+        text = self.field(raw, "text", path, (str,))
+        landmark = self.field(raw, "landmark", path, (str, type(None)))
+        radius = self.field(raw, "radius", path, (int, float, type(None)))
+        count = self.field(raw, "count", path, (int, type(None)))
+        scope = self.field(raw, "scope", path, (int, type(None)))
+        loops = self.field(raw, "loops", path, (list,))
+        span = self.field(raw, "span", path, (list,))
+        kind = None
+        if kind_text is not None:
+            try:
+                kind = Kind(kind_text)
+            except ValueError:
+                self.fail(f"{path}.kind", f"is not a command kind: {json.dumps(kind_text)}")
+        if loops is not None and not all(_is_int(x) for x in loops):
+            self.fail(f"{path}.loops", "must be a list of node ids")
+        if span is not None and (len(span) != 6 or not all(_is_int(x) and x >= 0 for x in span)):
+            self.fail(f"{path}.span", "must be [line, column, end_line, end_column, start, end]")
+        if kind is not None and len(self.problems) == before:
+            if (kind.is_search or kind.is_edit or kind is Kind.AVOID_BEGIN) and landmark is None:
+                self.fail(f"{path}.landmark", f"is required for `{kind.value}`")
+            if kind is Kind.LOOP and (count is None or count < 1):
+                self.fail(f"{path}.count", "must be a whole number of at least 1 for `loop`")
+            if kind is Kind.AVOID_END and scope is None:
+                self.fail(f"{path}.scope", "must name the `avoid_begin` node")
+        if len(self.problems) != before or kind is None:
+            return None
+        line, column, end_line, end_column, start, end = span
+        return Node(
+            node_id,
+            kind,
+            Span(program, line, column, end_line, end_column, start, end),
+            text,
+            landmark,
+            float(radius) if radius is not None else None,
+            count,
+            scope,
+            tuple(loops),
+        )
+
+    def edge(self, raw: Any, path: str) -> Edge | None:
+        if not isinstance(raw, dict):
+            self.fail(path, "must be an object")
+            return None
+        before = len(self.problems)
+        source = self.field(raw, "source", path, (int,))
+        target = self.field(raw, "target", path, (int,))
+        resets = self.field(raw, "resets", path, (list,))
+        cond = self.field(raw, "condition", path, (dict, type(None)))
+        condition = None
+        if cond is not None:
+            node = self.field(cond, "node", f"{path}.condition", (int,))
+            op = self.field(cond, "op", f"{path}.condition", (str,))
+            value = self.field(cond, "value", f"{path}.condition", (int,))
+            if op is not None and op not in {o.value for o in Op}:
+                self.fail(f"{path}.condition.op", f"is not a comparison: {json.dumps(op)}")
+            elif len(self.problems) == before:
+                condition = Condition(node, Op(op), value)
+        if resets is not None and not all(_is_int(x) for x in resets):
+            self.fail(f"{path}.resets", "must be a list of node ids")
+        if len(self.problems) != before:
+            return None
+        return Edge(source, target, condition, tuple(resets))
+
+    def references(
+        self, nodes: list[Node], edges: list[Edge], ids: dict[int, Node], entry: int | None
+    ) -> None:
+        if entry is not None and entry not in ids:
+            self.fail("$.entry", f"names no node: {entry}")
+        for i, node in enumerate(nodes):
+            for head in node.loops:
+                if head not in ids or ids[head].kind is not Kind.LOOP:
+                    self.fail(f"$.nodes[{i}].loops", f"names no `loop` node: {head}")
+            if node.scope is not None and (
+                node.scope not in ids or ids[node.scope].kind is not Kind.AVOID_BEGIN
+            ):
+                self.fail(f"$.nodes[{i}].scope", f"names no `avoid_begin` node: {node.scope}")
+        for i, edge in enumerate(edges):
+            named = [("source", edge.source), ("target", edge.target)]
+            named += [("resets", r) for r in edge.resets]
+            if edge.condition is not None:
+                named.append(("condition.node", edge.condition.node))
+            for key, value in named:
+                if value not in ids:
+                    self.fail(f"$.edges[{i}].{key}", f"names no node: {value}")
+
+
+_WRONG = object()
+_TYPE_NAMES = {
+    int: "an integer",
+    float: "a number",
+    str: "a string",
+    list: "a list",
+    dict: "an object",
+    bool: "true or false",
+}
+
+
+def _is_int(value: object) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)

@@ -1,0 +1,44 @@
+"""Name resolution against the world's landmark file."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from navlang.diagnostics import Diagnostic, Label, did_you_mean, error, suggestion_help
+from navlang.lang.ast import Program, names
+from navlang.source import Span
+
+
+@dataclass(frozen=True)
+class LandmarkTable:
+    """The landmarks in scope: name -> span of its entry in the landmark file `file`."""
+
+    file: str
+    spans: dict[str, Span]
+
+
+def resolve(program: Program, table: LandmarkTable) -> list[Diagnostic]:
+    """An E201 for every use of a name the table does not define."""
+    out: list[Diagnostic] = []
+    for name in names(program.statements):
+        if name.text in table.spans:
+            continue
+        close = did_you_mean(name.text, table.spans)
+        if close:
+            secondary = [Label(table.spans[c], f"`{c}` is defined here") for c in close]
+        else:
+            secondary = [
+                Label(Span.whole_line(table.file, 1), "landmarks are defined in this file")
+            ]
+        out.append(
+            error(
+                "E201",
+                f"unknown landmark `{name.text}`",
+                name.span,
+                "not in the landmark file",
+                secondary=secondary,
+                help=suggestion_help(name.text, table.spans)
+                or f"add `{name.text}` to `{table.file}`, or use a landmark it defines",
+            )
+        )
+    return out

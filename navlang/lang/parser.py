@@ -1,0 +1,491 @@
+"""Text -> `Program`, with every syntax error reported in the user's words.
+
+A correct program takes lark's fast path. When lark rejects the text, the file is parsed a
+second time token by token through lark's interactive parser, which is where the errors are
+explained and the parser recovers: the bad statement is dropped (the parser state goes back to
+a copy taken where the statement began) and parsing resumes at the next `;`, line end or `>`,
+so one run reports every bad statement. Neither pass recurses, so nesting depth is only bounded
+by `max_depth` (its own diagnostic).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+
+from lark import Token, Tree
+from lark.exceptions import UnexpectedInput, UnexpectedToken
+from lark.parsers.lalr_interactive_parser import InteractiveParser
+
+from navlang.diagnostics import Diagnostic, error, suggestion_help
+from navlang.lang.ast import (
+    KEYWORDS,
+    Avoid,
+    AvoidBlock,
+    Command,
+    Loop,
+    Name,
+    Number,
+    Program,
+    Statement,
+)
+from navlang.lang.grammar import parser as lark_parser
+from navlang.lang.motion import Kind
+from navlang.source import SourceFile, Span
+
+MAX_SYNTAX_ERRORS = 100
+
+_COMMANDS = {
+    "start_at": Kind.START,
+    "go_to": Kind.GOTO,
+    "stop_at": Kind.STOP,
+    "left_at": Kind.LEFT,
+    "right_at": Kind.RIGHT,
+}
+_KEYWORD_TERMINALS = frozenset(k.upper() for k in KEYWORDS)
+_NAME_TERMINALS = _KEYWORD_TERMINALS | {"NAME", "STRING", "OPEN_STRING"}
+_STATEMENT_STARTS = ("start at", "go to", "stop at", "left at", "right at", "avoid", "loop")
+_SEPARATORS = frozenset({"_SEMI", "_NEWLINE"})
+_SYNC = _SEPARATORS | {"CLOSE", "$END"}
+_WORD_BREAKS = frozenset(' \t\r\n\f\v;<>#"')
+
+
+@dataclass(frozen=True)
+class Parsed:
+    """`program` is None when there is any syntax error (then `diagnostics` says why)."""
+
+    program: Program | None
+    diagnostics: tuple[Diagnostic, ...] = field(default=())
+
+
+def parse(source: SourceFile, *, max_depth: int = 200) -> Parsed:
+    parser = lark_parser()
+    try:
+        tree = parser.parse(source.text)
+    except UnexpectedInput:
+        return Parsed(None, tuple(_Recovery(source, max_depth).run()))
+    return _Builder(source, max_depth).build(tree)
+
+
+def normalise_number(text: str) -> str:
+    negative = text.startswith("-")
+    whole, dot, fraction = text.lstrip("-").partition(".")
+    out = whole.lstrip("0") or "0"
+    if dot:
+        out += "." + (fraction.rstrip("0") or "0")
+    if negative and out.strip("0.") != "":
+        out = "-" + out
+    return out
+
+
+def _token_span(source: SourceFile, token: Token) -> Span:
+    """The token's span from lark's own line and column counts (code points, 1-based)."""
+    start = token.start_pos or 0
+    if token.type == "OPEN_STRING" and str(token).endswith("\r"):
+        return source.span(start, start + len(token) - 1)
+    if token.line is None or token.end_line is None or token.type == "$END":
+        return source.span(start, token.end_pos if token.end_pos is not None else start)
+    return Span(
+        source.name,
+        token.line,
+        token.column or 1,
+        token.end_line,
+        token.end_column or 1,
+        start,
+        token.end_pos or start,
+    )
+
+
+def _token_problem(source: SourceFile, token: Token) -> Diagnostic | None:
+    """Tokens the grammar accepts as names but that are errors: an unclosed or empty quote."""
+    if token.type == "OPEN_STRING":
+        return error(
+            "E005",
+            'unclosed `"`: a quoted name must end on the same line',
+            _token_span(source, token),
+            'this `"` is never closed',
+            help='add the closing `"`',
+        )
+    if token.type == "STRING" and str(token) == '""':
+        return error(
+            "E006", "empty landmark name", _token_span(source, token), "this name is empty"
+        )
+    return None
+
+
+def _name_text(token: Token) -> str:
+    text = str(token)
+    if token.type == "STRING":
+        return text[1:-1]
+    if token.type == "OPEN_STRING":
+        return text[1:].rstrip("\r")
+    return text
+
+
+# --- the fast path: lark's tree -> Program, iteratively -------------------------------------
+
+
+@dataclass
+class _Frame:
+    tree: Tree[Token] | None
+    children: Iterator[Tree[Token] | Token]
+    out: list[Statement]
+    depth: int
+
+
+class _Builder:
+    def __init__(self, source: SourceFile, max_depth: int) -> None:
+        self.source = source
+        self.max_depth = max_depth
+        self.problems: list[Diagnostic] = []
+
+    def build(self, tree: Tree[Token]) -> Parsed:
+        top: list[Statement] = []
+        frames = [_Frame(None, iter(tree.children), top, 0)]
+        while frames:
+            frame = frames[-1]
+            child = next(frame.children, None)
+            if child is None:
+                frames.pop()
+                if frame.tree is not None:
+                    frames[-1].out.append(self._block(frame.tree, tuple(frame.out)))
+                continue
+            assert isinstance(child, Tree)
+            if child.data in ("loop", "avoid_block"):
+                block = child.children[-1]
+                assert isinstance(block, Tree)
+                if frame.depth >= self.max_depth:
+                    opener = block.children[0]
+                    assert isinstance(opener, Token)
+                    return Parsed(None, (_too_deep(self.source, opener, self.max_depth),))
+                frames.append(_Frame(child, iter(block.children[1:-1]), [], frame.depth + 1))
+            else:
+                frame.out.append(self._simple(child))
+        if self.problems:
+            return Parsed(None, tuple(self.problems))
+        return Parsed(Program(tuple(top), self.source.span(0, len(self.source.text))))
+
+    def _span(self, first: Token, last: Token) -> Span:
+        end = _token_span(self.source, last).end
+        return self.source.span(first.start_pos or 0, end)
+
+    def _name(self, tree: Tree[Token]) -> Name:
+        token = tree.children[0]
+        assert isinstance(token, Token)
+        problem = _token_problem(self.source, token)
+        if problem:
+            self.problems.append(problem)
+        return Name(_name_text(token), _token_span(self.source, token))
+
+    def _number(self, token: Token) -> Number:
+        return Number(normalise_number(str(token)), _token_span(self.source, token))
+
+    def _radius(self, children: list[Tree[Token] | Token]) -> tuple[Number | None, Token | None]:
+        """The radius and the last token of an `avoid` head."""
+        for child in children:
+            if isinstance(child, Tree) and child.data == "radius":
+                number, last = child.children[1], child.children[-1]
+                assert isinstance(number, Token) and isinstance(last, Token)
+                return self._number(number), last
+        return None, None
+
+    def _simple(self, tree: Tree[Token]) -> Statement:
+        first = tree.children[0]
+        name_tree = tree.children[-1] if tree.data != "avoid" else tree.children[1]
+        assert isinstance(first, Token) and isinstance(name_tree, Tree)
+        name = self._name(name_tree)
+        if tree.data == "avoid":
+            radius, last = self._radius(tree.children)
+            end = _token_span(self.source, last).end if last else name.span.end
+            return Avoid(name, radius, self.source.span(first.start_pos or 0, end))
+        kind = _COMMANDS[str(tree.data)]
+        return Command(kind, name, self.source.span(first.start_pos or 0, name.span.end))
+
+    def _block(self, tree: Tree[Token], body: tuple[Statement, ...]) -> Statement:
+        first = tree.children[0]
+        block = tree.children[-1]
+        assert isinstance(first, Token) and isinstance(block, Tree)
+        opener, closer = block.children[0], block.children[-1]
+        assert isinstance(opener, Token) and isinstance(closer, Token)
+        span = self._span(first, closer)
+        open_span = _token_span(self.source, opener)
+        close_span = _token_span(self.source, closer)
+        if tree.data == "loop":
+            count = tree.children[1]
+            assert isinstance(count, Token)
+            head = self._span(first, count)
+            return Loop(self._number(count), body, span, head, open_span, close_span)
+        name_tree = tree.children[1]
+        assert isinstance(name_tree, Tree)
+        name = self._name(name_tree)
+        radius, last = self._radius(tree.children)
+        head_end = _token_span(self.source, last).end if last else name.span.end
+        head = self.source.span(first.start_pos or 0, head_end)
+        return AvoidBlock(name, radius, body, span, head, open_span, close_span)
+
+
+def _too_deep(source: SourceFile, opener: Token, max_depth: int) -> Diagnostic:
+    return error(
+        "E021",
+        f"blocks are nested more than {max_depth} levels deep",
+        _token_span(source, opener),
+        f"this `<` opens level {max_depth + 1}",
+        help="flatten the program: nesting this deep is almost certainly generated by mistake",
+    )
+
+
+# --- the error path ---------------------------------------------------------------------------
+
+
+class _Recovery:
+    """Feeds tokens one by one, explains each error and resumes at the next sync token."""
+
+    def __init__(self, source: SourceFile, max_depth: int) -> None:
+        self.source = source
+        self.max_depth = max_depth
+        self.diagnostics: list[Diagnostic] = []
+        self.syntax_errors = 0
+
+    def run(self) -> list[Diagnostic]:
+        parser = lark_parser()
+        tokens = iter(parser.lex(self.source.text))
+        ip = parser.parse_interactive("")
+        # `snapshot` is the parser state where the current statement began; `partial` holds
+        # the tokens of that statement so far. Both are stacked per open block.
+        snapshot = ip.copy(deepcopy_values=False)
+        partial: list[Token] = []
+        opens: list[tuple[Token, InteractiveParser, list[Token]]] = []
+        last: Token | None = None
+        pending: Token | None = None
+        while True:
+            token = pending if pending is not None else next(tokens, None)
+            pending = None
+            if token is None:
+                self._end(ip, partial, opens, last)
+                return self.diagnostics
+            last = token
+            problem = _token_problem(self.source, token)
+            if problem:
+                self.diagnostics.append(problem)
+            if token.type == "OPEN" and len(opens) >= self.max_depth:
+                self.diagnostics.append(_too_deep(self.source, token, self.max_depth))
+                return self.diagnostics
+            try:
+                ip.feed_token(token)
+            except UnexpectedToken:
+                if not self._explain(ip, token, partial, bool(opens)):
+                    return self.diagnostics
+                sync = self._skip(token, tokens)
+                ip = snapshot.copy(deepcopy_values=False)
+                partial = []
+                if sync is None:
+                    self._end(ip, partial, opens, last)
+                    return self.diagnostics
+                last = sync
+                if sync.type == "CLOSE" and not opens:
+                    if sync is not token:
+                        self._stray_close(sync)
+                    continue
+                pending = sync
+                continue
+            if token.type in _SEPARATORS:
+                snapshot, partial = ip.copy(deepcopy_values=False), []
+            elif token.type == "OPEN":
+                opens.append((token, snapshot, [*partial, token]))
+                snapshot, partial = ip.copy(deepcopy_values=False), []
+            elif token.type == "CLOSE":
+                _, snapshot, head = opens.pop()
+                partial = [*head, token]
+            else:
+                partial.append(token)
+
+    def _count(self) -> bool:
+        """Count one syntax error; False once the limit is reached (then stop)."""
+        self.syntax_errors += 1
+        if self.syntax_errors <= MAX_SYNTAX_ERRORS:
+            return True
+        self.diagnostics.append(
+            error(
+                "E009",
+                f"too many syntax errors: stopped after {MAX_SYNTAX_ERRORS}",
+                file=self.source.name,
+                help="fix the first errors and run again",
+            )
+        )
+        return False
+
+    def _skip(self, bad: Token, tokens: Iterator[Token]) -> Token | None:
+        """The first sync token from `bad` on that is not inside a block opened on the way."""
+        depth = 0
+        token: Token | None = bad
+        while token is not None:
+            if token.type == "OPEN":
+                depth += 1
+            elif token.type == "CLOSE" and depth > 0:
+                depth -= 1
+            elif token.type in _SYNC and depth == 0:
+                return token
+            token = next(tokens, None)
+        return None
+
+    def _stray_close(self, token: Token) -> None:
+        if self._count():
+            self.diagnostics.append(
+                error(
+                    "E003",
+                    "unmatched `>`",
+                    _token_span(self.source, token),
+                    "no block is open here",
+                    help="remove it, or open the block with `loop N <` or `avoid L <`",
+                )
+            )
+
+    def _explain(
+        self, ip: InteractiveParser, token: Token, partial: list[Token], in_block: bool
+    ) -> bool:
+        if token.type == "CLOSE" and not in_block:
+            self._stray_close(token)
+            return self.syntax_errors <= MAX_SYNTAX_ERRORS
+        if not self._count():
+            return False
+        self.diagnostics.append(self._syntax_error(ip.accepts(), token, partial))
+        return True
+
+    def _syntax_error(self, expected: set[str], token: Token, partial: list[Token]) -> Diagnostic:
+        span = _token_span(self.source, token)
+        if token.type == "BAD_CHARACTER":
+            char = str(token)[0]
+            word = _word_around(self.source.text, span.start)
+            return error(
+                "E004",
+                f"unexpected character `{char}`",
+                self.source.span(span.start, span.start + 1),
+                "not part of any word of the language",
+                help=f'write a name with other characters in double quotes: `"{word}"`'
+                if char.isalpha()
+                else None,
+            )
+        found = _describe(token)
+        if not partial:
+            return error(
+                "E001",
+                f"expected a statement, found {found}",
+                span,
+                "expected a statement",
+                help=_statement_help(token),
+            )
+        wanted = _expected_words(expected, partial[-1])
+        context = self._context(partial)
+        return error(
+            "E001",
+            f"expected {wanted} after `{context}`, found {found}",
+            span,
+            f"expected {wanted}",
+            help=_help(expected, token, partial),
+        )
+
+    def _context(self, partial: list[Token]) -> str:
+        first, last = partial[0], partial[-1]
+        start, end = first.start_pos or 0, _token_span(self.source, last).end
+        text = self.source.text[start:end]
+        if "\n" in text or len(text) > 40:
+            return str(last)
+        return text
+
+    def _end(
+        self,
+        ip: InteractiveParser,
+        partial: list[Token],
+        opens: list[tuple[Token, InteractiveParser, list[Token]]],
+        last: Token | None,
+    ) -> None:
+        try:
+            ip.feed_eof(last)
+            return
+        except UnexpectedToken:
+            pass
+        end = Token(
+            "$END", "", len(self.source.text), 0, 0, 0, len(self.source.text), len(self.source.text)
+        )
+        expected = ip.accepts()
+        complete = bool(expected & (_SYNC - {"$END"}))
+        if partial and not complete and self._count():
+            self.diagnostics.append(self._syntax_error(expected, end, partial))
+        for opener, _, _ in opens:
+            if not self._count():
+                return
+            where = _token_span(self.source, opener)
+            self.diagnostics.append(
+                error(
+                    "E002",
+                    f"unclosed `<` opened at {where.at()}",
+                    where,
+                    "this `<` is never closed",
+                    help="add `>` where the block ends",
+                )
+            )
+
+
+def _word_around(text: str, offset: int) -> str:
+    start = end = offset
+    while start > 0 and text[start - 1] not in _WORD_BREAKS:
+        start -= 1
+    while end < len(text) and text[end] not in _WORD_BREAKS:
+        end += 1
+    return text[start:end]
+
+
+def _describe(token: Token) -> str:
+    if token.type == "_NEWLINE":
+        return "the end of the line"
+    if token.type == "$END":
+        return "the end of the file"
+    return f"`{token}`"
+
+
+def _expected_words(expected: set[str], previous: Token) -> str:
+    words: list[str] = []
+    if expected & _NAME_TERMINALS and "NAME" in expected:
+        words.append("a landmark name")
+    if "NUMBER" in expected:
+        if previous.type == "LOOP":
+            words.append("a repeat count")
+        elif previous.type == "WITHIN":
+            words.append("a distance in metres")
+        else:
+            words.append("a number")
+    if "NAME" not in expected:
+        words += [f"`{k}`" for k in KEYWORDS if k.upper() in expected]
+    if "OPEN" in expected:
+        words.append("`<`")
+    if expected & _SEPARATORS:
+        words.append("`;` or a new line")
+    if "CLOSE" in expected:
+        words.append("`>`")
+    if not words:
+        words.append("the end of the file")
+    if len(words) == 1:
+        return words[0]
+    return ", ".join(words[:-1]) + " or " + words[-1]
+
+
+def _statement_help(token: Token) -> str:
+    close = suggestion_help(str(token), _STATEMENT_STARTS) if token.type == "NAME" else None
+    listed = ", ".join(f"`{s}`" for s in _STATEMENT_STARTS[:-1])
+    return close or f"a statement begins with {listed} or `{_STATEMENT_STARTS[-1]}`"
+
+
+def _help(expected: set[str], token: Token, partial: list[Token]) -> str | None:
+    previous = partial[-1]
+    if "NAME" in expected and token.type == "NUMBER":
+        return f'quote a name that starts with a digit: `"{token}"`'
+    if (
+        token.type in _NAME_TERMINALS
+        and previous.type in _NAME_TERMINALS
+        and previous.end_line == token.line
+        and expected & _SEPARATORS
+    ):
+        return f'quote a name that contains spaces: `"{_name_text(previous)} {token}"`'
+    if token.type == "OPEN":
+        return "only `loop N` and `avoid L` take a block"
+    return None
