@@ -8,6 +8,9 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+from navlang.pano import camera as cam
+from navlang.pano import sphere
+from navlang.pano.boxes import PanoBox
 from navlang.world.model import Camera, Rig
 
 
@@ -115,6 +118,19 @@ def write_world(folder: Path, rig: Rig, keyframes: tuple[int, ...] = (0, 1)) -> 
     for keyframe in keyframes:
         images = folder / "keyframes" / str(keyframe)
         images.mkdir(parents=True, exist_ok=True)
-        for index, cam in enumerate(rig.cameras):
-            cv2.imwrite(str(images / f"{cam.name}.png"), texture(cam, index + 10 * keyframe))
+        for index, one in enumerate(rig.cameras):
+            cv2.imwrite(str(images / f"{one.name}.png"), texture(one, index + 10 * keyframe))
     return folder / "world.toml"
+
+
+def pano_box_of(rig: Rig, index: int, bbox: tuple[int, int, int, int]) -> PanoBox:
+    """The panorama box whose image in level camera `index` is exactly `bbox`: its vertical
+    edges are meridians (straight image columns), and its top and bottom edges are the
+    latitude circles through the corners farthest from the image centre column, which are
+    the extreme rows of those curves."""
+    c = rig.cameras[index]
+    x, y, w, h = bbox
+    left, right, top, bottom = x - 0.5, x + w - 0.5, y - 0.5, y + h - 0.5
+    corners = np.array([[left, top], [right, top], [left, bottom], [right, bottom]])
+    u, v = sphere.texture_coords(cam.to_sphere(c, corners, rig.sphere_radius))
+    return PanoBox(u[0], max(v[0], v[1]), u[1], min(v[2], v[3]))

@@ -7,26 +7,13 @@ import math
 import cv2
 import numpy as np
 import pytest
-from pano_rigs import camera, ring
+from pano_rigs import camera, pano_box_of, ring
 
 from navlang.diagnostics import DiagnosticError
 from navlang.pano import camera as cam
 from navlang.pano import sphere
 from navlang.pano.boxes import PanoBox, crop, map_box, panorama_pixel_box
 from navlang.world.model import Rig
-
-
-def pano_box_of(rig: Rig, index: int, bbox: tuple[int, int, int, int]) -> PanoBox:
-    """The panorama box whose image in level camera `index` is exactly `bbox`: its vertical
-    edges are meridians (straight image columns), and its top and bottom edges are the
-    latitude circles through the corners farthest from the image centre column, which are
-    the extreme rows of those curves."""
-    c = rig.cameras[index]
-    x, y, w, h = bbox
-    left, right, top, bottom = x - 0.5, x + w - 0.5, y - 0.5, y + h - 0.5
-    corners = np.array([[left, top], [right, top], [left, bottom], [right, bottom]])
-    u, v = sphere.texture_coords(cam.to_sphere(c, corners, rig.sphere_radius))
-    return PanoBox(u[0], max(v[0], v[1]), u[1], min(v[2], v[3]))
 
 
 @pytest.mark.parametrize(

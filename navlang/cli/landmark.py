@@ -1,0 +1,287 @@
+"""`navlang landmark add|list|show`: declare landmarks by cropping keyframes, list, show."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+from navlang.cli.common import EXIT_OK, UsageError, add_common, emit, write_atomic
+from navlang.cli.pano import add_world, output_path, panorama_width, world_config
+from navlang.diagnostics import Diagnostic, DiagnosticError, error, suggestion_help
+from navlang.report import Sources
+
+LIST_KEYS = ("name", "label", "keyframe", "camera", "bbox", "node", "component")
+
+
+def _numbers(text: str, count: int, kind: type) -> tuple[Any, ...]:
+    parts = text.split(",")
+    try:
+        values = tuple(kind(p) for p in parts)
+    except ValueError:
+        values = ()
+    if len(values) != count:
+        noun = "integers" if kind is int else "numbers"
+        raise argparse.ArgumentTypeError(f"{text}: expected {count} {noun} separated by commas")
+    return values
+
+
+def pano_box(text: str) -> tuple[float, ...]:
+    return _numbers(text, 4, float)
+
+
+def camera_box(text: str) -> tuple[int, ...]:
+    return _numbers(text, 4, int)
+
+
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    landmark = subparsers.add_parser("landmark", help="declare, list and show landmarks")
+    commands = landmark.add_subparsers(dest="landmark_command", metavar="ACTION", required=True)
+
+    add = commands.add_parser("add", help="add a landmark by cropping a keyframe")
+    add.add_argument("name", help="landmark name")
+    add.add_argument("--keyframe", type=int, required=True, help="keyframe (pose-graph id)")
+    where = add.add_mutually_exclusive_group(required=True)
+    where.add_argument(
+        "--pano-box",
+        type=pano_box,
+        metavar="U0,V0,U1,V1",
+        help="box in panorama texture coordinates 0..1 (u0 > u1 wraps the seam)",
+    )
+    where.add_argument(
+        "--box", type=camera_box, metavar="X,Y,W,H", help="box in pixels of the image of --camera"
+    )
+    add.add_argument("--camera", type=int, help="camera index, with --box")
+    add.add_argument("--label", help="a human-readable label")
+    add.add_argument("--replace", action="store_true", help="replace an existing landmark")
+    add_world(add)
+    add_common(add)
+    add.set_defaults(run=run_add)
+
+    listing = commands.add_parser("list", help="every landmark with its node and component")
+    listing.add_argument("--format", choices=("text", "json"), default="text")
+    add_world(listing)
+    add_common(listing)
+    listing.set_defaults(run=run_list)
+
+    show = commands.add_parser("show", help="the panorama with a landmark highlighted")
+    show.add_argument("name", help="landmark name")
+    show.add_argument("--width", type=panorama_width, default=2048, help="panorama width")
+    show.add_argument("-o", "--output", type=output_path, required=True, help="PNG or JPEG")
+    add_world(show)
+    add_common(show)
+    show.set_defaults(run=run_show)
+
+
+def _landmark_file(config: Any) -> Path:
+    if config.landmarks is None:
+        raise DiagnosticError(
+            [
+                error(
+                    "E605",
+                    "the world has no landmark file",
+                    file=config.path.as_posix(),
+                    help='add `landmarks = "landmarks.yaml"` to `world.toml`',
+                )
+            ]
+        )
+    path: Path = config.landmarks
+    return path
+
+
+def _locate(
+    args: argparse.Namespace, keyframe: Any
+) -> tuple[dict[str, Any], Any, list[Diagnostic]]:
+    """The entry fields, the crop and any warnings for the box on the command line."""
+    from navlang.pano import boxes
+
+    if args.pano_box is not None:
+        box = boxes.PanoBox(*args.pano_box)
+        problem = box.problem()
+        if problem:
+            raise UsageError(f"--pano-box {','.join(f'{x:g}' for x in args.pano_box)} {problem}")
+        if args.camera is not None:
+            raise UsageError("--camera goes with --box; --pano-box finds the camera itself")
+    if keyframe.panorama is not None:
+        if args.pano_box is None:
+            raise UsageError("this world's keyframes are panoramas: give the box with --pano-box")
+        height, width = keyframe.panorama.shape[:2]
+        bbox = boxes.panorama_pixel_box(box, width, height)
+        entry = {"keyframe": keyframe.id, "camera": None, "bbox": list(bbox)}
+        return entry, boxes.crop(keyframe.panorama, bbox, wrap=True), []
+    rig = keyframe.rig
+    if args.pano_box is not None:
+        found, warnings = boxes.map_box(rig, box)
+        index, bbox = found.camera, found.bbox
+    else:
+        index = args.camera
+        if index is None:
+            raise UsageError("--box needs --camera (the camera index in the rig)")
+        if not 0 <= index < len(rig.cameras):
+            names = ", ".join(f"{i} `{c.name}`" for i, c in enumerate(rig.cameras))
+            raise UsageError(f"--camera {index} is not a camera of the rig ({names})")
+        camera = rig.cameras[index]
+        x, y, w, h = args.box
+        if w <= 0 or h <= 0:
+            raise UsageError("--box needs a positive width and height")
+        if x >= camera.width or y >= camera.height or x + w <= 0 or y + h <= 0:
+            raise UsageError(
+                f"--box {x},{y},{w},{h} lies outside camera `{camera.name}`'s "
+                f"{camera.width}×{camera.height} image"
+            )
+        bbox, warnings = boxes.clip_camera_box(camera, x, y, w, h)
+    entry = {"keyframe": keyframe.id, "camera": index, "bbox": list(bbox)}
+    return entry, boxes.crop(keyframe.images[index], bbox), warnings
+
+
+def run_add(args: argparse.Namespace) -> int:
+    from navlang.pano.images import encode
+    from navlang.pano.keyframe import open_keyframe
+    from navlang.pano.thumbnail import thumbnail_name
+    from navlang.world.files import display_name
+    from navlang.world.landmark_edit import set_landmark
+    from navlang.world.landmarks import read_landmark_file
+
+    name: str = args.name
+    if not name.strip() or any(ord(c) < 32 for c in name):
+        raise UsageError("a landmark name must be non-empty and on one line")
+    try:
+        config = world_config(args)
+        path = _landmark_file(config)
+        text = ""
+        if path.exists():
+            # Check the file as `navlang check` would, so an edit never builds on a broken file.
+            read_landmark_file(path)
+            text = path.read_text(encoding="utf-8").removeprefix("\ufeff")
+        keyframe = open_keyframe(config, args.keyframe)
+        entry, thumbnail, warnings = _locate(args, keyframe)
+        relative = f"thumbnails/{thumbnail_name(name)}"
+        entry["thumbnail"] = relative
+        if args.label is not None:
+            entry["label"] = args.label
+        new_text = set_landmark(text, display_name(path), name, entry, replace=args.replace)
+    except DiagnosticError as exc:
+        return emit(args, exc.diagnostics)
+    thumbnail_path = path.parent / relative
+    write_atomic(thumbnail_path, encode(thumbnail, thumbnail_path))
+    write_atomic(path, new_text)
+    camera = "" if entry["camera"] is None else f", camera {entry['camera']}"
+    bbox = ", ".join(str(v) for v in entry["bbox"])
+    print(
+        f"{name}: keyframe {entry['keyframe']}{camera}, bbox [{bbox}], "
+        f"thumbnail {display_name(thumbnail_path)}"
+    )
+    return emit(args, warnings, summary=False)
+
+
+def _rows(config: Any) -> list[dict[str, Any]]:
+    from navlang.roadmap.build import build_roadmap
+    from navlang.roadmap.components import components
+    from navlang.world.load import load_world
+
+    world = load_world(config)
+    roadmap = build_roadmap(world)
+    labels, _ = components(roadmap)
+    rows = []
+    for name, mark in world.landmarks.items():
+        rows.append(
+            {
+                "name": name,
+                "label": mark.label,
+                "keyframe": mark.keyframe,
+                "camera": mark.camera,
+                "bbox": None if mark.bbox is None else [_plain(v) for v in mark.bbox],
+                "node": mark.node,
+                "component": int(labels[roadmap.index(mark.node)]),
+            }
+        )
+    return rows
+
+
+def _plain(value: float) -> int | float:
+    return int(value) if float(value).is_integer() else float(value)
+
+
+def _cell(value: Any) -> str:
+    if value is None:
+        return "-"
+    if isinstance(value, list):
+        return "[" + ", ".join(str(v) for v in value) + "]"
+    return str(value)
+
+
+def run_list(args: argparse.Namespace) -> int:
+    try:
+        rows = _rows(world_config(args))
+    except DiagnosticError as exc:
+        return emit(args, exc.diagnostics)
+    if args.format == "json":
+        sys.stdout.write(json.dumps(rows, indent=2, ensure_ascii=False) + "\n")
+        return EXIT_OK
+    table = [list(LIST_KEYS)] + [[_cell(row[k]) for k in LIST_KEYS] for row in rows]
+    widths = [max(len(r[i]) for r in table) for i in range(len(LIST_KEYS))]
+    for r in table:
+        sys.stdout.write(
+            "  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip() + "\n"
+        )
+    return EXIT_OK
+
+
+def run_show(args: argparse.Namespace) -> int:
+    from navlang.pano import show
+    from navlang.pano.images import encode
+    from navlang.pano.keyframe import open_keyframe
+    from navlang.world.landmarks import read_landmark_file
+
+    try:
+        config = world_config(args)
+        marks = read_landmark_file(_landmark_file(config))
+        mark = marks.entries.get(args.name)
+        if mark is None:
+            raise DiagnosticError(
+                [
+                    error(
+                        "E615",
+                        f"no landmark `{args.name}` in the landmark file",
+                        file=marks.display,
+                        help=suggestion_help(args.name, marks.names),
+                    )
+                ]
+            )
+        if mark.keyframe is None or mark.bbox is None:
+            raise DiagnosticError(
+                [
+                    error(
+                        "E616",
+                        f"landmark `{args.name}` has no keyframe and box to show",
+                        mark.span,
+                        "needs `keyframe` and `bbox`",
+                    )
+                ]
+            )
+        keyframe = open_keyframe(config, mark.keyframe)
+        panorama = keyframe.build(args.width)
+        if keyframe.panorama is not None:
+            mask = show.panorama_region(mark.bbox, keyframe.panorama.shape[1], args.width)
+        else:
+            rig = keyframe.rig
+            assert rig is not None
+            if mark.camera is None or not 0 <= mark.camera < len(rig.cameras):
+                raise DiagnosticError(
+                    [
+                        error(
+                            "E616",
+                            f"landmark `{args.name}` names no camera of the rig",
+                            mark.where("camera"),
+                            "needs `camera: INDEX`",
+                        )
+                    ]
+                )
+            mask = show.camera_region(rig, mark.camera, mark.bbox, args.width)
+    except DiagnosticError as exc:
+        return emit(args, exc.diagnostics, Sources())
+    text = args.name if not mark.label else f"{args.name}: {mark.label}"
+    write_atomic(args.output, encode(show.highlight(panorama, mask, text), args.output))
+    return EXIT_OK
