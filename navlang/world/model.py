@@ -81,13 +81,21 @@ class PoseGraph:
 @dataclass(frozen=True)
 class OccupancyMap:
     """A ROS map_server map. `grid` is (rows, cols) int8 with row 0 the *bottom* row of the
-    image (cell (0, 0) is the lower-left pixel): 100 occupied, 0 free, -1 unknown."""
+    image (cell (0, 0) is the lower-left pixel): 100 occupied, 0 free, -1 unknown (`scale`
+    and `raw` modes also give values in between). `origin` is (x, y, yaw) of the lower-left
+    corner of cell (0, 0) in frame coordinates; `navlang.world.occupancy` has the
+    world <-> cell transforms."""
 
     source: Path
     image: Path
     resolution: float
     origin: tuple[float, float, float]
     grid: Any
+    negate: bool = False
+    occupied_thresh: float = 0.65
+    free_thresh: float = 0.196
+    mode: str = "trinary"
+    warnings: tuple[Diagnostic, ...] = ()
 
 
 @dataclass(frozen=True)

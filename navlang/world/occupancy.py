@@ -1,0 +1,357 @@
+"""ROS map_server / Nav2 occupancy maps: the YAML, the image, and world <-> cell transforms.
+
+Cell values follow Nav2's map_io: with shade s in [0, 1] (channel mean, 1 = white) and
+p = 1 - s (p = s with `negate: 1`): trinary gives 100 where p > occupied_thresh, 0 where
+p < free_thresh, else -1; scale gives the same ends and rint(100 (p - free) / (occ - free))
+between them (transparent pixels -1); raw gives round(255 s) where that is 0..100, else -1.
+Grid row 0 is the bottom row of the image, so cell (0, 0) is the lower-left pixel, whose
+lower-left corner sits at `origin` (x, y), rotated by the origin yaw.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from navlang.diagnostics import Diagnostic, DiagnosticError, Sink, error, suggestion_help, warning
+from navlang.source import SourceFile, Span
+from navlang.world.files import display_name, read_bytes, read_text
+from navlang.world.imagesize import declared_size
+from navlang.world.model import OccupancyMap
+
+MAX_SIDE = 20_000
+REQUIRED = ("image", "resolution", "origin")
+OPTIONAL = ("negate", "occupied_thresh", "free_thresh", "mode")
+MODES = ("trinary", "scale", "raw")
+HEADER_BYTES = 1 << 18
+
+
+def load_map(path: Path) -> OccupancyMap:
+    """Read a map YAML and its image. Raises `DiagnosticError` naming file and line."""
+    display = display_name(path)
+    source = SourceFile(display, read_text(path, display))
+    reader = _YamlReader(source)
+    settings = reader.settings()
+    image_path = _image_path(path, settings["image"])
+    grid = _grid(image_path, settings, reader.where("image"), path.parent)
+    return OccupancyMap(
+        source=path,
+        image=image_path,
+        resolution=settings["resolution"],
+        origin=settings["origin"],
+        grid=grid,
+        negate=settings["negate"],
+        occupied_thresh=settings["occupied_thresh"],
+        free_thresh=settings["free_thresh"],
+        mode=settings["mode"],
+        warnings=tuple(reader.warnings),
+    )
+
+
+def _image_path(yaml_path: Path, name: str) -> Path:
+    image = Path(name)
+    return image if image.is_absolute() else yaml_path.parent / image
+
+
+class _YamlReader:
+    def __init__(self, source: SourceFile) -> None:
+        self.source = source
+        self.sink = Sink()
+        self.warnings: list[Diagnostic] = []
+        self.document: Any = None
+
+    def where(self, key: str) -> Span | None:
+        doc: Any = self.document
+        if not isinstance(doc, dict) or key not in doc:
+            return None
+        line0, col0 = self.document.lc.value(key)
+        return _line_span(self.source, line0 + 1, col0)
+
+    def _key(self, key: str) -> Span:
+        line0, col0 = self.document.lc.key(key)
+        return _line_span(self.source, line0 + 1, col0, len(str(key)))
+
+    def _bad(self, key: str, message: str, label: str = "") -> None:
+        span = self.where(key)
+        if span is None:
+            self.sink.add(error("E322", message, file=self.source.name))
+        else:
+            self.sink.add(error("E322", message, span, label))
+
+    def settings(self) -> dict[str, Any]:
+        from ruamel.yaml.error import MarkedYAMLError, YAMLError
+
+        from navlang.world.landmarks import round_trip_yaml
+
+        try:
+            self.document = round_trip_yaml().load(self.source.text)
+        except MarkedYAMLError as exc:
+            mark = exc.problem_mark or exc.context_mark
+            problem = (exc.problem or exc.context or "cannot parse").strip()
+            message = f"map YAML is not valid: {problem}"
+            if mark is None:
+                raise DiagnosticError([error("E320", message, file=self.source.name)]) from None
+            span = _line_span(self.source, mark.line + 1, mark.column, 1)
+            raise DiagnosticError([error("E320", message, span)]) from None
+        except YAMLError as exc:
+            message = f"map YAML is not valid: {exc}"
+            raise DiagnosticError([error("E320", message, file=self.source.name)]) from None
+        doc = self.document
+        if not isinstance(doc, dict):
+            raise DiagnosticError(
+                [
+                    error(
+                        "E320",
+                        "map YAML must be a mapping of keys to values",
+                        file=self.source.name,
+                    )
+                ]
+            )
+        for key in REQUIRED:
+            if key not in doc:
+                self.sink.add(
+                    error(
+                        "E321",
+                        f"map YAML has no `{key}`",
+                        file=self.source.name,
+                        help="a ROS map YAML needs `image`, `resolution` and `origin`",
+                    )
+                )
+        for key in doc:
+            if key not in REQUIRED + OPTIONAL:
+                self.warnings.append(
+                    warning(
+                        "W320",
+                        f"unknown key `{key}` in the map YAML is ignored",
+                        self._key(key),
+                        "not a map_server key",
+                        help=suggestion_help(str(key), REQUIRED + OPTIONAL),
+                    )
+                )
+        out: dict[str, Any] = {
+            "image": self._image(doc.get("image")),
+            "resolution": self._resolution(doc.get("resolution")),
+            "origin": self._origin(doc.get("origin")),
+            "negate": self._negate(doc.get("negate", 0)),
+            "occupied_thresh": self._threshold("occupied_thresh", doc.get("occupied_thresh", 0.65)),
+            "free_thresh": self._threshold("free_thresh", doc.get("free_thresh", 0.196)),
+            "mode": self._mode(doc.get("mode", "trinary")),
+        }
+        if not self.sink.has_errors and out["free_thresh"] > out["occupied_thresh"]:
+            self._bad(
+                "free_thresh",
+                f"`free_thresh` ({out['free_thresh']:g}) is above `occupied_thresh` "
+                f"({out['occupied_thresh']:g})",
+                "must not exceed `occupied_thresh`",
+            )
+        self.sink.raise_if_errors()
+        return out
+
+    def _image(self, value: Any) -> str:
+        if value is not None and (not isinstance(value, str) or not value.strip()):
+            self._bad("image", "`image` must be a file name", f"found {_kind(value)}")
+        return str(value or "")
+
+    def _resolution(self, value: Any) -> float:
+        if value is None:
+            return 0.0
+        if not _is_number(value) or not math.isfinite(value):
+            self._bad(
+                "resolution",
+                "`resolution` must be a number (metres per pixel)",
+                f"found {_kind(value)}",
+            )
+            return 0.0
+        if value <= 0:
+            self._bad(
+                "resolution", f"`resolution` must be positive, not {value:g}", "metres per pixel"
+            )
+        return float(value)
+
+    def _origin(self, value: Any) -> tuple[float, float, float]:
+        if value is None:
+            return (0.0, 0.0, 0.0)
+        ok = (
+            isinstance(value, list)
+            and len(value) == 3
+            and all(_is_number(x) and math.isfinite(x) for x in value)
+        )
+        if not ok:
+            self._bad(
+                "origin",
+                "`origin` must be `[x, y, yaw]` (3 finite numbers)",
+                f"found {_kind(value)}",
+            )
+            return (0.0, 0.0, 0.0)
+        return (float(value[0]), float(value[1]), float(value[2]))
+
+    def _negate(self, value: Any) -> bool:
+        if value in (0, 1) and not isinstance(value, float):
+            return bool(value)
+        self._bad("negate", "`negate` must be 0 or 1", f"found {_kind(value)}")
+        return False
+
+    def _threshold(self, key: str, value: Any) -> float:
+        if not _is_number(value) or not 0.0 <= value <= 1.0:
+            self._bad(key, f"`{key}` must be a number from 0 to 1", f"found {_kind(value)}")
+            return 0.0
+        return float(value)
+
+    def _mode(self, value: Any) -> str:
+        if value in MODES:
+            return str(value)
+        self._bad("mode", "`mode` must be `trinary`, `scale` or `raw`", f"found {_kind(value)}")
+        return "trinary"
+
+
+def _line_span(source: SourceFile, line: int, column0: int, length: int = 0) -> Span:
+    line = max(1, min(line, source.line_count))
+    text = source.line_text(line)
+    if not length:
+        value = text[column0:]
+        cut = value.find(" #")
+        length = len((value[:cut] if cut >= 0 else value).rstrip())
+    start = source.line_starts[line - 1] + min(column0, len(text))
+    return source.span(start, start + max(1, length))
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def _kind(value: Any) -> str:
+    if isinstance(value, bool):
+        return "a boolean"
+    if _is_number(value):
+        return f"`{value:g}`"
+    if isinstance(value, str):
+        return f"`{value}`"
+    if isinstance(value, list):
+        return f"a list of {len(value)}"
+    if value is None:
+        return "nothing"
+    return "a mapping" if isinstance(value, dict) else f"a {type(value).__name__}"
+
+
+def _grid(
+    image: Path, settings: dict[str, Any], where: Span | None, folder: Path
+) -> NDArray[np.int8]:
+    shown = display_name(image)
+
+    def fail(message: str, code: str = "E323", **extra: Any) -> DiagnosticError:
+        if where is None:
+            return DiagnosticError([error(code, message, file=shown, **extra)])
+        return DiagnosticError([error(code, message, where, **extra)])
+
+    if not image.is_file():
+        help = None
+        if image.is_absolute() and (folder / image.name).is_file():
+            help = (
+                "`image` is an absolute path; a file of that name is beside the YAML: "
+                f"`image: {image.name}`"
+            )
+        raise fail(f"map image `{shown}` does not exist", help=help)
+    try:
+        data = read_bytes(image, shown)
+    except DiagnosticError as exc:
+        raise fail(exc.diagnostics[0].message) from None
+    size = declared_size(data[:HEADER_BYTES])
+    if size is not None and (size[0] > MAX_SIDE or size[1] > MAX_SIDE):
+        raise fail(
+            f"map image `{shown}` declares {size[0]} x {size[1]} pixels, more than the "
+            f"{MAX_SIDE} x {MAX_SIDE} limit",
+            code="E324",
+        )
+    import cv2
+
+    pixels = cv2.imdecode(np.frombuffer(data, dtype=np.uint8), cv2.IMREAD_UNCHANGED)
+    if pixels is None or pixels.size == 0:
+        raise fail(f"map image `{shown}` cannot be decoded (corrupt or not an image)")
+    if max(pixels.shape[:2]) > MAX_SIDE:
+        raise fail(
+            f"map image `{shown}` has {pixels.shape[1]} x {pixels.shape[0]} pixels, more than "
+            f"the {MAX_SIDE} x {MAX_SIDE} limit",
+            code="E324",
+        )
+    return occupancy_values(
+        pixels,
+        settings["mode"],
+        settings["negate"],
+        settings["occupied_thresh"],
+        settings["free_thresh"],
+    )
+
+
+def occupancy_values(
+    pixels: NDArray[Any], mode: str, negate: bool, occupied: float, free: float
+) -> NDArray[np.int8]:
+    """Occupancy values of a decoded image (OpenCV layout: rows top-down, BGR[A]), bottom row
+    first."""
+    full = float(np.iinfo(pixels.dtype).max) if pixels.dtype.kind in "ui" else 1.0
+    alpha = None
+    if pixels.ndim == 3:
+        if pixels.shape[2] in (2, 4):
+            alpha = pixels[:, :, -1]
+            pixels = pixels[:, :, :-1]
+        shade = pixels.astype(np.float64).mean(axis=2) / full
+    else:
+        shade = pixels.astype(np.float64) / full
+    if mode == "raw":
+        value = np.round(shade * 255.0)
+        grid = np.where((value >= 0) & (value <= 100), value, -1)
+    else:
+        p = shade if negate else 1.0 - shade
+        between: NDArray[Any]
+        if mode == "scale":
+            span = occupied - free
+            between = np.rint((p - free) / span * 100.0) if span > 0 else np.full(p.shape, 100.0)
+        else:
+            between = np.full(p.shape, -1.0)
+        grid = np.where(p > occupied, 100.0, np.where(p < free, 0.0, between))
+        if mode == "scale" and alpha is not None:
+            # Nav2: a pixel that is not fully opaque is unknown in scale mode
+            grid = np.where(alpha < np.iinfo(alpha.dtype).max, -1.0, grid)
+    return np.ascontiguousarray(np.flipud(grid).astype(np.int8))
+
+
+# --- transforms ---------------------------------------------------------------------------
+
+
+def _rotation(yaw: float) -> NDArray[np.float64]:
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([[c, -s], [s, c]])
+
+
+def world_to_cell(grid_map: OccupancyMap, xy: NDArray[Any]) -> NDArray[np.int64]:
+    """(n, 2) frame coordinates -> (n, 2) int64 (row, col) of the cell holding each point,
+    row 0 at the bottom. Points off the map give rows/cols outside the grid."""
+    x0, y0, yaw = grid_map.origin
+    local = (np.asarray(xy, dtype=np.float64).reshape(-1, 2) - (x0, y0)) @ _rotation(yaw)
+    cols = np.floor(local[:, 0] / grid_map.resolution)
+    rows = np.floor(local[:, 1] / grid_map.resolution)
+    return np.column_stack((rows, cols)).astype(np.int64)
+
+
+def cell_to_world(
+    grid_map: OccupancyMap, rows: NDArray[Any], cols: NDArray[Any]
+) -> NDArray[np.float64]:
+    """Frame coordinates (n, 2) of the centres of cells (row, col)."""
+    x0, y0, yaw = grid_map.origin
+    local = np.column_stack(
+        (
+            (np.asarray(cols, dtype=np.float64).ravel() + 0.5) * grid_map.resolution,
+            (np.asarray(rows, dtype=np.float64).ravel() + 0.5) * grid_map.resolution,
+        )
+    )
+    return local @ _rotation(yaw).T + (x0, y0)
+
+
+def inside(grid_map: OccupancyMap, cells: NDArray[Any]) -> NDArray[np.bool_]:
+    """Which (row, col) pairs lie on the grid."""
+    rows, cols = grid_map.grid.shape
+    c = np.asarray(cells).reshape(-1, 2)
+    return (c[:, 0] >= 0) & (c[:, 0] < rows) & (c[:, 1] >= 0) & (c[:, 1] < cols)
