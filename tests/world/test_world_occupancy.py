@@ -195,7 +195,7 @@ def test_absurd_declared_size_fails_fast(tmp_path: Path) -> None:
         )
     ]
     png = np.full((1, 1), 254, np.uint8)
-    ok, data = cv2.imencode(".png", png)
+    _, data = cv2.imencode(".png", png)
     header = bytearray(data.tobytes())
     header[16:24] = (30000).to_bytes(4, "big") + (5).to_bytes(4, "big")
     (tmp_path / "huge.png").write_bytes(bytes(header))
