@@ -20,6 +20,7 @@ from navlang.report import Sources
 if TYPE_CHECKING:
     from navlang.compile.execute import StartFrom
     from navlang.compile.path import CompiledPath
+    from navlang.lang.motion import MotionGraph
     from navlang.lang.names import LandmarkTable
     from navlang.roadmap.model import Roadmap
     from navlang.world.model import World, WorldConfig
@@ -39,7 +40,11 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     parser.add_argument("--world", help="world.toml (or its folder); default: found upward")
     parser.add_argument("-o", "--output", help="output file (one program only); - for stdout")
     parser.add_argument("--out-dir", help="write the path files under this folder")
-    parser.add_argument("--format", choices=FORMATS, default="json", help="path file format")
+    # Not `dest="format"`: common.py reads `args.format` as the diagnostic format on commands
+    # whose output is diagnostics.
+    parser.add_argument(
+        "--format", dest="path_format", choices=FORMATS, default="json", help="path file format"
+    )
     parser.add_argument("--graph", help="compile a motion-graph JSON (from `navlang graph`)")
     parser.add_argument(
         "--from",
@@ -124,6 +129,7 @@ class Session:
         from navlang.lang.reader import read_source
 
         found: list[Diagnostic] = []
+        graph: MotionGraph | None
         entry = self.world_of(program)
         if entry is None:
             found.append(
@@ -178,10 +184,10 @@ def run(args: argparse.Namespace) -> int:
         diagnostics.extend(outcome.diagnostics)
         if outcome.path is None or outcome.world is None:
             continue
-        target = _output(args, program, base, SUFFIXES[args.format])
+        target = _output(args, program, base, SUFFIXES[args.path_format])
         folder = Path.cwd() if target is None else target.parent
         context = WriteContext(relative(program, folder), relative(outcome.world, folder))
-        text = WRITERS[args.format](outcome.path, context)
+        text = WRITERS[args.path_format](outcome.path, context)
         if target is None:
             sys.stdout.write(text)
             continue

@@ -13,7 +13,7 @@ import difflib
 from pathlib import Path
 
 from navlang.cli.common import EXIT_INPUT, EXIT_OK, UsageError, add_common, write_atomic
-from navlang.cli.compile import Outcome, Session, find_programs, relative
+from navlang.cli.compile import Session, find_programs, relative
 from navlang.diagnostics import Sink
 from navlang.report import render, summary_line
 
@@ -46,14 +46,10 @@ def run(args: argparse.Namespace) -> int:
     session = Session(args.world, None, args.max_steps)
     passed = failed = blessed = 0
     for program, _, _ in find_programs(args.paths):
-        expected = [
-            program.with_name(program.name.removesuffix(".nav") + s)
-            for s in (PATH_SUFFIX, STDERR_SUFFIX)
-        ]
+        expected = expected_files(program)
         if not any(p.is_file() for p in expected):
             continue
-        outcome = session.compile(program, program.name)
-        target, actual = _actual(outcome, session, program, expected)
+        target, actual = actual_output(session, program)
         old = target.read_text(encoding="utf-8") if target.is_file() else None
         if old == actual:
             passed += 1
@@ -85,12 +81,19 @@ def run(args: argparse.Namespace) -> int:
     return EXIT_INPUT if failed else EXIT_OK
 
 
-def _actual(
-    outcome: Outcome, session: Session, program: Path, expected: list[Path]
-) -> tuple[Path, str]:
-    """The expected file this outcome is compared with, and its actual text."""
+def expected_files(program: Path) -> list[Path]:
+    """`X.path.json` and `X.stderr` beside `X.nav`."""
+    stem = program.name.removesuffix(".nav")
+    return [program.with_name(stem + suffix) for suffix in (PATH_SUFFIX, STDERR_SUFFIX)]
+
+
+def actual_output(session: Session, program: Path) -> tuple[Path, str]:
+    """Compile `program` (named by its file name alone) and return the expected file its
+    outcome is compared with and the actual text: the path file, or the diagnostics."""
     from navlang.compile.writers import WriteContext, write_json
 
+    expected = expected_files(program)
+    outcome = session.compile(program, program.name)
     if outcome.path is not None and outcome.world is not None:
         folder = program.parent
         context = WriteContext(program.name, relative(outcome.world, folder))
