@@ -1,0 +1,329 @@
+"""The roadmap view of the paper (Figs. 6 and 8) as a scene: map, grid, roadmap, landmarks,
+and optionally a compiled path coloured by command, with its legend."""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from navlang.compile.path import CompiledPath, Segment
+from navlang.lang.motion import Kind, MotionGraph
+from navlang.render import layout, palette
+from navlang.render.lanes import Lanes
+from navlang.render.layout import Row, Swatch
+from navlang.render.project import Plane, known_extent, map_raster
+from navlang.render.scene import RGB, Item, Line, Marker, Point, Polygon, Scene, Shape, View
+from navlang.roadmap.model import ADDED, POSE_GRAPH, Roadmap
+from navlang.world.model import World
+
+Array = npt.NDArray[np.float64]
+Key = tuple[int, int]  # (line, column) of a command
+COLOURED = (Kind.GOTO, Kind.STOP)
+PAD = 1.0  # metres of plane around everything drawn
+MAX_COMMAND_ROWS = 24
+PATH_WIDTH = 4.5
+LANE_PX = PATH_WIDTH + 1.5  # sideways step between traversals of the same edge
+ARROW_PX = 9.0
+POSE_EDGE = Swatch(palette.POSE_GRAPH_EDGE, width=1.6)
+ADDED_EDGE = Swatch(palette.ADDED_EDGE, width=1.2, dash=(5.0, 3.0))
+START = Swatch(palette.TEXT, shape=Shape.CIRCLE, fill=palette.BACKGROUND, size=8.0)
+STOP = Swatch(palette.TEXT, shape=Shape.SQUARE, fill=palette.TEXT, size=6.5)
+LANDMARK = Swatch(palette.BACKGROUND, shape=Shape.DIAMOND, fill=palette.LANDMARK, size=5.0)
+AVOID = Swatch(palette.AVOIDED, width=2.0, dash=(6.0, 4.0))
+MIN_AVOID_RADIUS = 0.4  # metres: an `avoid` without `within` still gets a visible ring
+
+
+@dataclass(frozen=True)
+class Command:
+    """The executed segments of one source command and the colour they are drawn in."""
+
+    line: int
+    column: int
+    text: str
+    segments: tuple[Segment, ...]
+    colour: RGB
+
+    @property
+    def moves(self) -> bool:
+        return any(s.end != s.start for s in self.segments)
+
+    def legend_text(self) -> str:
+        text = f"{self.line}:{self.column} {self.text}"
+        loops = [s.iterations for s in self.segments if s.iterations]
+        if not loops:
+            return text
+        if len(loops) > 4:
+            return f"{text} ({len(loops)} iterations)"
+        shown = ", ".join(_iteration(it) for it in loops)
+        return f"{text} (iteration{'s' if len(loops) > 1 else ''} {shown})"
+
+
+@dataclass(frozen=True)
+class Avoided:
+    name: str
+    centre: Point
+    radius: float
+
+
+def roadmap_scene(world: World, roadmap: Roadmap, *, title: str) -> Scene:
+    """Fig. 6: the roadmap over the map, with the landmarks."""
+    return _scene(world, roadmap, None, None, title)
+
+
+def path_scene(
+    world: World,
+    roadmap: Roadmap,
+    path: CompiledPath,
+    *,
+    title: str,
+    graph: MotionGraph | None = None,
+) -> Scene:
+    """Fig. 8: the compiled path over the roadmap, one colour per command. With the program's
+    `graph`, colours follow source order (as in the motion-graph picture) and the regions its
+    `avoid`s keep the path out of are drawn."""
+    return _scene(world, roadmap, path, graph, title)
+
+
+def command_colours(graph: MotionGraph | None, path: CompiledPath | None) -> dict[Key, RGB]:
+    """The colour of each `go to`/`stop at`, by source position, so the path picture and the
+    motion-graph picture agree. `start at` has none (the start marker shows it). Without the
+    graph, the path's executed commands stand in for the program's."""
+    if graph is not None:
+        keys = {(n.span.line, n.span.column) for n in graph.nodes if n.kind in COLOURED}
+    elif path is not None:
+        keys = {(s.line, s.column) for s in path.segments if not _is_start(s)}
+    else:
+        keys = set()
+    return {key: palette.segment_colour(i) for i, key in enumerate(sorted(keys))}
+
+
+def commands(path: CompiledPath, colours: dict[Key, RGB]) -> list[Command]:
+    """Segments grouped by their source command, in order of first execution."""
+    groups: dict[Key, list[Segment]] = {}
+    for segment in path.segments:
+        groups.setdefault((segment.line, segment.column), []).append(segment)
+    return [
+        Command(
+            line, column, group[0].command, tuple(group), colours.get((line, column), palette.TEXT)
+        )
+        for (line, column), group in groups.items()
+    ]
+
+
+def _scene(
+    world: World,
+    roadmap: Roadmap,
+    path: CompiledPath | None,
+    graph: MotionGraph | None,
+    title: str,
+) -> Scene:
+    plane = Plane.facing(world.up)
+    nodes = plane.project(roadmap.positions)
+    waypoints = plane.project([w.position for w in path.waypoints] if path else [])
+    avoided = _avoided(world, roadmap, graph, nodes)
+    listed = commands(path, command_colours(graph, path)) if path is not None else []
+    lo, hi = _bounds(world, plane, nodes, waypoints, avoided)
+    step = layout.grid_step(layout.scale_for(lo, hi))
+    rows = _legend_rows(world, roadmap, path, listed, title, bool(avoided), step)
+    page = layout.fit(lo, hi, layout.panel_height(rows))
+    view = page.view
+
+    items: list[Item] = [layout.grid(page, step)]
+    if world.map is not None:
+        items.append(map_raster(world.map, plane))
+    items.extend(_roadmap_items(roadmap, nodes))
+    items.extend(_ring(a) for a in avoided)
+    if path is not None:
+        items.extend(_path_items(path, listed, waypoints, view))
+    landmarks = _landmark_points(world, roadmap, nodes)
+    if landmarks:
+        items.append(_marker(LANDMARK, tuple(p for _, p in landmarks), "landmark", 1.5))
+    ends = [_pt(waypoints[-1]), _pt(waypoints[0])] if len(waypoints) else []
+    if ends:
+        items.append(_marker(STOP, (ends[0],), "stop", 2.5))
+        items.append(_marker(START, (ends[1],), "start", 2.5))
+    labels = layout.Labels(
+        page, [view.to_px(p) for _, p in landmarks] + [view.to_px(p) for p in ends]
+    )
+    items.extend(labels.place(p, name, layout.TEXT_SIZE, palette.LANDMARK) for name, p in landmarks)
+    items.extend(layout.scale_bar(page))
+    items.extend(layout.legend(page, rows))
+    return Scene(view, palette.BACKGROUND, tuple(items), title)
+
+
+def _pt(p: Array) -> Point:
+    return (float(p[0]), float(p[1]))
+
+
+def _iteration(iterations: tuple[int, ...]) -> str:
+    return ".".join(str(i) for i in iterations)
+
+
+def _is_start(segment: Segment) -> bool:
+    return segment.command.startswith(Kind.START.value + " ")
+
+
+def _bounds(
+    world: World, plane: Plane, nodes: Array, waypoints: Array, avoided: list[Avoided]
+) -> tuple[Point, Point]:
+    chunks = [nodes, waypoints]
+    if world.map is not None:
+        extent = known_extent(world.map, plane)
+        if extent is not None:
+            chunks.append(extent)
+    for a in avoided:
+        (u, v), r = a.centre, a.radius
+        chunks.append(np.array([[u - r, v - r], [u + r, v + r]]))
+    points = np.vstack(chunks)
+    if len(points) == 0:
+        points = np.zeros((1, 2))
+    return _pt(points.min(axis=0) - PAD), _pt(points.max(axis=0) + PAD)
+
+
+def _roadmap_items(roadmap: Roadmap, nodes: Array) -> list[Item]:
+    a, b, kinds = roadmap.edge_arrays()
+    items: list[Item] = []
+    for kind, swatch, role in ((ADDED, ADDED_EDGE, "added"), (POSE_GRAPH, POSE_EDGE, "pose-graph")):
+        chosen = kinds == kind
+        parts = tuple(
+            (_pt(nodes[i]), _pt(nodes[j])) for i, j in zip(a[chosen], b[chosen], strict=True)
+        )
+        if parts:
+            items.append(
+                Line(parts, swatch.colour, swatch.width, dash=swatch.dash, role=f"roadmap-{role}")
+            )
+    if len(nodes):
+        items.append(
+            Marker(tuple(_pt(p) for p in nodes), Shape.CIRCLE, 2.2, palette.NODE, role="node")
+        )
+    return items
+
+
+def _path_items(
+    path: CompiledPath, listed: list[Command], waypoints: Array, view: View
+) -> list[Item]:
+    """One line per executed segment in execution order, titled with its command and loop
+    iteration, with an arrowhead halfway along; repeated edges get side-by-side lanes."""
+    colours = {(c.line, c.column): c.colour for c in listed}
+    lanes = Lanes(LANE_PX / view.scale)
+    lines: list[Item] = []
+    arrows: list[Item] = []
+    for segment in path.segments:
+        if segment.end == segment.start:
+            continue
+        colour = colours[(segment.line, segment.column)]
+        span = range(segment.start, segment.end + 1)
+        points = lanes.offset(
+            [path.waypoints[i].node for i in span], [_pt(waypoints[i]) for i in span]
+        )
+        title = f"{segment.line}:{segment.column} {segment.command}"
+        if segment.iterations:
+            title += f" (iteration {_iteration(segment.iterations)})"
+        lines.append(Line((points,), colour, PATH_WIDTH, title=title, role="segment"))
+        arrow = _arrowhead([view.to_px(p) for p in points], colour)
+        if arrow is not None:
+            arrows.append(arrow)
+    return lines + arrows
+
+
+def _arrowhead(points: list[Point], colour: RGB) -> Polygon | None:
+    """A triangle at half the polyline's length (pixels), pointing the way it is driven."""
+    lengths = [math.dist(a, b) for a, b in itertools.pairwise(points)]
+    left = sum(lengths) / 2
+    if left < 2 * ARROW_PX:
+        return None
+    edge = 0
+    while edge < len(lengths) - 1 and left > lengths[edge]:
+        left -= lengths[edge]
+        edge += 1
+    (x0, y0), (x1, y1), length = points[edge], points[edge + 1], lengths[edge]
+    ux, uy = (x1 - x0) / length, (y1 - y0) / length
+    x, y, r = x0 + ux * left, y0 + uy * left, ARROW_PX
+    tip = (x + ux * r, y + uy * r)
+    back_left = (x - ux * r - uy * r * 0.8, y - uy * r + ux * r * 0.8)
+    back_right = (x - ux * r + uy * r * 0.8, y - uy * r - ux * r * 0.8)
+    return Polygon((tip, back_left, back_right), colour, palette.BACKGROUND, 1.2, role="direction")
+
+
+def _landmark_points(world: World, roadmap: Roadmap, nodes: Array) -> list[tuple[str, Point]]:
+    return [
+        (name, _pt(nodes[roadmap.index(world.landmarks[name].node)]))
+        for name in sorted(world.landmarks)
+        if roadmap.has_node(world.landmarks[name].node)
+    ]
+
+
+def _avoided(
+    world: World, roadmap: Roadmap, graph: MotionGraph | None, nodes: Array
+) -> list[Avoided]:
+    """Every distinct (landmark, radius) the program avoids, sorted."""
+    if graph is None:
+        return []
+    found: set[tuple[str, float]] = set()
+    for node in graph.nodes:
+        if node.kind in (Kind.AVOID, Kind.AVOID_BEGIN) and node.landmark is not None:
+            landmark = world.landmarks.get(node.landmark)
+            if landmark is not None and roadmap.has_node(landmark.node):
+                found.add((node.landmark, node.radius or 0.0))
+    return [
+        Avoided(
+            name,
+            _pt(nodes[roadmap.index(world.landmarks[name].node)]),
+            max(radius, MIN_AVOID_RADIUS),
+        )
+        for name, radius in sorted(found)
+    ]
+
+
+def _ring(avoided: Avoided) -> Line:
+    steps = 64
+    (u, v), r = avoided.centre, avoided.radius
+    ring = tuple(
+        (u + r * math.cos(2 * math.pi * k / steps), v + r * math.sin(2 * math.pi * k / steps))
+        for k in range(steps + 1)
+    )
+    title = f"avoid {avoided.name}" + (f" within {avoided.radius:g} m")
+    return Line((ring,), AVOID.colour, AVOID.width, dash=AVOID.dash, title=title, role="avoid")
+
+
+def _marker(swatch: Swatch, points: tuple[Point, ...], role: str, width: float) -> Marker:
+    shape = swatch.shape or Shape.CIRCLE
+    return Marker(points, shape, swatch.size, swatch.fill, swatch.colour, width, role=role)
+
+
+def _legend_rows(
+    world: World,
+    roadmap: Roadmap,
+    path: CompiledPath | None,
+    listed: list[Command],
+    title: str,
+    avoided: bool,
+    grid_step: float,
+) -> list[Row]:
+    rows = [Row(title, bold=True)]
+    pose = int(np.count_nonzero(roadmap.kinds == POSE_GRAPH) // 2)
+    added = int(np.count_nonzero(roadmap.kinds == ADDED) // 2)
+    rows.append(Row(f"{roadmap.node_count} nodes, {roadmap.edge_count} edges"))
+    if path is not None:
+        rows.append(Row(path.summary()))
+        for command in listed[:MAX_COMMAND_ROWS]:
+            still = _is_start(command.segments[0]) and not command.moves
+            swatch = START if still else Swatch(command.colour)
+            rows.append(Row(command.legend_text(), swatch))
+        if len(listed) > MAX_COMMAND_ROWS:
+            rows.append(Row(f"... and {len(listed) - MAX_COMMAND_ROWS} more commands"))
+        rows.append(Row("start", START))
+        rows.append(Row("stop", STOP))
+    rows.append(Row(f"pose-graph edge ({pose})", POSE_EDGE))
+    rows.append(Row(f"added edge ({added})", ADDED_EDGE))
+    rows.append(Row("landmark", LANDMARK))
+    if avoided:
+        rows.append(Row("avoided region", AVOID))
+    if world.map is not None:
+        rows.append(Row("obstacle", Swatch(palette.OCCUPIED, width=8.0)))
+    rows.append(Row(f"grid {grid_step:g} m", Swatch(palette.GRID, width=1.0)))
+    return rows
