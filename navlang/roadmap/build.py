@@ -17,13 +17,15 @@ import numpy as np
 import numpy.typing as npt
 
 from navlang.diagnostics import DiagnosticError, error
-from navlang.roadmap.knn import distances, nearest_pairs
+from navlang.roadmap.knn import index_dtype, nearest
 from navlang.roadmap.model import ADDED, POSE_GRAPH, Roadmap
 from navlang.world.model import OccupancyMap, RoadmapParams, World
 
 # Pose-graph entries are summed with this weight when duplicates merge: an added entry
 # appears at most twice (from both ends' queries), so any sum >= it marks a pose-graph edge.
 _POSE_MARK = 4
+# Rows per block when computing weights.
+_ROW_BLOCK = 1 << 12
 
 
 def build_roadmap(world: World, *, workers: int = -1) -> Roadmap:
@@ -59,17 +61,12 @@ def build_from_arrays(
     self_loops = int(np.count_nonzero(a == b))
     a, b = a[a != b], b[a != b]
 
-    tree = cKDTree(points) if n else None
-    near_i, near_j = (
-        nearest_pairs(points, node_ids, tree, params.k, params.radius, workers)
-        if tree is not None
-        else (np.zeros(0, np.int64), np.zeros(0, np.int64))
-    )
-    indptr, indices, marks = _csr(n, a, b, near_i, near_j)
-    del near_i, near_j
-    kinds = np.where(marks >= _POSE_MARK, POSE_GRAPH, ADDED).astype(np.uint8)
+    near = nearest(points, node_ids, cKDTree(points), params.k, params.radius, workers)
+    indptr, indices, marks = _csr(n, a, b, near)
+    del near
+    kinds = np.full(marks.shape[0], ADDED, dtype=np.uint8)
+    kinds[marks >= _POSE_MARK] = POSE_GRAPH
     del marks
-    rows = np.repeat(np.arange(n, dtype=np.int64), np.diff(indptr))
 
     stats = {
         "pose_graph_edges": 0,
@@ -80,17 +77,40 @@ def build_from_arrays(
         "pose_graph_edges_through_obstacles": 0,
     }
     if occupancy is not None and params.collision_check and indices.size:
-        indptr, indices, kinds, rows = _collision_check(
-            occupancy, params, points, indptr, indices, kinds, rows, stats
+        indptr, indices, kinds = _collision_check(
+            occupancy, params, points, indptr, indices, kinds, stats
         )
-    weights = distances(points[rows], points[indices])
     pose_entries = int(np.count_nonzero(kinds == POSE_GRAPH))
     stats["pose_graph_edges"] = pose_entries // 2
     stats["duplicate_pose_graph_edges_merged"] = int(a.shape[0]) - pose_entries // 2
     stats["added_edges"] = (int(kinds.shape[0]) - pose_entries) // 2
-    roadmap = Roadmap(node_ids, points, indptr, indices, weights, kinds, stats)
-    roadmap.__dict__["rows"] = rows  # the cached property, already computed
-    return roadmap
+    weights = _weights(points, indptr, indices)
+    return Roadmap(node_ids, points, indptr, indices, weights, kinds, stats)
+
+
+def _weights(
+    points: npt.NDArray[np.float64], indptr: npt.NDArray[np.int64], indices: npt.NDArray[np.int64]
+) -> npt.NDArray[np.float64]:
+    """Euclidean length of every entry, by the formula of `knn.distances` (same operations in
+    the same order, so bit-identical), one block of rows at a time on per-axis coordinate
+    arrays so the temporaries stay small and the gathers are 1-D."""
+    axes = np.ascontiguousarray(points.T)
+    counts = np.diff(indptr)
+    weights = np.empty(indices.shape[0], dtype=np.float64)
+    n = indptr.shape[0] - 1
+    for first in range(0, n, _ROW_BLOCK):
+        last = min(n, first + _ROW_BLOCK)
+        lo, hi = int(indptr[first]), int(indptr[last])
+        rows = np.repeat(np.arange(first, last), counts[first:last])
+        cols = indices[lo:hi]
+        x, y, z = (axis.take(rows) - axis.take(cols) for axis in axes)
+        x *= x
+        y *= y
+        z *= z
+        x += y
+        x += z
+        np.sqrt(x, out=weights[lo:hi])
+    return weights
 
 
 def _validated(
@@ -105,9 +125,10 @@ def _validated(
     elif not np.isfinite(points).all():
         bad = int(node_ids[np.flatnonzero(~np.isfinite(points).all(axis=1))[0]])
         problems.append(f"node `{bad}` has a position that is not finite")
-    unique, counts = np.unique(node_ids, return_counts=True)
-    if (counts > 1).any():
-        problems.append(f"vertex id `{int(unique[counts > 1][0])}` appears more than once")
+    if not _increasing(node_ids):
+        unique, counts = np.unique(node_ids, return_counts=True)
+        if (counts > 1).any():
+            problems.append(f"vertex id `{int(unique[counts > 1][0])}` appears more than once")
     if problems:
         raise DiagnosticError(
             [error("E401", f"cannot build the roadmap: {p}", file=source) for p in problems]
@@ -115,12 +136,23 @@ def _validated(
     return node_ids, points, pairs
 
 
+def _increasing(values: npt.NDArray[np.int64]) -> bool:
+    return bool((values[1:] > values[:-1]).all())
+
+
 def _index_pairs(
     node_ids: npt.NDArray[np.int64], pairs: npt.NDArray[np.int64], source: str | None
 ) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64]]:
     """Vertex-id pairs → index pairs (min, max)."""
-    order = np.argsort(node_ids, kind="stable")
-    sorted_ids = node_ids[order]
+    n = node_ids.shape[0]
+    if n and node_ids[0] == 0 and node_ids[-1] == n - 1 and _increasing(node_ids):
+        # Ids 0..n-1 in order, the common case: an id is its index.
+        known = (pairs >= 0) & (pairs < n)
+        if known.all():
+            return np.minimum(pairs[:, 0], pairs[:, 1]), np.maximum(pairs[:, 0], pairs[:, 1])
+    # Files usually list vertices by increasing id: then no sort is needed.
+    order = None if _increasing(node_ids) else np.argsort(node_ids, kind="stable")
+    sorted_ids = node_ids if order is None else node_ids[order]
     where = np.searchsorted(sorted_ids, pairs)
     inside = where < sorted_ids.shape[0]
     known = np.zeros(pairs.shape, dtype=bool)
@@ -136,7 +168,7 @@ def _index_pairs(
                 )
             ]
         )
-    index = order[where]
+    index = where if order is None else order[where]
     return np.minimum(index[:, 0], index[:, 1]), np.maximum(index[:, 0], index[:, 1])
 
 
@@ -144,30 +176,33 @@ def _csr(
     n: int,
     a: npt.NDArray[np.int64],
     b: npt.NDArray[np.int64],
-    near_i: npt.NDArray[np.int64],
-    near_j: npt.NDArray[np.int64],
-) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64], npt.NDArray[np.int32]]:
-    """Symmetric CSR of both edge sets, duplicates merged, rows sorted. `marks` >= _POSE_MARK
-    on pose-graph entries."""
-    from scipy.sparse import coo_matrix
+    near: npt.NDArray[np.signedinteger[Any]],
+) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64], npt.NDArray[np.uint8]]:
+    """Symmetric CSR of both edge sets, duplicates merged, each row sorted; `marks` >=
+    _POSE_MARK on pose-graph entries. Built from sorted sparse matrices whose additions merge
+    rows in linear time: B = K + P (K the k-NN rows, P the pose graph's upper triangle), then
+    B + B^T."""
+    from scipy.sparse import coo_matrix, csr_matrix
 
-    small = np.int32 if n < 2**31 - 1 else np.int64
-    rows = np.concatenate([a, b, near_i, near_j]).astype(small)
-    cols = np.concatenate([b, a, near_j, near_i]).astype(small)
-    marks = np.concatenate(
-        [
-            np.full(2 * a.shape[0], _POSE_MARK, dtype=np.int32),
-            np.ones(2 * near_i.shape[0], dtype=np.int32),
-        ]
-    )
-    matrix: Any = coo_matrix((marks, (rows, cols)), shape=(n, n)).tocsr()
-    del rows, cols, marks
-    matrix.sum_duplicates()  # also sorts each row's columns
-    return (
-        matrix.indptr.astype(np.int64),
-        matrix.indices.astype(np.int64),
-        matrix.data,
-    )
+    small = index_dtype(n)
+    shape = (n, n)
+    present = near >= 0
+    knn_indptr = np.zeros(n + 1, dtype=small)
+    np.cumsum(present.sum(axis=1), out=knn_indptr[1:])
+    knn_cols = near[present].astype(small, copy=False)
+    del present
+    knn = csr_matrix((np.ones(knn_cols.shape[0], np.uint8), knn_cols, knn_indptr), shape=shape)
+    knn.sort_indices()  # per row, in C; rows hold at most k entries
+    pose = coo_matrix(
+        (np.ones(a.shape[0], np.uint8), (a.astype(small), b.astype(small))), shape=shape
+    ).tocsr()
+    pose.data[:] = _POSE_MARK  # duplicates were summed; one mark each
+    both: Any = knn + pose
+    del knn, pose
+    full: Any = both + both.T.tocsr()
+    del both
+    full.sort_indices()
+    return full.indptr.astype(np.int64), full.indices.astype(np.int64), full.data
 
 
 def _collision_check(
@@ -177,14 +212,13 @@ def _collision_check(
     indptr: npt.NDArray[np.int64],
     indices: npt.NDArray[np.int64],
     kinds: npt.NDArray[np.uint8],
-    rows: npt.NDArray[np.int64],
     stats: dict[str, int],
-) -> tuple[
-    npt.NDArray[np.int64], npt.NDArray[np.int64], npt.NDArray[np.uint8], npt.NDArray[np.int64]
-]:
+) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64], npt.NDArray[np.uint8]]:
     """Drop added edges through blocked cells (both directions); count pose-graph ones."""
     from navlang.roadmap.collision import obstacles, segments_blocked
 
+    n = indptr.shape[0] - 1
+    rows = np.repeat(np.arange(n, dtype=np.int64), np.diff(indptr))
     upper = np.flatnonzero(rows < indices)
     hit = segments_blocked(
         obstacles(occupancy, params), points[rows[upper]], points[indices[upper]]
@@ -194,15 +228,13 @@ def _collision_check(
     dropped = upper[hit & ~pose]
     stats["dropped_by_collision_check"] = int(dropped.shape[0])
     if dropped.size == 0:
-        return indptr, indices, kinds, rows
-    n = np.int64(max(indptr.shape[0] - 1, 1))
-    keys = rows * n + indices
-    mirrored = np.searchsorted(keys, indices[dropped] * n + rows[dropped])
+        return indptr, indices, kinds
+    keys = rows * np.int64(n) + indices
+    mirrored = np.searchsorted(keys, indices[dropped] * np.int64(n) + rows[dropped])
     keep = np.ones(indices.shape[0], dtype=bool)
     keep[dropped] = False
     keep[mirrored] = False
-    rows = rows[keep]
-    counts = np.bincount(rows, minlength=indptr.shape[0] - 1)
+    counts = np.bincount(rows[keep], minlength=n)
     new_indptr = np.zeros_like(indptr)
     np.cumsum(counts, out=new_indptr[1:])
-    return new_indptr, indices[keep], kinds[keep], rows
+    return new_indptr, indices[keep], kinds[keep]

@@ -8,9 +8,12 @@ formula, so the edge sets compare exactly.
 
 cKDTree returns its k nearest in an unspecified order among equal distances and computes
 distances its own way, so the query asks for k + 2 points (room for the node itself plus one
-more) a hair beyond the radius and re-ranks them with the exact distance. Only when the last
-returned point is (nearly) as close as the k-th kept one could an unseen point tie with it;
-those rows are redone exactly with a ball query.
+more) a hair beyond the radius. A row is settled by the query alone when the node itself comes
+first, the k-th and (k+1)-th other points are clearly apart, and no kept point is near the
+radius: then the exact distances cannot change which k are kept. Other rows are re-ranked by
+the exact distance and (distance, id); when the last returned point is (nearly) as close as the
+k-th kept one, an unseen point could tie with it, and those rows are redone with a ball query.
+Rows go in chunks, so the temporary arrays stay small whatever n is.
 """
 
 from __future__ import annotations
@@ -23,10 +26,11 @@ import numpy.typing as npt
 
 # Slack between cKDTree's distances and the exact formula: far above float64 rounding of
 # distances (a few ulps), far below any meaningful length.
-_REL = 1e-9
+_REL = 1e-13
 _ABS = 1e-12
-# Points gathered per ball query when re-ranking rows with ties.
+# Points gathered per ball query when re-ranking rows with ties; rows per query chunk.
 _BALL_CHUNK = 1 << 20
+_ROWS = 1 << 13
 
 IntArray = npt.NDArray[np.int64]
 FloatArray = npt.NDArray[np.float64]
@@ -45,64 +49,108 @@ def _slack(d: FloatArray | float) -> Any:
     return d * (1.0 + _REL) + _ABS
 
 
-def nearest_pairs(
+def index_dtype(n: int) -> type[np.signedinteger[Any]]:
+    """The smallest index type for n nodes (int32 halves the memory of big roadmaps)."""
+    return np.int32 if n < 2**31 - 1 else np.int64
+
+
+def nearest(
     positions: FloatArray,
     ids: IntArray,
     tree: Any,
     k: int,
     radius: float,
     workers: int = -1,
-) -> tuple[IntArray, IntArray]:
-    """Directed pairs (i, j): j is one of the k nearest other nodes of i within the radius.
-    Sorted by i, then by (distance, id of j)."""
+) -> npt.NDArray[np.signedinteger[Any]]:
+    """(n, k) node indices: row i holds the k nearest other nodes of i within the radius by
+    the rule, in no particular order, padded with -1 when there are fewer."""
     n = positions.shape[0]
-    empty = np.zeros(0, dtype=np.int64)
-    if k <= 0 or n < 2 or not radius > 0:
-        return empty, empty
+    k = max(k, 0)
+    result = np.full((n, k), -1, dtype=index_dtype(n))
+    if k == 0 or n < 2 or not radius > 0:
+        return result
+    for start in range(0, n, _ROWS):
+        stop = min(n, start + _ROWS)
+        result[start:stop] = _chunk(positions, ids, tree, start, stop, k, radius, workers)
+    return result
+
+
+def _chunk(
+    positions: FloatArray,
+    ids: IntArray,
+    tree: Any,
+    start: int,
+    stop: int,
+    k: int,
+    radius: float,
+    workers: int,
+) -> IntArray:
+    n = positions.shape[0]
     want = min(k + 2, n)
     bound = _slack(radius)
-    kd_dist, found = tree.query(positions, k=want, distance_upper_bound=bound, workers=workers)
-    kd_dist = kd_dist.reshape(n, want)
-    found = found.reshape(n, want)
+    kd_dist, found = tree.query(
+        positions[start:stop], k=want, distance_upper_bound=bound, workers=workers
+    )
+    kd_dist = kd_dist.reshape(stop - start, want)
+    found = found.reshape(stop - start, want)
+    rows = np.arange(start, stop, dtype=np.int64)
+    result = np.full((stop - start, k), -1, dtype=np.int64)
+    if want == k + 2:
+        kth = kd_dist[:, k]
+        kept = kd_dist[:, 1 : k + 1]
+        settled = (
+            (found[:, 0] == rows)
+            & (np.isinf(kth) | (kd_dist[:, k + 1] > _slack(kth)))
+            & ~((kept > radius * (1.0 - _REL) - _ABS) & np.isfinite(kept)).any(axis=1)
+        )
+        result[settled] = np.where(kept[settled] < radius, found[settled, 1 : k + 1], -1)
+    else:
+        settled = np.zeros(stop - start, dtype=bool)
+    redo = np.flatnonzero(~settled)
+    if redo.size:
+        result[redo] = _rerank(
+            positions, ids, tree, rows[redo], kd_dist[redo], found[redo], k, radius, workers
+        )
+    return result
+
+
+def _rerank(
+    positions: FloatArray,
+    ids: IntArray,
+    tree: Any,
+    rows: IntArray,
+    kd_dist: FloatArray,
+    found: IntArray,
+    k: int,
+    radius: float,
+    workers: int,
+) -> IntArray:
+    """The rule on the points the query returned, then ball queries where they may not be
+    enough."""
+    n = positions.shape[0]
+    want = found.shape[1]
     valid = found < n
     cols = np.where(valid, found, 0).astype(np.int64)
-    del found
-    rows = np.arange(n, dtype=np.int64)[:, None]
-    d = distances(positions[:, None, :], positions[cols])
-    candidate = valid & (cols != rows) & (d < radius)
+    d = distances(positions[rows][:, None, :], positions[cols])
+    candidate = valid & (cols != rows[:, None]) & (d < radius)
     d = np.where(candidate, d, np.inf)
     id_key = np.where(candidate, ids[cols], np.iinfo(np.int64).max)
     order = np.lexsort((id_key, d), axis=-1)[:, :k]
-    del id_key
     kept_d = np.take_along_axis(d, order, axis=-1)
-    kept_j = np.take_along_axis(cols, order, axis=-1)
-    del d, cols, order
-    keep = np.isfinite(kept_d)
-
-    # A point the query did not return is at least as far (by cKDTree) as its last one.
-    kth = kept_d[:, -1] if kept_d.shape[1] == k else np.full(n, np.inf)
-    unsure = valid[:, -1] & (kd_dist[:, -1] <= _slack(kth)) if want == k + 2 else None
-    del kd_dist, valid
-    if unsure is None or not unsure.any():
-        pair_rows = np.broadcast_to(rows, keep.shape)[keep]
-        return pair_rows, kept_j[keep]
-
-    redo = np.flatnonzero(unsure)
-    sure = ~unsure
-    keep &= sure[:, None]
-    pair_rows = np.broadcast_to(rows, keep.shape)[keep]
-    pair_cols = kept_j[keep]
-    redo_rows, redo_cols = _exact_rows(
-        positions, ids, tree, redo, np.minimum(_slack(kth[redo]), bound), k, radius, workers
-    )
-    all_rows = np.concatenate([pair_rows, redo_rows])
-    all_cols = np.concatenate([pair_cols, redo_cols])
-    # Restore row order; within a row the order of the concatenation is already right.
-    order = np.argsort(all_rows, kind="stable")
-    return all_rows[order], all_cols[order]
+    result = np.where(np.isfinite(kept_d), np.take_along_axis(cols, order, axis=-1), -1)
+    if result.shape[1] < k:  # fewer nodes than k + 1: the query returned all of them
+        return np.pad(result, ((0, 0), (0, k - result.shape[1])), constant_values=-1)
+    if want == k + 2:
+        # A point the query did not return is at least as far (by cKDTree) as its last one.
+        kth = kept_d[:, -1]
+        unsure = np.flatnonzero(valid[:, -1] & (kd_dist[:, -1] <= _slack(kth)))
+        if unsure.size:
+            reach = np.minimum(_slack(kth[unsure]), _slack(radius))
+            result[unsure] = _ball(positions, ids, tree, rows[unsure], reach, k, radius, workers)
+    return result
 
 
-def _exact_rows(
+def _ball(
     positions: FloatArray,
     ids: IntArray,
     tree: Any,
@@ -111,40 +159,26 @@ def _exact_rows(
     k: int,
     radius: float,
     workers: int,
-) -> tuple[IntArray, IntArray]:
-    """The rule applied to every point within `reach` of each row (ball queries, in chunks
-    of about _BALL_CHUNK points so a big cluster of coincident nodes stays in memory)."""
+) -> IntArray:
+    """The rule on every point within `reach` of each row (ball queries, in chunks of about
+    _BALL_CHUNK points, so a big cluster of coincident nodes stays in memory)."""
     counts = tree.query_ball_point(positions[rows], reach, workers=workers, return_length=True)
     ends = np.cumsum(counts)
     cuts = np.searchsorted(ends, np.arange(0, int(ends[-1]), _BALL_CHUNK), side="right")
     bounds = sorted({0, *cuts.tolist(), rows.shape[0]})
-    out_rows, out_cols = [], []
+    result = np.full((rows.shape[0], k), -1, dtype=np.int64)
     for start, stop in itertools.pairwise(bounds):
-        r, c = _exact_chunk(positions, ids, tree, rows[start:stop], reach[start:stop], k, radius)
-        out_rows.append(r)
-        out_cols.append(c)
-    return np.concatenate(out_rows), np.concatenate(out_cols)
-
-
-def _exact_chunk(
-    positions: FloatArray,
-    ids: IntArray,
-    tree: Any,
-    rows: IntArray,
-    reach: FloatArray,
-    k: int,
-    radius: float,
-) -> tuple[IntArray, IntArray]:
-    lists = tree.query_ball_point(positions[rows], reach)
-    counts = np.fromiter((len(x) for x in lists), dtype=np.int64, count=len(lists))
-    cols = np.fromiter((j for x in lists for j in x), dtype=np.int64, count=int(counts.sum()))
-    owner = np.repeat(rows, counts)
-    d = distances(positions[owner], positions[cols])
-    ok = (cols != owner) & (d < radius)
-    owner, cols, d = owner[ok], cols[ok], d[ok]
-    order = np.lexsort((ids[cols], d, owner))
-    owner, cols = owner[order], cols[order]
-    first = np.searchsorted(owner, owner, side="left")
-    rank = np.arange(owner.shape[0]) - first
-    take = rank < k
-    return owner[take], cols[take]
+        lists = tree.query_ball_point(positions[rows[start:stop]], reach[start:stop])
+        sizes = np.fromiter((len(x) for x in lists), dtype=np.int64, count=len(lists))
+        cols = np.fromiter((j for x in lists for j in x), dtype=np.int64, count=int(sizes.sum()))
+        slot = np.repeat(np.arange(start, stop, dtype=np.int64), sizes)
+        owner = rows[slot]
+        d = distances(positions[owner], positions[cols])
+        ok = (cols != owner) & (d < radius)
+        slot, cols, d = slot[ok], cols[ok], d[ok]
+        order = np.lexsort((ids[cols], d, slot))
+        slot, cols = slot[order], cols[order]
+        rank = np.arange(slot.shape[0]) - np.searchsorted(slot, slot, side="left")
+        take = rank < k
+        result[slot[take], rank[take]] = cols[take]
+    return result

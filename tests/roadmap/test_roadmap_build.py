@@ -11,7 +11,7 @@ from scipy.spatial import cKDTree
 
 from navlang.diagnostics import DiagnosticError
 from navlang.roadmap.build import build_from_arrays
-from navlang.roadmap.knn import nearest_pairs
+from navlang.roadmap.knn import nearest
 from navlang.roadmap.model import Roadmap
 from navlang.world.model import RoadmapParams
 
@@ -51,8 +51,8 @@ def test_ties_at_the_kth_distance_go_to_the_smaller_id() -> None:
     axes = [(1, 0, 0), (0, 1, 0), (-1, 0, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)]
     ids = np.array([50, 17, 3, 9, 5, 12, 8])
     positions = np.array([(0, 0, 0), *axes], dtype=np.float64)
-    rows, cols = nearest_pairs(positions, ids, cKDTree(positions), 3, 1.01)
-    assert ids[cols[rows == 0]].tolist() == [3, 5, 8]
+    near = nearest(positions, ids, cKDTree(positions), 3, 1.01)
+    assert sorted(ids[near[0]].tolist()) == [3, 5, 8]
     compare(ids.tolist(), positions.tolist(), [], k=3, radius=1.01)
 
 

@@ -1,0 +1,200 @@
+"""Roadmap build (Algorithm 1) benchmark: navlang vs the bare kd-tree and vs networkx.
+
+    python benchmarks/bench_roadmap.py                     # n = 1e3, 1e4 (quick)
+    python benchmarks/bench_roadmap.py --sizes 1e3,1e4,1e5,1e6 --repeat 3
+
+For each size, on the same seeded random-walk world (benchmarks/worlds.py), k = 5, radius 1.5,
+no map, medians of --repeat runs:
+  * kd-tree: `cKDTree(points)` + the one k-NN query Algorithm 1 needs (k + 1 nearest, self
+    included, within the radius), same `workers` as navlang — the floor any implementation
+    pays (DECISIONS: roadmap build baseline);
+  * navlang: `build_from_arrays` (pose-graph edges, the exact k-NN rule, symmetric CSR);
+  * networkx: the straightforward script — the same vectorised query, then a Python loop
+    adding pose-graph and k-NN edges to an `nx.Graph` (only up to --networkx-max nodes; larger
+    sizes would take minutes and are reported as skipped);
+  * peak memory of the build (tracemalloc, a separate run) vs the final CSR arrays plus the
+    kd-tree (its arrays as tracemalloc sees them).
+Targets (issue 3): build <= 1.5x kd-tree at 1e6, >= 5x faster than networkx, memory <= 2x.
+"""
+
+from __future__ import annotations
+
+import argparse
+import gc
+import statistics
+import sys
+import time
+import tracemalloc
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from worlds import BenchWorld, random_walk_world
+
+from navlang.roadmap.build import build_from_arrays
+from navlang.roadmap.model import Roadmap
+from navlang.world.model import RoadmapParams
+
+K = 5
+RADIUS = 1.5
+PARAMS = RoadmapParams(k=K, radius=RADIUS)
+TARGET_N = 1_000_000
+
+
+def median_time(run: Callable[[], Any], repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        gc.collect()
+        start = time.perf_counter()
+        run()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def kdtree_baseline(world: BenchWorld, workers: int) -> Any:
+    from scipy.spatial import cKDTree
+
+    tree = cKDTree(world.positions)
+    tree.query(world.positions, k=K + 1, distance_upper_bound=RADIUS, workers=workers)
+    return tree
+
+
+def navlang_build(world: BenchWorld, workers: int) -> Roadmap:
+    return build_from_arrays(world.ids, world.positions, world.edges, PARAMS, workers=workers)
+
+
+def networkx_build(world: BenchWorld, workers: int) -> Any:
+    import networkx as nx
+    from scipy.spatial import cKDTree
+
+    points = world.positions
+    graph = nx.Graph()
+    graph.add_nodes_from(world.ids.tolist())
+    for u, v in world.edges.tolist():
+        if u != v:
+            graph.add_edge(u, v, weight=float(np.linalg.norm(points[u] - points[v])))
+    dist, near = cKDTree(points).query(
+        points, k=K + 1, distance_upper_bound=RADIUS, workers=workers
+    )
+    n = world.n
+    for i, (drow, jrow) in enumerate(zip(dist.tolist(), near.tolist(), strict=True)):
+        for d, j in zip(drow, jrow, strict=True):
+            if j != i and j < n and not graph.has_edge(i, j):
+                graph.add_edge(i, j, weight=d)
+    return graph
+
+
+def traced_peak(run: Callable[[], Any]) -> tuple[int, Any]:
+    gc.collect()
+    tracemalloc.start()
+    try:
+        result = run()
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    return peak, result
+
+
+def tree_bytes(world: BenchWorld) -> int:
+    """Memory the kd-tree keeps, measured the same way as the build's peak."""
+    from scipy.spatial import cKDTree
+
+    gc.collect()
+    tracemalloc.start()
+    try:
+        tree = cKDTree(world.positions)
+        kept, _ = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    del tree
+    return kept
+
+
+def csr_bytes(roadmap: Roadmap) -> int:
+    arrays = (roadmap.indptr, roadmap.indices, roadmap.weights, roadmap.kinds)
+    return sum(int(a.nbytes) for a in arrays)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--sizes", default="1e3,1e4", help="comma-separated node counts")
+    parser.add_argument("--repeat", type=int, default=3, help="runs per measurement (median)")
+    parser.add_argument("--workers", type=int, default=-1, help="cKDTree workers (both sides)")
+    parser.add_argument(
+        "--networkx-max", type=float, default=1e6, help="largest n for the networkx baseline"
+    )
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args(argv)
+    sizes = [int(float(s)) for s in args.sizes.split(",")]
+
+    header = (
+        f"{'n':>9} {'edges':>9} {'kd-tree s':>10} {'navlang s':>10} {'ratio':>6} "
+        f"{'networkx s':>11} {'speed-up':>9} {'peak MB':>8} {'CSR+tree MB':>12} {'ratio':>6}"
+    )
+    print(f"roadmap build, k={K}, radius={RADIUS}, workers={args.workers}, median of {args.repeat}")
+    print(header)
+    verdicts: list[str] = []
+    for n in sizes:
+        world = random_walk_world(n, args.seed)
+        base = median_time(lambda w=world: kdtree_baseline(w, args.workers), args.repeat)
+        ours = median_time(lambda w=world: navlang_build(w, args.workers), args.repeat)
+        peak, roadmap = traced_peak(lambda w=world: navlang_build(w, args.workers))
+        final = csr_bytes(roadmap) + tree_bytes(world)
+        nx_time = None
+        if n <= args.networkx_max:
+            nx_repeat = args.repeat if n <= 1e5 else 1  # ~20 s a run at 1e6
+            nx_time = median_time(lambda w=world: networkx_build(w, args.workers), nx_repeat)
+        nx_text = f"{nx_time:11.3f}" if nx_time is not None else f"{'skipped':>11}"
+        speed = f"{nx_time / ours:8.1f}x" if nx_time is not None else f"{'-':>9}"
+        print(
+            f"{n:>9} {roadmap.edge_count:>9} {base:10.3f} {ours:10.3f} {ours / base:6.2f} "
+            f"{nx_text} {speed} {peak / 1e6:8.1f} {final / 1e6:12.1f} {peak / final:6.2f}"
+        )
+        # The targets are stated for n = 1e6; below it fixed costs dominate, so those sizes
+        # are reported, not judged.
+        judged = n >= TARGET_N
+        verdicts.append(
+            _verdict(
+                judged, f"n={n}: build <= 1.5x kd-tree", ours / base <= 1.5, f"{ours / base:.2f}x"
+            )
+        )
+        if nx_time is not None:
+            verdicts.append(
+                _verdict(
+                    judged,
+                    f"n={n}: >= 5x faster than networkx",
+                    nx_time / ours >= 5,
+                    f"{nx_time / ours:.1f}x",
+                )
+            )
+        verdicts.append(
+            _verdict(
+                judged,
+                f"n={n}: peak memory <= 2x CSR + kd-tree",
+                peak / final <= 2,
+                f"{peak / final:.2f}x",
+            )
+        )
+        del roadmap, world
+    skipped = [n for n in sizes if n > args.networkx_max]
+    if skipped:
+        print(
+            f"networkx baseline skipped for n > {args.networkx_max:g} (minutes per run): "
+            f"{', '.join(str(n) for n in skipped)}"
+        )
+    print("\n".join(verdicts))
+    return 0
+
+
+def _verdict(judged: bool, what: str, ok: bool, value: str) -> str:
+    if not judged:
+        return f"INFO {what} ({value}; the target applies at n >= {TARGET_N:.0e})"
+    return f"{'PASS' if ok else 'FAIL'} {what} ({value})"
+
+
+if __name__ == "__main__":
+    sys.exit(main())
