@@ -8,6 +8,7 @@ camera coordinates is the normalised image point; OpenCV's lens model and K then
 
 from __future__ import annotations
 
+import math
 from functools import cache
 
 import cv2
@@ -79,6 +80,41 @@ def _max_radius(
     matrix = np.array([[fx, 0.0, cx], [0.0, fy, cy], [0.0, 0.0, 1.0]])
     normal = cv2.undistortPoints(border.reshape(-1, 1, 2), matrix, np.array(dist)).reshape(-1, 2)
     return float(np.linalg.norm(normal, axis=1).max()) * 1.05
+
+
+def field_cosine(camera: Camera, radius: float) -> float:
+    """Cosine of the widest angle from the optical axis, seen from the rig origin, at which
+    the camera can see a point of the stitching sphere: the image corners' angle plus the
+    parallax of the camera's offset from the origin."""
+    return _field_cosine(
+        camera.K,
+        camera.dist,
+        camera.width,
+        camera.height,
+        float(np.linalg.norm(centre(camera))),
+        radius,
+    )
+
+
+@cache
+def _field_cosine(
+    k: tuple[float, float, float, float],
+    dist: tuple[float, ...],
+    width: int,
+    height: int,
+    offset: float,
+    radius: float,
+) -> float:
+    fx, fy, cx, cy = k
+    corners = np.array(
+        [[-0.5, -0.5], [width - 0.5, -0.5], [-0.5, height - 0.5], [width - 0.5, height - 0.5]]
+    )
+    if dist:
+        reach = _max_radius(k, dist, width, height)
+    else:
+        reach = float(np.hypot((corners[:, 0] - cx) / fx, (corners[:, 1] - cy) / fy).max())
+    angle = math.atan(reach) + math.asin(min(1.0, offset / radius)) + 1e-3
+    return math.cos(min(math.pi, angle))
 
 
 def project(camera: Camera, points: Array) -> tuple[Array, Mask]:

@@ -15,7 +15,7 @@ import numpy.typing as npt
 
 from navlang.pano import camera as cam
 from navlang.pano import sphere
-from navlang.world.model import Rig
+from navlang.world.model import Camera, Rig
 
 F32 = npt.NDArray[np.float32]
 Index = npt.NDArray[np.intp]
@@ -50,43 +50,45 @@ class RigMaps:
 def build_maps(rig: Rig, directions: npt.NDArray[np.float64]) -> RigMaps:
     """Tables for unit directions (height, width, 3) in reference-camera coordinates."""
     height, width = directions.shape[:2]
-    points = directions * rig.sphere_radius
-    best = np.full((height, width), np.inf)
-    owner = np.full((height, width), -1, dtype=np.int16)
+    flat = directions.reshape(-1, 3)
+    best = np.full(height * width, np.inf)
+    owner = np.full(height * width, -1, dtype=np.int16)
     views: list[CameraView | None] = []
     for index, camera in enumerate(rig.cameras):
-        pixels, valid = cam.project(camera, points)
+        # Only directions inside the camera's cone can land in its image: projecting just
+        # those makes the tables several times cheaper for a ring of cameras.
+        near = np.flatnonzero(
+            flat @ cam.axis(camera) >= cam.field_cosine(camera, rig.sphere_radius)
+        )
+        pixels, valid = cam.project(camera, flat[near] * rig.sphere_radius)
         seen = valid & cam.inside(camera, pixels)
-        if not seen.any():
+        texels, pixels = near[seen], pixels[seen]
+        if not texels.size:
             views.append(None)
             continue
         fx, fy, cx, cy = camera.K
-        score = np.where(
-            seen, ((pixels[..., 0] - cx) / fx) ** 2 + ((pixels[..., 1] - cy) / fy) ** 2, np.inf
-        )
-        better = score < best
-        best = np.where(better, score, best)
-        owner[better] = index
-        rows = np.flatnonzero(seen.any(axis=1))
-        cols = np.flatnonzero(seen.any(axis=0))
-        sub = np.ix_(rows, cols)
-        sub_seen = seen[sub]
-        x = np.clip(pixels[..., 0][sub], 0.0, camera.width - 1.0)
-        y = np.clip(pixels[..., 1][sub], 0.0, camera.height - 1.0)
-        edge = np.minimum(
-            np.minimum(x + 0.5, camera.width - 0.5 - x),
-            np.minimum(y + 0.5, camera.height - 0.5 - y),
-        )
-        views.append(
-            CameraView(
-                rows=rows,
-                cols=cols,
-                map_x=np.where(sub_seen, x, -1.0).astype(np.float32),
-                map_y=np.where(sub_seen, y, -1.0).astype(np.float32),
-                border=np.where(sub_seen, edge, 0.0).astype(np.float32),
-            )
-        )
-    return RigMaps(shape=(height, width), owner=owner, views=tuple(views))
+        score = ((pixels[:, 0] - cx) / fx) ** 2 + ((pixels[:, 1] - cy) / fy) ** 2
+        better = score < best[texels]
+        best[texels[better]] = score[better]
+        owner[texels[better]] = index
+        views.append(_view(camera, texels, pixels, width))
+    return RigMaps(shape=(height, width), owner=owner.reshape(height, width), views=tuple(views))
+
+
+def _view(camera: Camera, texels: Index, pixels: npt.NDArray[np.float64], width: int) -> CameraView:
+    row_of, col_of = np.divmod(texels, width)
+    rows, cols = np.unique(row_of), np.unique(col_of)
+    at = (np.searchsorted(rows, row_of), np.searchsorted(cols, col_of))
+    x = np.clip(pixels[:, 0], 0.0, camera.width - 1.0)
+    y = np.clip(pixels[:, 1], 0.0, camera.height - 1.0)
+    edge = np.minimum(
+        np.minimum(x + 0.5, camera.width - 0.5 - x), np.minimum(y + 0.5, camera.height - 0.5 - y)
+    )
+    map_x = np.full((rows.size, cols.size), -1.0, dtype=np.float32)
+    map_y = np.full((rows.size, cols.size), -1.0, dtype=np.float32)
+    border = np.zeros((rows.size, cols.size), dtype=np.float32)
+    map_x[at], map_y[at], border[at] = x, y, edge
+    return CameraView(rows=rows, cols=cols, map_x=map_x, map_y=map_y, border=border)
 
 
 _CACHE: OrderedDict[tuple[int, int], tuple[Rig, RigMaps]] = OrderedDict()
