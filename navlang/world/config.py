@@ -417,3 +417,13 @@ def _as_matrix(value: list[list[float]] | None) -> tuple[tuple[float, ...], ...]
     if value is None:
         return None
     return tuple(tuple(float(x) for x in row) for row in value)
+
+
+def value_span(path: Path, table: str, key: str) -> Span | None:
+    """Where `table.key`'s value is written in `world.toml`, for later checks (E340)."""
+    display = display_name(path)
+    try:
+        text = read_text(path, display)
+    except DiagnosticError:
+        return None
+    return _Locator(SourceFile(display, text)).value((table, key))

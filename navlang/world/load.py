@@ -1,0 +1,261 @@
+"""`load_world`: the pose graph, map, landmarks and rig of a `world.toml`, checked together.
+
+Positions in the returned `World.posegraph` are in frame coordinates (after
+`map_from_world`); `World.up` is the frame's unit up vector. With a map, `map_from_world`
+must be rigid and take `up` to +z. Each distinct world (same resolved paths, same file
+contents by size and modification time) is loaded once per process.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from navlang.diagnostics import Diagnostic, DiagnosticError, Sink, error
+from navlang.world.config import load_config, value_span
+from navlang.world.landmarks import LandmarkEntry, LandmarkFile, read_landmark_file
+from navlang.world.model import Landmark, OccupancyMap, PoseGraph, Rig, World, WorldConfig
+
+UP_VECTORS = {
+    "z": (0.0, 0.0, 1.0),
+    "-z": (0.0, 0.0, -1.0),
+    "y": (0.0, 1.0, 0.0),
+    "-y": (0.0, -1.0, 0.0),
+    "x": (1.0, 0.0, 0.0),
+    "-x": (-1.0, 0.0, 0.0),
+}
+RIGID_TOLERANCE = 1e-6
+
+_CACHE: dict[tuple[Any, ...], World] = {}
+
+
+def load_world_file(path: Path) -> World:
+    """`load_world(load_config(path))`."""
+    return load_world(load_config(path))
+
+
+def load_world(config: WorldConfig) -> World:
+    """Load and check everything `config` names; raises `DiagnosticError` with every problem."""
+    key = _cache_key(config)
+    cached = _CACHE.get(key)
+    if cached is not None:
+        return cached
+    world = _load(config)
+    _CACHE[key] = world
+    return world
+
+
+def _cache_key(config: WorldConfig) -> tuple[Any, ...]:
+    """Resolved paths with size and modification time of every input, plus the settings, so
+    `a/../a/world.toml` is the same world and an edited file is a new one."""
+    stamps: list[tuple[Any, ...] | None] = []
+    settings: list[Any] = []
+    for item in dataclasses.fields(config):
+        value = getattr(config, item.name)
+        if not isinstance(value, Path):
+            settings.append((item.name, value))
+            continue
+        try:
+            stat = value.stat()
+        except OSError:
+            stamps.append((str(value.resolve()), None))
+        else:
+            stamps.append((str(value.resolve()), stat.st_size, stat.st_mtime_ns))
+    return (tuple(stamps), tuple(settings))
+
+
+def _load(config: WorldConfig) -> World:
+    sink = Sink(limit=10_000)
+    warnings: list[Diagnostic] = []
+    posegraph = _attempt(sink, lambda: _read_posegraph(config))
+    grid_map = _attempt(sink, lambda: _read_map(config)) if config.map else None
+    landmark_file = (
+        _attempt(sink, lambda: read_landmark_file(config.landmarks)) if config.landmarks else None
+    )
+    rig = _attempt(sink, lambda: _read_rig(config.rig)) if config.rig else None
+    rotation, translation, up = _frame(config, grid_map is not None, sink)
+    landmarks: dict[str, Landmark] = {}
+    if posegraph is not None and landmark_file is not None:
+        landmarks = _landmarks(landmark_file, posegraph, rig, sink)
+    sink.raise_if_errors()
+    assert posegraph is not None
+    warnings.extend(posegraph.warnings)
+    if grid_map is not None:
+        warnings.extend(grid_map.warnings)
+    framed = dataclasses.replace(
+        posegraph, positions=posegraph.positions @ rotation.T + translation
+    )
+    return World(
+        config=config,
+        posegraph=framed,
+        landmarks=landmarks,
+        map=grid_map,
+        up=up,
+        warnings=warnings,
+    )
+
+
+def _attempt(sink: Sink, read: Any) -> Any:
+    try:
+        return read()
+    except DiagnosticError as exc:
+        sink.extend(exc.diagnostics)
+        return None
+
+
+def _read_posegraph(config: WorldConfig) -> PoseGraph:
+    from navlang.world.posegraph import read_posegraph
+
+    return read_posegraph(config.posegraph, config.posegraph_format)
+
+
+def _read_map(config: WorldConfig) -> OccupancyMap:
+    from navlang.world.occupancy import load_map
+
+    assert config.map is not None
+    return load_map(config.map)
+
+
+def _read_rig(path: Path | None) -> Rig | None:
+    try:
+        from navlang.world.rig import load_rig
+    except ImportError:  # the rig reader is optional; without it, rigs are not checked
+        return None
+    assert path is not None
+    return load_rig(path)
+
+
+def _frame(
+    config: WorldConfig, has_map: bool, sink: Sink
+) -> tuple[Any, Any, tuple[float, float, float]]:
+    """Rotation part, translation and frame up vector of `map_from_world`."""
+    matrix = np.array(config.map_from_world, dtype=np.float64)
+    rotation, translation = matrix[:3, :3], matrix[:3, 3]
+    up_world = np.array(UP_VECTORS[config.up])
+    up = rotation @ up_world
+    where = value_span(config.path, "world", "map_from_world")
+
+    def problem(message: str, help: str) -> None:
+        if where is None:
+            sink.add(error("E340", message, help=help, file=config.path.as_posix()))
+        else:
+            sink.add(error("E340", message, where, help=help))
+
+    if abs(np.linalg.det(rotation)) < 1e-12 or np.linalg.norm(up) < 1e-12:
+        problem("`map_from_world` is singular", "give an invertible 4x4 transform")
+        return rotation, translation, (0.0, 0.0, 1.0)
+    up = up / np.linalg.norm(up)
+    if has_map:
+        rigid = np.allclose(rotation.T @ rotation, np.eye(3), atol=RIGID_TOLERANCE) and (
+            np.linalg.det(rotation) > 0
+        )
+        if not rigid:
+            problem(
+                "`map_from_world` must be rigid (a rotation and a translation) when a map is given",
+                "remove any scaling, shear or mirroring from the matrix",
+            )
+        elif not np.allclose(up, (0.0, 0.0, 1.0), atol=1e-6):
+            shown = ", ".join(f"{x:g}" for x in np.round(up, 6) + 0.0)
+            problem(
+                f"`map_from_world` takes the up axis `{config.up}` to ({shown}), not to +z, "
+                "so the pose graph does not lie in the map's plane",
+                'rotate the up axis onto +z, e.g. for `up = "-y"` use '
+                "[[1,0,0,0],[0,0,1,0],[0,-1,0,0],[0,0,0,1]]",
+            )
+    return rotation, translation, (float(up[0]), float(up[1]), float(up[2]))
+
+
+def _landmarks(
+    file: LandmarkFile, posegraph: PoseGraph, rig: Rig | None, sink: Sink
+) -> dict[str, Landmark]:
+    known = np.sort(posegraph.ids)
+
+    def is_vertex(vertex: int) -> bool:
+        at = int(np.searchsorted(known, vertex))
+        return at < len(known) and int(known[at]) == vertex
+
+    out: dict[str, Landmark] = {}
+    for name, entry in file.entries.items():
+        node = _node(entry, is_vertex, posegraph, sink)
+        if rig is not None:
+            _check_view(entry, rig, sink)
+        if node is None:
+            continue
+        out[name] = Landmark(
+            name=name,
+            node=node,
+            line=entry.line,
+            keyframe=entry.keyframe,
+            label=entry.label,
+            camera=entry.camera,
+            bbox=entry.bbox,
+            thumbnail=entry.thumbnail,
+        )
+    return out
+
+
+def _node(entry: LandmarkEntry, is_vertex: Any, posegraph: PoseGraph, sink: Sink) -> int | None:
+    shown = posegraph.source.as_posix()
+    if entry.node is not None:
+        if not is_vertex(entry.node):
+            sink.add(
+                error(
+                    "E335",
+                    f"node `{entry.node}` of landmark `{entry.name}` is not in the pose graph",
+                    entry.where("node"),
+                    "no such vertex",
+                    notes=[f"the pose graph is `{shown}`"],
+                )
+            )
+            return None
+        return entry.node
+    if entry.keyframe is None:
+        return None  # already reported by the landmark reader (E334)
+    if not is_vertex(entry.keyframe):
+        sink.add(
+            error(
+                "E335",
+                f"keyframe `{entry.keyframe}` of landmark `{entry.name}` is not a pose-graph "
+                "vertex",
+                entry.where("keyframe"),
+                "no such vertex",
+                notes=[f"the pose graph is `{shown}`"],
+                help="use a vertex id of the pose graph, or give the landmark's `node`",
+            )
+        )
+        return None
+    return entry.keyframe
+
+
+def _check_view(entry: LandmarkEntry, rig: Rig, sink: Sink) -> None:
+    camera = entry.camera if entry.camera is not None else 0
+    count = len(rig.cameras)
+    if camera >= count:
+        if entry.camera is not None:
+            sink.add(
+                error(
+                    "E336",
+                    f"camera {camera} of landmark `{entry.name}` is not in the rig, which has "
+                    f"{count} camera{'s' if count != 1 else ''}",
+                    entry.where("camera"),
+                    f"cameras are numbered 0 to {count - 1}" if count else "the rig has no cameras",
+                )
+            )
+        return
+    if entry.bbox is None:
+        return
+    cam = rig.cameras[camera]
+    x, y, w, h = entry.bbox
+    if x < 0 or y < 0 or x + w > cam.width or y + h > cam.height:
+        sink.add(
+            error(
+                "E337",
+                f"box of landmark `{entry.name}` is outside the {cam.width} x {cam.height} "
+                f"image of camera {camera}",
+                entry.where("bbox"),
+                f"spans x {x:g}..{x + w:g}, y {y:g}..{y + h:g}",
+            )
+        )
