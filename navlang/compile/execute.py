@@ -94,14 +94,12 @@ def execute(
         )
     if run.has_errors:
         return ExecResult(None, run.diagnostics)
-    positions = roadmap.positions
+    nodes = np.asarray(state.nodes, dtype=np.int64)
+    ids = roadmap.ids[nodes].tolist()
+    positions = roadmap.positions[nodes].tolist()
     waypoints = tuple(
-        Waypoint(
-            int(roadmap.ids[i]),
-            (float(positions[i, 0]), float(positions[i, 1]), float(positions[i, 2])),
-            label,
-        )
-        for i, label in zip(state.nodes, state.labels, strict=True)
+        Waypoint(int(i), (float(p[0]), float(p[1]), float(p[2])), label)
+        for i, p, label in zip(ids, positions, state.labels, strict=True)
     )
     path = CompiledPath(graph.program, world.config.frame, waypoints, tuple(state.segments))
     return ExecResult(path, run.diagnostics)
