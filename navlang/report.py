@@ -102,10 +102,11 @@ def _text_one(d: Diagnostic, sources: Sources, colour: bool) -> str:
             if label.message:
                 lines.append(f"{gutter} = {label.message}")
             continue
-        shown = text.expandtabs(1)
+        shown = text.expandtabs(1).translate(_VISIBLE)
         end = span.end_column if span.end_line == span.line else len(shown) + 1
         start = min(max(span.column, 1), len(shown) + 1)
         carets = max(1, min(end, len(shown) + 1) - start)
+        shown, start, carets = _window(shown, start, carets)
         mark = ("^" if primary else "-") * carets
         style = _COLOURS[d.severity] if primary else _BLUE
         lines.append(f"{gutter} {bar}")
@@ -117,6 +118,24 @@ def _text_one(d: Diagnostic, sources: Sources, colour: bool) -> str:
     if d.help:
         lines.append(f"{gutter} = {_paint('help', _BOLD, colour)}: {d.help}")
     return "\n".join(lines) + "\n"
+
+
+# Control characters would garble the terminal; show them as their Unicode pictures (one
+# column each, so carets still line up).
+_VISIBLE = {c: 0x2400 + c for c in range(0x20)} | {0x7F: 0x2421}
+_MAX_SHOWN = 120
+_CONTEXT = 40
+
+
+def _window(text: str, start: int, carets: int) -> tuple[str, int, int]:
+    """Cut a long source line to the part around the span, marked with `...`."""
+    if len(text) <= _MAX_SHOWN:
+        return text, start, carets
+    first = max(0, start - 1 - _CONTEXT)
+    last = min(len(text), first + _MAX_SHOWN)
+    cut = ("..." if first else "") + text[first:last] + ("..." if last < len(text) else "")
+    offset = start - first + (3 if first else 0)
+    return cut, offset, max(1, min(carets, last - (start - 1)))
 
 
 def summary_line(errors: int, warnings: int) -> str:

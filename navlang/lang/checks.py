@@ -178,18 +178,18 @@ def _budget(program: Program, max_steps: int) -> list[Diagnostic]:
 
 
 def _budget_count(loop: Loop, max_steps: int) -> int:
-    """The count for the budget: 0 for invalid counts (reported elsewhere), and just over the
-    limit for counts too long to convert."""
+    """The count for the budget: 0 for invalid counts (reported elsewhere), the cap for
+    counts too long to convert."""
     text = loop.count.text
     if not loop.count.is_whole or text.startswith("-"):
         return 0
     if len(text) > _MAX_COUNT_DIGITS:
-        return max_steps + 1
+        return _CAP
     return int(text)
 
 
 def _over_budget(loop: Loop, cost: int, max_steps: int) -> Diagnostic:
-    shown = str(cost) if cost < _CAP else f"more than {_CAP}"
+    shown = str(cost) if cost < _CAP else "over 10^18"  # exact up to the cap
     count = loop.count.text if len(loop.count.text) <= 30 else loop.count.text[:27] + "..."
     return error(
         "E022",

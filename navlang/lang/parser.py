@@ -486,6 +486,6 @@ def _help(expected: set[str], token: Token, partial: list[Token]) -> str | None:
         and expected & _SEPARATORS
     ):
         return f'quote a name that contains spaces: `"{_name_text(previous)} {token}"`'
-    if token.type == "OPEN":
+    if token.type == "OPEN" and expected & _SEPARATORS:
         return "only `loop N` and `avoid L` take a block"
     return None

@@ -1,0 +1,153 @@
+"""Parser, reader, limits and the graph file: the parts golden files do not pin down."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import networkx as nx
+import pytest
+
+from navlang.diagnostics import DiagnosticError
+from navlang.lang.ast import AvoidBlock, Command, Loop
+from navlang.lang.dot import to_dot
+from navlang.lang.graph_json import dump_graph, load_graph
+from navlang.lang.motion import Kind
+from navlang.lang.parser import normalise_number, parse
+from navlang.lang.pipeline import front_end
+from navlang.lang.reader import read_source
+from navlang.source import SourceFile
+
+
+def _program(text: str):  # type: ignore[no-untyped-def]
+    result = parse(SourceFile("p.nav", text))
+    assert result.program is not None, [d.message for d in result.diagnostics]
+    return result.program
+
+
+def test_spans_are_code_points_and_one_based() -> None:
+    program = _program('start at door\n  go to "café bar"  # c\n')
+    go = program.statements[1]
+    assert isinstance(go, Command) and go.kind is Kind.GOTO
+    assert (go.span.line, go.span.column, go.span.end_column) == (2, 3, 19)
+    assert (go.landmark.text, go.landmark.span.column) == ("café bar", 9)
+
+
+def test_spans_do_not_take_part_in_equality() -> None:
+    assert _program("start at a\ngo to b\n") == _program("start  at a ;   go to   b")
+
+
+def test_keywords_are_names_where_a_name_is_expected() -> None:
+    program = _program("start at loop\nloop 2 < go to loop; avoid loop within 1 < go to m > >\n")
+    loop = program.statements[1]
+    assert isinstance(loop, Loop) and isinstance(loop.body[1], AvoidBlock)
+    assert loop.body[1].landmark.text == "loop"
+
+
+@pytest.mark.parametrize(
+    ("written", "normal"),
+    [("007", "7"), ("2.50", "2.5"), ("2.00", "2.0"), ("0", "0"), ("-0", "0"), ("-0.50", "-0.5")],
+)
+def test_numbers_are_normalised_keeping_whole_or_not(written: str, normal: str) -> None:
+    assert normalise_number(written) == normal
+
+
+def test_nesting_to_the_limit_works_and_beyond_gives_e021_without_recursion() -> None:
+    def nested(depth: int) -> str:
+        return "start at a\n" + "loop 2 < " * depth + "go to b" + " >" * depth + "\n"
+
+    assert parse(SourceFile("p.nav", nested(200))).program is not None
+    codes = [d.code for d in parse(SourceFile("p.nav", nested(201))).diagnostics]
+    assert codes == ["E021"]
+    # With the limit lifted, 1000 levels parse, check, lower and format without recursion.
+    result = front_end(SourceFile("p.nav", nested(1000)), max_depth=5000, max_steps=10**9)
+    assert [d.code for d in result.diagnostics] == ["E022"]
+    broken = nested(1000).replace("go to b", "go to")
+    codes = [d.code for d in parse(SourceFile("p.nav", broken), max_depth=5000).diagnostics]
+    assert codes == ["E001"]
+    assert sys.getrecursionlimit() <= 10_000
+
+
+def test_recovery_reports_each_bad_statement_once() -> None:
+    text = "start at a\ngo to\nloop 2 < go ; go to b; right at >\ngo to c d\navoid\n"
+    diagnostics = parse(SourceFile("p.nav", text)).diagnostics
+    assert [(d.code, d.primary.span.line) for d in diagnostics if d.primary] == [
+        ("E001", 2),
+        ("E001", 3),
+        ("E001", 3),
+        ("E001", 4),
+        ("E001", 5),
+    ]
+    assert all("_" not in d.message and "Token" not in d.message for d in diagnostics)
+
+
+def test_reader_limits_and_encodings(tmp_path: Path) -> None:
+    big = tmp_path / "big.nav"
+    big.write_bytes(b"go to a\n" * 600_000)
+    with pytest.raises(DiagnosticError) as caught:
+        read_source(big, "big.nav")
+    assert [d.code for d in caught.value.diagnostics] == ["E020"]
+    assert read_source(big, "big.nav", max_bytes=8 * 600_000).text.startswith("go to a")
+    bom = tmp_path / "bom.nav"
+    bom.write_bytes("\ufeffstart at a\n".encode())
+    assert read_source(bom, "bom.nav").text == "start at a\n"
+    with pytest.raises(OSError):
+        read_source(tmp_path / "missing.nav", "missing.nav")
+
+
+def _graph_text() -> str:
+    program = "start at a\nloop 2 < go to b; avoid c within 1.5 < go to d > >\nstop at a\n"
+    result = front_end(SourceFile("progs/p.nav", program))
+    assert result.graph is not None
+    return dump_graph(result.graph)
+
+
+def test_graph_json_round_trips_and_resolves_the_program_path() -> None:
+    text = _graph_text()
+    graph = load_graph(text, "progs/p.graph.json")
+    assert dump_graph(graph) == text.replace('"progs/p.nav"', '"progs/progs/p.nav"')
+    same = load_graph(text, "p.graph.json")
+    assert dump_graph(same) == text
+    assert same.node(1).count == 2 and same.node(1).kind is Kind.LOOP
+    assert same.node(4).loops == (1,) and same.node(5).scope == 3
+
+
+@pytest.mark.parametrize(
+    ("edit", "code", "words"),
+    [
+        (lambda t: t[:-10], "E040", "not valid JSON"),
+        (lambda t: t.replace("navlang.graph/1", "navlang.graph/9"), "E042", "navlang.graph/9"),
+        (lambda t: t.replace('"kind": "loop"', '"kind": "spin"'), "E041", "$.nodes[1].kind"),
+        (lambda t: t.replace('"target": 2', '"target": 99'), "E041", "names no node: 99"),
+        (lambda t: t.replace('"count": 2', '"count": "2"'), "E041", "$.nodes[1].count"),
+        (lambda t: t.replace('"op": "<="', '"op": "<>"'), "E041", "not a comparison"),
+        (lambda t: json.dumps(json.loads(t) | {"entry": 42}), "E041", "$.entry"),
+        (lambda t: "[]", "E041", "JSON object"),
+    ],
+)
+def test_bad_graph_files_are_diagnostics(edit, code: str, words: str) -> None:  # type: ignore[no-untyped-def]
+    with pytest.raises(DiagnosticError) as caught:
+        load_graph(edit(_graph_text()), "p.graph.json")
+    found = caught.value.diagnostics
+    assert found[0].code == code and words in found[0].message, found[0].message
+
+
+def test_json_syntax_errors_point_at_the_position() -> None:
+    with pytest.raises(DiagnosticError) as caught:
+        load_graph('{\n  "format": "navlang.graph/1",\n  "nodes": [,]\n}\n', "g.json")
+    span = caught.value.diagnostics[0].primary.span  # type: ignore[union-attr]
+    assert (span.line, span.column) == (3, 13)
+
+
+def test_graph_structure_matches_a_networkx_reference() -> None:
+    graph = load_graph(_graph_text(), "p.graph.json")
+    reference = nx.DiGraph()
+    reference.add_nodes_from(n.id for n in graph.nodes)
+    reference.add_edges_from((e.source, e.target) for e in graph.edges)
+    assert graph.entry is not None
+    assert nx.descendants(reference, graph.entry) | {graph.entry} == set(reference)
+    assert {tuple(c) for c in nx.simple_cycles(reference)} == {(1, 2, 3, 4, 5)}
+    dot = to_dot(graph)
+    assert dot.startswith('digraph "progs/p.nav" {') and dot.count(" -> ") == len(graph.edges)
+    assert 'n1 -> n2 [label="visits(n1) <= 2"];' in dot
