@@ -1,8 +1,8 @@
 """Side-by-side lanes for path stretches that drive the same roadmap edge more than once.
 
-The first traversal of an edge is drawn on the edge; each later one (a loop iteration, the way
-back) is shifted sideways to the right of its direction of travel, farther for each traversal,
-so every segment stays visible. Offsets are in plane metres.
+The first traversal of an edge is drawn on the edge; later ones (a loop iteration, the way
+back) are shifted sideways, alternately to either side of it and farther each time, so every
+segment stays visible and the bundle stays centred on the edge. Offsets are in plane metres.
 """
 
 from __future__ import annotations
@@ -38,7 +38,10 @@ class Lanes:
             key = (min(a, b), max(a, b))
             lane = self._used.get(key, 0)
             self._used[key] = lane + 1
-            shifts.append(lane * self.spacing)
+            # lanes 0, 1, 2, 3, 4 ... sit at 0, +1, -1, +2, -2 ... spacings to the right of
+            # the edge seen from its lower node id, whichever way this traversal drives it
+            side = (lane + 1) // 2 * (1 if lane % 2 else -1)
+            shifts.append(side * self.spacing * (1 if a < b else -1))
         return _shifted(kept, shifts)
 
 

@@ -316,7 +316,8 @@ def _legend_rows(
             rows.append(Row(command.legend_text(), swatch))
         if len(listed) > MAX_COMMAND_ROWS:
             rows.append(Row(f"... and {len(listed) - MAX_COMMAND_ROWS} more commands"))
-        rows.append(Row("start", START))
+        if not any(row.swatch is START for row in rows):
+            rows.append(Row("start", START))
         rows.append(Row("stop", STOP))
     rows.append(Row(f"pose-graph edge ({pose})", POSE_EDGE))
     rows.append(Row(f"added edge ({added})", ADDED_EDGE))

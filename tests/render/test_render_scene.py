@@ -139,8 +139,11 @@ def test_later_traversals_of_an_edge_get_their_own_lane() -> None:
     lanes = Lanes(0.5)
     first = lanes.offset([1, 2, 3], [(0.0, 0.0), (1.0, 0.0), (2.0, 0.0)])
     back = lanes.offset([3, 2], [(2.0, 0.0), (1.0, 0.0)])
+    again = lanes.offset([2, 3], [(1.0, 0.0), (2.0, 0.0)])
     assert first == ((0.0, 0.0), (1.0, 0.0), (2.0, 0.0))
-    assert back == ((2.0, 0.5), (1.0, 0.5))  # right of travel, westward: north
+    # right of the edge seen from node 2 (south), then left of it (north)
+    assert back == ((2.0, -0.5), (1.0, -0.5))
+    assert again == ((1.0, 0.5), (2.0, 0.5))
 
 
 def test_svg_numbers_are_short_and_stable() -> None:

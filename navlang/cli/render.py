@@ -1,0 +1,121 @@
+"""`navlang render`: the roadmap view (paper Figs. 6 and 8) as PNG or SVG.
+
+The program is compiled exactly as `navlang compile` does (its `Session` loads world, roadmap
+and program); nothing is written when anything has errors.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from navlang.cli.common import EXIT_INPUT, UsageError, add_common, emit, existing_path, write_atomic
+from navlang.diagnostics import Diagnostic, Severity
+
+if TYPE_CHECKING:
+    from navlang.cli.compile import Session
+    from navlang.lang.motion import MotionGraph
+    from navlang.render.scene import Scene
+
+SUFFIXES = (".png", ".svg")
+
+
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    parser = subparsers.add_parser(
+        "render",
+        help="draw a compiled path (or the roadmap) over the map as PNG or SVG",
+        description="Draw the map top-down with the roadmap, the landmarks and the compiled "
+        "path, each segment in its command's colour. The picture format follows the suffix of "
+        "-o (.png or .svg).",
+    )
+    parser.add_argument("program", nargs="?", metavar="PROGRAM", help="the .nav program")
+    parser.add_argument("--world", help="world.toml (or its folder); default: found upward")
+    parser.add_argument("-o", "--output", required=True, help="picture file: FILE.png or FILE.svg")
+    parser.add_argument(
+        "--roadmap-only",
+        action="store_true",
+        help="draw only the roadmap and landmarks (the program may then be omitted)",
+    )
+    parser.add_argument(
+        "--max-steps", type=int, default=100_000, help="executed-command budget (default 100000)"
+    )
+    add_common(parser)
+    parser.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from navlang.cli.compile import Session
+
+    output = Path(args.output)
+    suffix = output.suffix.lower()
+    if suffix not in SUFFIXES:
+        raise UsageError(f"-o {args.output}: the picture must end in .png or .svg")
+    if args.program is None and not args.roadmap_only:
+        raise UsageError("no program given (or use --roadmap-only)")
+    program = existing_path(args.program) if args.program is not None else None
+    if program is not None and not program.is_file():
+        raise UsageError(f"{args.program} is not a file")
+    if args.max_steps < 1:
+        raise UsageError("--max-steps must be at least 1")
+    session = Session(args.world, None, args.max_steps)
+    if args.roadmap_only:
+        scene, diagnostics = _roadmap(session, program)
+    else:
+        assert program is not None
+        scene, diagnostics = _path(session, program)
+    if scene is None or any(d.severity is Severity.ERROR for d in diagnostics):
+        return max(emit(args, diagnostics, session.sources), EXIT_INPUT)
+    if suffix == ".png":
+        from navlang.render.png import render_png
+
+        write_atomic(output, render_png(scene))
+    else:
+        from navlang.render.svg import render_svg
+
+        write_atomic(output, render_svg(scene))
+    print(f"wrote {output.as_posix()}", flush=True)
+    return emit(args, diagnostics, session.sources)
+
+
+def _roadmap(session: Session, program: Path | None) -> tuple[Scene | None, list[Diagnostic]]:
+    from navlang.render.picture import roadmap_scene
+
+    entry = session.world_of(program if program is not None else Path.cwd())
+    if entry is None:
+        raise UsageError("no world.toml in the current folder or its parents; give --world")
+    session.load(entry)
+    if entry.world is None or entry.roadmap is None:
+        return None, entry.diagnostics
+    title = f"{_world_name(entry.path)} roadmap"
+    return roadmap_scene(entry.world, entry.roadmap, title=title), entry.diagnostics
+
+
+def _path(session: Session, program: Path) -> tuple[Scene | None, list[Diagnostic]]:
+    from navlang.render.picture import path_scene
+
+    outcome = session.compile(program, program.as_posix())
+    entry = session.world_of(program)
+    if outcome.path is None or entry is None or entry.world is None or entry.roadmap is None:
+        return None, outcome.diagnostics
+    title = f"{program.name} in {_world_name(entry.path)}"
+    graph = _graph(session, program)
+    scene = path_scene(entry.world, entry.roadmap, outcome.path, title=title, graph=graph)
+    return scene, outcome.diagnostics
+
+
+def _graph(session: Session, program: Path) -> MotionGraph | None:
+    """The program's motion graph, for the regions its `avoid`s keep clear. The compile
+    session does not hand it out, so the (already read, cheap) front end runs once more."""
+    from navlang.lang.pipeline import front_end
+
+    source = session.sources.get(program.as_posix())
+    entry = session.world_of(program)
+    if source is None or entry is None:
+        return None
+    return front_end(source, landmarks=entry.table, max_steps=session.max_steps).graph
+
+
+def _world_name(world_toml: Path) -> str:
+    """The world's folder name: stable whatever the current folder."""
+    return world_toml.resolve().parent.name
