@@ -10,4 +10,3 @@ HERE = Path(__file__).resolve().parent
 for folder in (HERE, HERE.parent.parent / "benchmarks"):
     if str(folder) not in sys.path:
         sys.path.insert(0, str(folder))
-

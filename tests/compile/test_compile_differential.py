@@ -8,11 +8,25 @@ import math
 
 import numpy as np
 import nx_reference as ref
-from compile_fixtures import S, avoid, go, left, lower, make_roadmap, make_world, right, start, stop
+from compile_fixtures import (
+    S,
+    avoid,
+    go,
+    left,
+    lower,
+    make_roadmap,
+    make_world,
+    right,
+    source_text,
+    start,
+    stop,
+)
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
-from navlang.compile.execute import execute, turn_angle
+from navlang.compile.execute import StartFrom, execute, turn_angle
+from navlang.lang.pipeline import front_end
+from navlang.source import SourceFile
 from navlang.world.model import TurnParams
 
 NAMES = ("a", "b", "c", "d")
@@ -75,18 +89,18 @@ def worlds(draw: st.DrawFn) -> tuple[object, ...]:
 
 
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(worlds(), programs, st.booleans())
-def test_compiler_matches_networkx_reference(world_data, program, use_from) -> None:
+@given(worlds(), programs, st.booleans(), st.booleans())
+def test_compiler_matches_networkx_reference(world_data, program, use_from, front) -> None:
     pos, edges, ids, landmarks, up = world_data
     roadmap = make_roadmap(pos, edges, ids)
     turns = TurnParams(30.0, 150.0)
     world = make_world(landmarks, up=up, turns=turns)
-    graph = lower(program)
+    # The program lowered by the real front end from its text, or by the fixtures' lowering.
+    graph = front_end(SourceFile("p.nav", source_text(program))).graph if front else lower(program)
+    assert graph is not None
     start_from = None
     ref_from = None
     if use_from:
-        from navlang.compile.execute import StartFrom
-
         start_from = StartFrom(0, f"node {ids[0]}")
         ref_from = ids[0]
     got = execute(graph, world, roadmap, start_from=start_from, max_steps=10_000)
