@@ -136,7 +136,9 @@ def _frame(
     rotation, translation = matrix[:3, :3], matrix[:3, 3]
     up_world = np.array(UP_VECTORS[config.up])
     up = rotation @ up_world
-    where = value_span(config.path, "world", "map_from_world")
+    where = value_span(config.path, "world", "map_from_world") or value_span(
+        config.path, "world", "up"
+    )
 
     def problem(message: str, help: str) -> None:
         if where is None:
@@ -241,7 +243,7 @@ def _check_view(entry: LandmarkEntry, rig: Rig, sink: Sink) -> None:
                     f"camera {camera} of landmark `{entry.name}` is not in the rig, which has "
                     f"{count} camera{'s' if count != 1 else ''}",
                     entry.where("camera"),
-                    f"cameras are numbered 0 to {count - 1}" if count else "the rig has no cameras",
+                    _camera_range(count),
                 )
             )
         return
@@ -259,3 +261,9 @@ def _check_view(entry: LandmarkEntry, rig: Rig, sink: Sink) -> None:
                 f"spans x {x:g}..{x + w:g}, y {y:g}..{y + h:g}",
             )
         )
+
+
+def _camera_range(count: int) -> str:
+    if count == 0:
+        return "the rig has no cameras"
+    return "the only camera is 0" if count == 1 else f"cameras are numbered 0 to {count - 1}"

@@ -137,18 +137,21 @@ class _YamlReader:
             "resolution": self._resolution(doc.get("resolution")),
             "origin": self._origin(doc.get("origin")),
             "negate": self._negate(doc.get("negate", 0)),
-            "occupied_thresh": self._threshold("occupied_thresh", doc.get("occupied_thresh", 0.65)),
-            "free_thresh": self._threshold("free_thresh", doc.get("free_thresh", 0.196)),
             "mode": self._mode(doc.get("mode", "trinary")),
         }
-        if not self.sink.has_errors and out["free_thresh"] > out["occupied_thresh"]:
+        occupied = self._threshold("occupied_thresh", doc.get("occupied_thresh", 0.65))
+        free = self._threshold("free_thresh", doc.get("free_thresh", 0.196))
+        if occupied is not None and free is not None and free > occupied:
             self._bad(
                 "free_thresh",
-                f"`free_thresh` ({out['free_thresh']:g}) is above `occupied_thresh` "
-                f"({out['occupied_thresh']:g})",
+                f"`free_thresh` ({free:g}) is above `occupied_thresh` ({occupied:g})",
                 "must not exceed `occupied_thresh`",
             )
-        self.sink.raise_if_errors()
+        out["occupied_thresh"] = occupied if occupied is not None else 0.65
+        out["free_thresh"] = free if free is not None else 0.196
+        if self.sink.has_errors:
+            # the warnings (e.g. a misspelt key) often explain the errors
+            raise DiagnosticError([*self.sink.sorted(), *self.warnings])
         return out
 
     def _image(self, value: Any) -> str:
@@ -195,10 +198,10 @@ class _YamlReader:
         self._bad("negate", "`negate` must be 0 or 1", f"found {_kind(value)}")
         return False
 
-    def _threshold(self, key: str, value: Any) -> float:
+    def _threshold(self, key: str, value: Any) -> float | None:
         if not _is_number(value) or not 0.0 <= value <= 1.0:
             self._bad(key, f"`{key}` must be a number from 0 to 1", f"found {_kind(value)}")
-            return 0.0
+            return None
         return float(value)
 
     def _mode(self, value: Any) -> str:

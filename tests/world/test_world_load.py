@@ -135,7 +135,7 @@ def test_up_must_map_to_z_with_a_map(tmp_path: Path) -> None:
     path = make_world(tmp_path, grid=True)
     path.write_text(path.read_text().replace("[world]\n", '[world]\nup = "-y"\n'))
     [(code, name, line, message)] = problems(path)
-    assert (code, name, line) == ("E340", "world.toml", None)
+    assert (code, name, line) == ("E340", "world.toml", 2)  # the `up` line
     assert message.startswith("`map_from_world` takes the up axis `-y` to (0, -1, 0), not to +z")
     path.write_text(
         path.read_text().replace(

@@ -1,0 +1,3 @@
+landmarks:
+  door:
+    keyframe: 0

@@ -1,0 +1,5 @@
+landmarks:
+  door:
+    keyframe: 0
+    label: front
+    keyframe: 1

@@ -1,0 +1,2 @@
+image: map.png
+negate: 0
