@@ -139,6 +139,11 @@ def generate(
     plan = PLANS[kind]()
     rng = np.random.default_rng(seed)
     result = drive(plan, rng)
+    count = result.truth.shape[0]
+    chosen = set(range(count)) if keyframes == "all" else set(keyframes)
+    unknown = sorted(k for k in chosen if not 0 <= k < count)
+    if unknown:
+        raise ValueError(f"the {kind} has no keypose {unknown[0]} (its ids are 0 to {count - 1})")
     rig = _Camera(plan, scene(plan, rng), result)
     placed = place_landmarks(plan, result, rig)
     grid, origin = rasterise(plan)
@@ -150,11 +155,6 @@ def generate(
         "rig.yaml": rig_yaml(rig.cameras).encode(),
         "landmarks.yaml": landmarks_yaml(plan, seed, placed).encode(),
     }
-    count = result.truth.shape[0]
-    chosen = set(range(count)) if keyframes == "all" else set(keyframes)
-    unknown = sorted(k for k in chosen if not 0 <= k < count)
-    if unknown:
-        raise ValueError(f"the {kind} has no keypose {unknown[0]} (its ids are 0 to {count - 1})")
     if landmark_keyframes:
         chosen |= {mark.keyframe for mark in placed}
     for keyframe in sorted(chosen):

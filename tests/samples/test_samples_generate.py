@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from navlang.samples.drive import ODOMETRY_SIGMA, drive, relative
+from navlang.samples.drive import ODOMETRY_SIGMA, drive, g2o_text, relative
 from navlang.samples.generate import PLANS, generate
 from tests.conftest import ROOT
 
@@ -31,14 +31,15 @@ def test_same_seed_gives_identical_bytes() -> None:
     assert sorted(first) == sorted(second)
     for name in first:
         assert first[name] == second[name], name
-    other = generate("office", 8, keyframes=[3], landmark_keyframes=False)
-    assert other["posegraph.g2o"] != first["posegraph.g2o"]
+    other = g2o_text(drive(PLANS["office"](), np.random.default_rng(8)))
+    assert other.encode() != first["posegraph.g2o"], "the seed matters"
 
 
-@pytest.mark.parametrize("kind", KINDS)
-def test_shipped_world_equals_a_fresh_generation(kind: str) -> None:
-    """Guards against stale sample data: every generated file in programs/<kind> is what the
-    generator makes today (images checked for one landmark keyframe, to stay fast)."""
+def test_shipped_garage_equals_a_fresh_generation() -> None:
+    """Guards against stale sample data: every generated file in programs/garage is what the
+    generator makes today (images checked for one landmark keyframe, to stay fast; the office
+    is checked in full through the command line below)."""
+    kind = "garage"
     folder = PROGRAMS / kind
     seed = shipped_seed(kind)
     landmarks_text = (folder / "landmarks.yaml").read_text(encoding="utf-8")
@@ -133,3 +134,30 @@ def test_sequential_edges_and_loop_closures(kind: str, least: int) -> None:
         assert np.hypot(*(result.truth[i, :2] - result.truth[j, :2])) <= 1.05
     spacing = np.hypot(*np.diff(result.truth[:, :2], axis=0).T)
     assert spacing.min() > 0.9 and spacing.max() < 1.1
+
+
+def test_cli_regenerates_the_shipped_office(tmp_path: Path) -> None:
+    """`navlang world generate` with the recorded seed writes exactly the shipped files, all
+    keyframe images included."""
+    from navlang.cli import main
+
+    target = tmp_path / "office"
+    assert (
+        main(["world", "generate", "office", str(target), "--seed", str(shipped_seed("office"))])
+        == 0
+    )
+    written = sorted(p.relative_to(target) for p in target.rglob("*") if p.is_file())
+    assert len(written) == 6 + 5 * 6
+    for name in written:
+        assert (target / name).read_bytes() == (PROGRAMS / "office" / name).read_bytes(), name
+
+
+@pytest.mark.parametrize("keyframes", ["abc", "3,x", "999"])
+def test_cli_rejects_bad_keyframes(
+    tmp_path: Path, keyframes: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from navlang.cli import main
+
+    assert main(["world", "generate", "office", str(tmp_path / "w"), "--keyframes", keyframes]) == 2
+    assert "keypose" in capsys.readouterr().err
+    assert not (tmp_path / "w").exists()
