@@ -14,20 +14,19 @@ from __future__ import annotations
 import contextlib
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import numpy.typing as npt
 
 from navlang.compile.path import CompiledPath, Segment, Waypoint
-from navlang.diagnostics import Diagnostic, Label, error, suggestion_help, warning
+from navlang.diagnostics import Diagnostic, Label, Severity, error, suggestion_help, warning
 from navlang.lang.motion import Edge, Kind, MotionGraph, Node
 from navlang.roadmap.components import components
 from navlang.roadmap.model import Roadmap
 from navlang.roadmap.search import edge_entries, incident_entries, shortest_path, within
 from navlang.world.model import TurnParams, World
 
-Vector = tuple[float, float, float]
 IntArray = npt.NDArray[np.int64]
 
 # Displacements shorter than this (metres, after projection) have no direction.
@@ -69,6 +68,9 @@ class _State:
     scopes: list[tuple[int, _Edit | None]] = field(default_factory=list)
     # False after a failed search: position known, heading not.
     heading_known: bool = True
+    # A `start at` ran, even one that failed (then later commands are not checked against
+    # an unknown position).
+    started: bool = False
 
 
 class _Stop(Exception):
@@ -132,18 +134,9 @@ class _Run:
             self._reported.add(key)
             where = self.where(node)
             if where:
-                diagnostic = Diagnostic(
-                    diagnostic.code,
-                    diagnostic.severity,
-                    diagnostic.message,
-                    diagnostic.primary,
-                    diagnostic.secondary,
-                    (where, *diagnostic.notes),
-                    diagnostic.help,
-                    diagnostic.file,
-                )
+                diagnostic = replace(diagnostic, notes=(where, *diagnostic.notes))
         self.diagnostics.append(diagnostic)
-        if diagnostic.severity.value == "error":
+        if diagnostic.severity is Severity.ERROR:
             self.has_errors = True
 
     def where(self, node: Node) -> str:
@@ -289,6 +282,8 @@ class _Run:
         state = self.state
         target = self.landmark(node)
         name = node.landmark or ""
+        if node.kind is Kind.START and state.current is None:
+            state.started = True
         if state.current is None and node.kind is Kind.START and self.start_from is None:
             # Only sets the start; it still ends the pending edits' one search.
             state.pending = []
@@ -300,6 +295,8 @@ class _Run:
             self.begin_path(self.start_from.index, self.start_from.landmark)
             state.here = self.start_from.name
         if state.current is None:
+            if state.started:
+                return
             self.report(
                 error(
                     "E511",
@@ -488,6 +485,8 @@ class _Run:
         if at is None:
             return
         if state.current is None:
+            if state.started:
+                return
             self.report(
                 error(
                     "E505",

@@ -268,3 +268,13 @@ def test_graph_only_errors() -> None:
         _node(1, Kind.AVOID_END, ">", 2, scope=5),
     )
     assert codes(execute(MotionGraph("g.nav", 0, end, (Edge(0, 1),)), WORLD, ROADMAP)) == ["E513"]
+
+
+def test_a_failed_start_does_not_cascade() -> None:
+    nodes = (
+        _node(0, Kind.START, "start at dor", 1, landmark="dor"),
+        _node(1, Kind.GOTO, "go to exit", 2, landmark="exit"),
+        _node(2, Kind.LEFT, "left at exit", 3, landmark="exit"),
+    )
+    graph = MotionGraph("g.nav", 0, nodes, (Edge(0, 1), Edge(1, 2)))
+    assert codes(execute(graph, WORLD, ROADMAP)) == ["E510"]
