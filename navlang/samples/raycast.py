@@ -176,27 +176,30 @@ def trace(
         order = np.argsort(o_near, axis=1, kind="stable")
         depth = int(np.isfinite(o_near).sum(axis=1).max())
         for k in range(depth):
-            pick = order[:, k]
-            tn = o_near[columns, pick][None, :]
-            tf = o_far[columns, pick][None, :]
+            # Only the columns whose ray meets a k-th such box take part.
+            cols = np.flatnonzero(np.isfinite(o_near[columns, order[:, k]]))
+            pick = order[cols, k]
+            tn = o_near[cols, pick][None, :]
+            tf = o_far[cols, pick][None, :]
             b = others[pick]
             z0 = scene.lo[b, 2][None, :]
             z1 = scene.hi[b, 2][None, :]
-            zn = height + slope * tn
-            zf = height + slope * tf
+            s = slope[:, cols]
+            zn = height + s * tn
+            zf = height + s * tf
             with np.errstate(divide="ignore", invalid="ignore"):
-                t_top = (z1 - height) / slope
-                t_bottom = (z0 - height) / slope
+                t_top = (z1 - height) / s
+                t_bottom = (z0 - height) / s
             side = (zn >= z0) & (zn <= z1)
-            top = ~side & (zn > z1) & (zf <= z1) & (slope < 0)
-            bottom = ~side & (zn < z0) & (zf >= z0) & (slope > 0)
+            top = ~side & (zn > z1) & (zf <= z1) & (s < 0)
+            bottom = ~side & (zn < z0) & (zf >= z0) & (s > 0)
             hit_t = np.where(side, tn, np.where(top, t_top, np.where(bottom, t_bottom, np.inf)))
-            better = np.isfinite(tn) & (hit_t < t)
-            t = np.where(better, hit_t, t)
-            box = np.where(better, b[None, :], box)
-            side_face = np.where(o_xface[columns, pick], F_X, F_Y)[None, :]
+            better = hit_t < t[:, cols]
+            t[:, cols] = np.where(better, hit_t, t[:, cols])
+            box[:, cols] = np.where(better, b[None, :], box[:, cols])
+            side_face = np.where(o_xface[cols, pick], F_X, F_Y)[None, :]
             hit_face = np.where(side, side_face, np.where(top, F_TOP, F_BOTTOM))
-            face = np.where(better, hit_face, face)
+            face[:, cols] = np.where(better, hit_face, face[:, cols])
 
     return Hits(t, box, face, origin, direction, slope, height)
 
