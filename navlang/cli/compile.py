@@ -177,14 +177,17 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError("give -o/--output or --out-dir, not both")
     if args.max_steps < 1:
         raise UsageError("--max-steps must be at least 1")
+    targets = [
+        _output(args, program, base, SUFFIXES[args.path_format]) for program, _, base in jobs
+    ]
+    _no_shared_outputs(jobs, targets)
     session = Session(args.world, args.start_from, args.max_steps)
     diagnostics: list[Diagnostic] = []
-    for program, display, base in jobs:
+    for (program, display, _), target in zip(jobs, targets, strict=True):
         outcome = session.compile(program, display, graph_input=bool(args.graph))
         diagnostics.extend(outcome.diagnostics)
         if outcome.path is None or outcome.world is None:
             continue
-        target = _output(args, program, base, SUFFIXES[args.path_format])
         folder = Path.cwd() if target is None else target.parent
         context = WriteContext(relative(program, folder), relative(outcome.world, folder))
         text = WRITERS[args.path_format](outcome.path, context)
@@ -194,6 +197,19 @@ def run(args: argparse.Namespace) -> int:
         write_atomic(target, text)
         print(f"wrote {target.as_posix()}: {outcome.path.summary()}", flush=True)
     return emit(args, diagnostics, session.sources)
+
+
+def _no_shared_outputs(
+    jobs: list[tuple[Path, str, Path | None]], targets: list[Path | None]
+) -> None:
+    seen: dict[Path, str] = {}
+    for (_, display, _), target in zip(jobs, targets, strict=True):
+        if target is None:
+            continue
+        key = target.resolve()
+        if key in seen and seen[key] != display:
+            raise UsageError(f"`{seen[key]}` and `{display}` would both be written to {target}")
+        seen[key] = display
 
 
 def relative(path: Path, folder: Path) -> str:

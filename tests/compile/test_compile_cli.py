@@ -203,3 +203,13 @@ def test_navlang_test_passes_fails_with_a_diff_and_blesses(tree: Path, capsys) -
     assert main(["test", "world/programs", "--bless"]) == 0
     assert main(["test", "world/programs"]) == 0
     assert expected.read_text() == (GOLDEN / "world" / "programs" / "tour.path.json").read_text()
+
+
+def test_two_programs_never_write_the_same_file(tree: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    other = tree / "other"
+    other.mkdir()
+    shutil.copy(tree / "world" / "programs" / "tour.nav", other / "tour.nav")
+    args = ["compile", "world/programs/tour.nav", "other/tour.nav", "--out-dir", "out"]
+    assert main([*args, "--world", "world"]) == 2
+    assert "would both be written to out/tour.path.json" in capsys.readouterr().err
+    assert not (tree / "out").exists()
