@@ -52,7 +52,7 @@ def jpeg(image: npt.NDArray[np.uint8]) -> bytes:
     return bytes(data.tobytes())
 
 
-class _Camera:
+class _Rig:
     """Traces the rig's cameras at the drive's true keyposes (the robot saw the world from
     where it really was, not from where SLAM thinks)."""
 
@@ -67,7 +67,7 @@ class _Camera:
         return trace(self.scene, (x, y, heading), self.plan.camera_height, self.cameras[camera])
 
 
-def place_landmarks(plan: FloorPlan, result: Drive, rig: _Camera) -> list[PlacedLandmark]:
+def place_landmarks(plan: FloorPlan, result: Drive, rig: _Rig) -> list[PlacedLandmark]:
     """Each landmark's keyframe is the keypose nearest its spec's point; its camera the one
     showing most of the object; its bbox frames every pixel of the object in that image."""
     placed = []
@@ -78,7 +78,8 @@ def place_landmarks(plan: FloorPlan, result: Drive, rig: _Camera) -> list[Placed
         camera = int(np.argmax([int((b == index).sum()) for b in buffers]))
         bbox = bounding_box(buffers[camera], index)
         if bbox is None:
-            raise ValueError(
+            # A mistake in the floor plan, not in the user's input.
+            raise RuntimeError(
                 f"plan `{plan.name}`: no camera at keypose {keyframe} sees `{spec.name}`"
             )
         placed.append(PlacedLandmark(spec.name, spec.label, keyframe, camera, bbox))
@@ -144,7 +145,7 @@ def generate(
     unknown = sorted(k for k in chosen if not 0 <= k < count)
     if unknown:
         raise ValueError(f"the {kind} has no keypose {unknown[0]} (its ids are 0 to {count - 1})")
-    rig = _Camera(plan, scene(plan, rng), result)
+    rig = _Rig(plan, scene(plan, rng), result)
     placed = place_landmarks(plan, result, rig)
     grid, origin = rasterise(plan)
     files = {
