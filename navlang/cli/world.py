@@ -49,6 +49,8 @@ def _keyframes(text: str) -> Literal["all"] | list[int]:
 def run_generate(args: argparse.Namespace) -> int:
     from navlang.samples.generate import generate
 
+    if args.seed < 0:
+        raise UsageError(f"--seed must be a non-negative integer, not {args.seed}")
     keyframes = _keyframes(args.keyframes)
     try:
         files = generate(args.kind, args.seed, keyframes)

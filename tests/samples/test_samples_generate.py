@@ -161,3 +161,10 @@ def test_cli_rejects_bad_keyframes(
     assert main(["world", "generate", "office", str(tmp_path / "w"), "--keyframes", keyframes]) == 2
     assert "keypose" in capsys.readouterr().err
     assert not (tmp_path / "w").exists()
+
+
+def test_cli_rejects_a_negative_seed(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from navlang.cli import main
+
+    assert main(["world", "generate", "garage", str(tmp_path / "w"), "--seed", "-3"]) == 2
+    assert "--seed" in capsys.readouterr().err
