@@ -14,7 +14,18 @@ from collections.abc import Sequence
 from navlang.cli.common import EXIT_USAGE, UsageError, internal_error
 
 # One module per subcommand, in the order `navlang --help` lists them.
-COMMANDS = ("check", "fmt", "graph", "compile", "test", "pano", "landmark", "world", "render")
+COMMANDS = (
+    "check",
+    "fmt",
+    "graph",
+    "compile",
+    "test",
+    "roadmap",
+    "pano",
+    "landmark",
+    "world",
+    "render",
+)
 
 
 def build_parser() -> argparse.ArgumentParser:

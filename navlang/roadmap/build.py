@@ -11,6 +11,7 @@ Weights are Euclidean lengths (`knn.distances`), zero for coincident nodes.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -24,11 +25,16 @@ from navlang.world.model import OccupancyMap, RoadmapParams, World
 # Pose-graph entries are summed with this weight when duplicates merge: an added entry
 # appears at most twice (from both ends' queries), so any sum >= it marks a pose-graph edge.
 _POSE_MARK = 4
+# Rough shares of the build time, for the progress callback.
+_KNN_SHARE = 0.75
+_CSR_DONE = 0.9
 # Rows per block when computing weights.
 _ROW_BLOCK = 1 << 12
 
 
-def build_roadmap(world: World, *, workers: int = -1) -> Roadmap:
+def build_roadmap(
+    world: World, *, workers: int = -1, progress: Callable[[float], None] | None = None
+) -> Roadmap:
     graph = world.posegraph
     return build_from_arrays(
         graph.ids,
@@ -38,6 +44,7 @@ def build_roadmap(world: World, *, workers: int = -1) -> Roadmap:
         world.map,
         workers=workers,
         source=str(graph.source),
+        progress=progress,
     )
 
 
@@ -50,9 +57,13 @@ def build_from_arrays(
     *,
     workers: int = -1,
     source: str | None = None,
+    progress: Callable[[float], None] | None = None,
 ) -> Roadmap:
     """The roadmap of vertex `ids` (n,) at `positions` (n, 3) with pose-graph `edges` (m, 2)
-    given as vertex-id pairs. Raises DiagnosticError (E401) for inconsistent arrays."""
+    given as vertex-id pairs. Raises DiagnosticError (E401) for inconsistent arrays.
+    `workers` is cKDTree's thread count; `progress`, if given, is called with the fraction
+    done (0..1) every few thousand nodes."""
+    report = progress or (lambda fraction: None)
     from scipy.spatial import cKDTree
 
     node_ids, points, pairs = _validated(ids, positions, edges, source)
@@ -61,9 +72,18 @@ def build_from_arrays(
     self_loops = int(np.count_nonzero(a == b))
     a, b = a[a != b], b[a != b]
 
-    near = nearest(points, node_ids, cKDTree(points), params.k, params.radius, workers)
+    near = nearest(
+        points,
+        node_ids,
+        cKDTree(points),
+        params.k,
+        params.radius,
+        workers,
+        progress=lambda fraction: report(_KNN_SHARE * fraction),
+    )
     indptr, indices, marks = _csr(n, a, b, near)
     del near
+    report(_CSR_DONE)
     kinds = np.full(marks.shape[0], ADDED, dtype=np.uint8)
     kinds[marks >= _POSE_MARK] = POSE_GRAPH
     del marks
@@ -85,6 +105,7 @@ def build_from_arrays(
     stats["duplicate_pose_graph_edges_merged"] = int(a.shape[0]) - pose_entries // 2
     stats["added_edges"] = (int(kinds.shape[0]) - pose_entries) // 2
     weights = _weights(points, indptr, indices)
+    report(1.0)
     return Roadmap(node_ids, points, indptr, indices, weights, kinds, stats)
 
 

@@ -19,6 +19,7 @@ Rows go in chunks, so the temporary arrays stay small whatever n is.
 from __future__ import annotations
 
 import itertools
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -61,9 +62,11 @@ def nearest(
     k: int,
     radius: float,
     workers: int = -1,
+    progress: Callable[[float], None] | None = None,
 ) -> npt.NDArray[np.signedinteger[Any]]:
     """(n, k) node indices: row i holds the k nearest other nodes of i within the radius by
-    the rule, in no particular order, padded with -1 when there are fewer."""
+    the rule, in no particular order, padded with -1 when there are fewer. `progress` gets
+    the fraction of rows done after each chunk."""
     n = positions.shape[0]
     k = max(k, 0)
     result = np.full((n, k), -1, dtype=index_dtype(n))
@@ -72,6 +75,8 @@ def nearest(
     for start in range(0, n, _ROWS):
         stop = min(n, start + _ROWS)
         result[start:stop] = _chunk(positions, ids, tree, start, stop, k, radius, workers)
+        if progress is not None:
+            progress(stop / n)
     return result
 
 

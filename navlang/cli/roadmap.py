@@ -1,0 +1,168 @@
+"""`navlang roadmap [--world W] [--format text|json] [--export FILE.geojson|FILE.dot]`:
+build the world's roadmap (paper Algorithm 1) and report it; optionally export it.
+
+The world is `--world` (a `world.toml` or its folder), else the nearest `world.toml` in the
+current folder or its parents (DECISIONS: World discovery).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+from pathlib import Path
+from typing import Any, TextIO
+
+from navlang.cli.common import (
+    EXIT_INPUT,
+    UsageError,
+    add_common,
+    emit,
+    existing_path,
+    write_atomic,
+)
+from navlang.diagnostics import Diagnostic, DiagnosticError, error
+
+EXPORT_SUFFIXES = (".geojson", ".dot")
+
+
+def register(subparsers: Any) -> None:
+    parser = subparsers.add_parser(
+        "roadmap",
+        help="build the world's roadmap and report it",
+        description="Build the roadmap of a world (pose graph plus nearest-neighbour edges, "
+        "checked against the map) and print nodes, edges by kind, edges dropped by the "
+        "collision check, connected components and where the landmarks sit.",
+    )
+    parser.add_argument(
+        "--world", metavar="PATH", help="world.toml (or its folder); default: found upward"
+    )
+    # Its own dest: `args.format` would also pick the diagnostic format (cli.common).
+    parser.add_argument(
+        "--format",
+        dest="report_format",
+        choices=("text", "json"),
+        default="text",
+        help="report format (default: text); diagnostics follow --error-format",
+    )
+    parser.add_argument(
+        "--export",
+        metavar="FILE",
+        help="also write the roadmap: FILE.geojson (Nav2 route graph) or FILE.dot (Graphviz)",
+    )
+    add_common(parser)
+    parser.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    export = Path(args.export) if args.export else None
+    if export is not None and export.suffix.lower() not in EXPORT_SUFFIXES:
+        raise UsageError(f"--export writes .geojson or .dot files, not `{export.name}`")
+    world_file = _world_file(args.world)
+    if world_file is None:
+        missing = error(
+            "E402",
+            "no `world.toml` in the current folder or any parent",
+            help="run in a world's folder, or give the world with `--world PATH`",
+        )
+        return emit(args, [missing])
+
+    from navlang.roadmap.build import build_roadmap
+    from navlang.roadmap.report import report_text, report_warnings, roadmap_report
+    from navlang.world.config import load_config
+    from navlang.world.load import load_world
+
+    diagnostics: list[Diagnostic] = []
+    try:
+        world = load_world(load_config(world_file))
+        diagnostics.extend(world.warnings)
+        progress = Progress(sys.stderr)
+        try:
+            roadmap = build_roadmap(world, progress=progress)
+        finally:
+            progress.close()
+    except DiagnosticError as exc:
+        return max(emit(args, [*diagnostics, *exc.diagnostics]), EXIT_INPUT)
+
+    display = _display(world_file)
+    report = roadmap_report(roadmap, world, display)
+    landmarks = world.config.landmarks
+    diagnostics.extend(report_warnings(report, _display(landmarks) if landmarks else None))
+    if export is not None:
+        try:
+            text = _export_text(roadmap, world.config.frame, export)
+        except DiagnosticError as exc:
+            return max(emit(args, [*diagnostics, *exc.diagnostics]), EXIT_INPUT)
+        write_atomic(export, text)
+    if args.report_format == "json":
+        sys.stdout.write(json.dumps(report, indent=2) + "\n")
+    else:
+        sys.stdout.write(report_text(report))
+        if export is not None:
+            sys.stdout.write(f"wrote {export.as_posix()}\n")
+    sys.stdout.flush()
+    return emit(args, diagnostics)
+
+
+def _world_file(given: str | None) -> Path | None:
+    if given is None:
+        from navlang.world.config import find_world
+
+        return find_world(Path.cwd())
+    path = existing_path(given)
+    if path.is_dir():
+        path = path / "world.toml"
+        if not path.is_file():
+            raise UsageError(f"no world.toml in {given}")
+    return path
+
+
+def _display(path: Path) -> str:
+    """A path as the user sees it: relative to the current folder when below it."""
+    try:
+        return Path(os.path.relpath(path)).as_posix()
+    except ValueError:  # another drive on Windows
+        return path.as_posix()
+
+
+def _export_text(roadmap: Any, frame: str, export: Path) -> str:
+    from navlang.roadmap.export import DOT_MAX_NODES, dot, nav2_geojson, too_big_for_dot
+
+    if export.suffix.lower() == ".geojson":
+        return nav2_geojson(roadmap, frame)
+    if too_big_for_dot(roadmap):
+        raise UsageError(
+            f"the roadmap has {roadmap.node_count} nodes; DOT export is for up to "
+            f"{DOT_MAX_NODES} (use a .geojson file)"
+        )
+    return dot(roadmap)
+
+
+class Progress:
+    """A one-line progress bar on `stream`, only when it is a terminal and the build has
+    run for over a second (short builds print nothing)."""
+
+    DELAY = 1.0
+    WIDTH = 30
+
+    def __init__(self, stream: TextIO) -> None:
+        self.stream = stream
+        self.enabled = stream.isatty()
+        self.start = time.monotonic()
+        self.shown = False
+
+    def __call__(self, fraction: float) -> None:
+        if not self.enabled or time.monotonic() - self.start < self.DELAY:
+            return
+        filled = round(self.WIDTH * min(max(fraction, 0.0), 1.0))
+        bar = "#" * filled + "-" * (self.WIDTH - filled)
+        self.stream.write(f"\rbuilding roadmap [{bar}] {fraction:4.0%}")
+        self.stream.flush()
+        self.shown = True
+
+    def close(self) -> None:
+        if self.shown:
+            self.stream.write("\r\x1b[K")
+            self.stream.flush()

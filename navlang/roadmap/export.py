@@ -1,0 +1,101 @@
+"""The roadmap as files: a Nav2 Route Server graph (GeoJSON) and Graphviz DOT.
+
+Nav2 route graph (DECISIONS: Positions, spans, ids): a GeoJSON FeatureCollection; one Point
+feature per node with `id` (the pose graph's vertex id) and `frame`; one LineString feature
+per edge *direction* with `id`, `startid`, `endid`, `cost` (the Euclidean length, metres) and
+`metadata.kind` (`pose-graph` or `added`). Nodes and edges share one id space: edges are
+numbered from max(node id) + 1 in CSR order (by start node, then end node). Coordinates are
+x, y in the frame (`world.toml` `frame`, after `map_from_world`). Nav2 reads ids as unsigned
+32-bit integers, so every id must fit in 0..2^32-1.
+"""
+
+from __future__ import annotations
+
+import json
+
+from navlang.diagnostics import DiagnosticError, error
+from navlang.roadmap.model import EDGE_KINDS, Roadmap
+
+NAV2_MAX_ID = 2**32 - 1
+# Beyond this DOT is unreadable and Graphviz takes minutes; GeoJSON has no such limit.
+DOT_MAX_NODES = 5000
+# Graphviz positions are in points: 72 points per metre draws 1 m as 1 inch.
+_POINTS_PER_METRE = 72.0
+
+
+def _number(value: float) -> str:
+    """Shortest round-trip decimal, and never `-0` (which JSON readers handle differently)."""
+    return repr(float(value) + 0.0)
+
+
+def nav2_geojson(roadmap: Roadmap, frame: str) -> str:
+    """The Nav2 route graph text; DiagnosticError (E403) when ids do not fit Nav2's range."""
+    ids = roadmap.ids
+    first_edge = int(ids.max()) + 1 if ids.size else 0
+    last_id = first_edge + roadmap.indices.shape[0] - 1
+    if ids.size and (int(ids.min()) < 0 or last_id > NAV2_MAX_ID):
+        raise DiagnosticError(
+            [
+                error(
+                    "E403",
+                    "the roadmap cannot be a Nav2 route graph: its ids do not fit 0..4294967295",
+                    notes=[
+                        f"vertex ids run from {int(ids.min())} to {int(ids.max())}; edge ids "
+                        f"would run from {first_edge} to {last_id}"
+                    ],
+                )
+            ]
+        )
+    frame_text = json.dumps(frame)
+    lines = ['{"type": "FeatureCollection", "features": [']
+    features = []
+    xy = roadmap.positions[:, :2].tolist()
+    id_list = ids.tolist()
+    for vid, (x, y) in zip(id_list, xy, strict=True):
+        features.append(
+            f'{{"type": "Feature", "geometry": {{"type": "Point", "coordinates": '
+            f"[{_number(x)}, {_number(y)}]}}, "
+            f'"properties": {{"id": {vid}, "frame": {frame_text}}}}}'
+        )
+    rows = roadmap.rows.tolist()
+    cols = roadmap.indices.tolist()
+    kinds = [json.dumps(EDGE_KINDS[int(k)]) for k in range(len(EDGE_KINDS))]
+    for entry, (a, b, w, kind) in enumerate(
+        zip(rows, cols, roadmap.weights.tolist(), roadmap.kinds.tolist(), strict=True)
+    ):
+        (ax, ay), (bx, by) = xy[a], xy[b]
+        features.append(
+            f'{{"type": "Feature", "geometry": {{"type": "LineString", "coordinates": '
+            f"[[{_number(ax)}, {_number(ay)}], [{_number(bx)}, {_number(by)}]]}}, "
+            f'"properties": {{"id": {first_edge + entry}, "startid": {id_list[a]}, '
+            f'"endid": {id_list[b]}, "cost": {_number(w)}, '
+            f'"metadata": {{"kind": {kinds[kind]}}}}}}}'
+        )
+    lines.append(",\n".join(features))
+    lines.append("]}")
+    return "\n".join(lines) + "\n"
+
+
+def dot(roadmap: Roadmap) -> str:
+    """Undirected DOT with node positions (for `neato -n`), edge lengths and kinds; added
+    edges dashed. UsageError-worthy sizes are refused by the caller (`DOT_MAX_NODES`)."""
+    ids = roadmap.ids.tolist()
+    lines = ["graph roadmap {", "  node [shape=point];"]
+    scaled = (roadmap.positions[:, :2] * _POINTS_PER_METRE).tolist()
+    for vid, (x, y) in zip(ids, scaled, strict=True):
+        lines.append(f'  {vid} [pos="{_number(x)},{_number(y)}!"];')
+    a, b, kinds = roadmap.edge_arrays()
+    upper = roadmap.rows < roadmap.indices
+    for i, j, kind, w in zip(
+        a.tolist(), b.tolist(), kinds.tolist(), roadmap.weights[upper].tolist(), strict=True
+    ):
+        style = ', style="dashed"' if EDGE_KINDS[kind] == "added" else ""
+        lines.append(
+            f'  {ids[i]} -- {ids[j]} [kind="{EDGE_KINDS[kind]}", length={_number(w)}{style}];'
+        )
+    lines.append("}")
+    return "\n".join(lines) + "\n"
+
+
+def too_big_for_dot(roadmap: Roadmap) -> bool:
+    return roadmap.node_count > DOT_MAX_NODES

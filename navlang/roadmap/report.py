@@ -1,0 +1,120 @@
+"""What `navlang roadmap` reports: counts, components, where the landmarks sit; and the
+warnings that go with them. Pure functions over a built roadmap and its world."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from navlang.diagnostics import Diagnostic, warning
+from navlang.roadmap.components import components
+from navlang.roadmap.model import ADDED, POSE_GRAPH, Roadmap
+from navlang.world.model import World
+
+# Component sizes listed in the text report (the JSON lists all).
+_SIZES_SHOWN = 10
+
+
+def collision_check_state(world: World) -> str:
+    if world.map is None:
+        return "off (no map)"
+    return "on" if world.config.roadmap.collision_check else "off"
+
+
+def roadmap_report(roadmap: Roadmap, world: World, display: str) -> dict[str, Any]:
+    """The report as JSON-ready data; `display` is how to name the world file."""
+    labels, sizes = components(roadmap)
+    counts = {
+        kind: int((roadmap.kinds == code).sum()) // 2
+        for kind, code in (("pose-graph", POSE_GRAPH), ("added", ADDED))
+    }
+    params = world.config.roadmap
+    stats = roadmap.stats
+    landmarks = {
+        name: {"node": lm.node, "component": int(labels[roadmap.index(lm.node)])}
+        for name, lm in world.landmarks.items()
+    }
+    return {
+        "world": display,
+        "nodes": roadmap.node_count,
+        "edges": roadmap.edge_count,
+        "edges_by_kind": counts,
+        "k": params.k,
+        "radius": params.radius,
+        "collision_check": collision_check_state(world),
+        "dropped_by_collision_check": stats.get("dropped_by_collision_check", 0),
+        "pose_graph_edges_through_obstacles": stats.get("pose_graph_edges_through_obstacles", 0),
+        "self_loops_dropped": stats.get("self_loops_dropped", 0),
+        "duplicate_pose_graph_edges_merged": stats.get("duplicate_pose_graph_edges_merged", 0),
+        "components": sizes,
+        "landmarks": landmarks,
+    }
+
+
+def report_text(report: dict[str, Any]) -> str:
+    sizes: list[int] = report["components"]
+    shown = ", ".join(str(s) for s in sizes[:_SIZES_SHOWN])
+    if len(sizes) > _SIZES_SHOWN:
+        shown += f", ... ({len(sizes) - _SIZES_SHOWN} more)"
+    rows = [
+        ("pose-graph edges", report["edges_by_kind"]["pose-graph"]),
+        ("added edges", report["edges_by_kind"]["added"]),
+        ("collision check", report["collision_check"]),
+        ("dropped by the collision check", report["dropped_by_collision_check"]),
+        ("pose-graph edges through obstacles", report["pose_graph_edges_through_obstacles"]),
+        ("self-loops dropped", report["self_loops_dropped"]),
+        ("duplicate pose-graph edges merged", report["duplicate_pose_graph_edges_merged"]),
+        ("components", f"{len(sizes)} (sizes {shown})" if sizes else "0"),
+    ]
+    width = max(len(label) for label, _ in rows)
+    lines = [
+        f"roadmap of {report['world']}: {report['nodes']} nodes, {report['edges']} edges "
+        f"(k = {report['k']}, radius = {report['radius']:g})"
+    ]
+    lines += [f"  {label:<{width}}  {value}" for label, value in rows]
+    landmarks: dict[str, dict[str, int]] = report["landmarks"]
+    if landmarks:
+        lines.append("landmarks:")
+        name_width = max(len(name) for name in landmarks)
+        for name, place in landmarks.items():
+            lines.append(
+                f"  {name:<{name_width}}  node {place['node']}, component {place['component']}"
+            )
+    return "\n".join(lines) + "\n"
+
+
+def report_warnings(report: dict[str, Any], landmark_file: str | None) -> list[Diagnostic]:
+    """W401 when landmarks sit in different components (no path joins them); W402 when
+    pose-graph edges cross obstacles (often a misaligned map)."""
+    found: list[Diagnostic] = []
+    groups: dict[int, list[str]] = {}
+    for name, place in report["landmarks"].items():
+        groups.setdefault(place["component"], []).append(name)
+    if len(groups) > 1:
+        notes = [
+            f"component {c}: " + ", ".join(f"`{name}`" for name in names)
+            for c, names in sorted(groups.items())
+        ]
+        found.append(
+            warning(
+                "W401",
+                f"the landmarks sit in {len(groups)} separate roadmap components",
+                notes=notes,
+                help="no path joins landmarks of different components; raise `radius` or "
+                "`k` in `[roadmap]`, or add pose-graph edges",
+                file=landmark_file,
+            )
+        )
+    crossing = report["pose_graph_edges_through_obstacles"]
+    if crossing:
+        edges = "edge crosses" if crossing == 1 else "edges cross"
+        found.append(
+            warning(
+                "W402",
+                f"{crossing} pose-graph {edges} obstacles of the map",
+                notes=["pose-graph edges are kept: the robot drove them"],
+                help="many of them usually means the map and the pose graph are not aligned "
+                "(check `map_from_world` and the map's `origin`)",
+                file=report["world"],
+            )
+        )
+    return found
