@@ -10,6 +10,8 @@ from pathlib import Path
 
 from navlang.cli.check import Landmarks, add_program_options, read_program
 from navlang.cli.common import EXIT_OK, add_common, emit, existing_path, write_atomic
+from navlang.cli.render import SUFFIXES as PICTURES
+from navlang.cli.render import write_graph_picture
 from navlang.diagnostics import DiagnosticError
 from navlang.report import Sources
 
@@ -54,6 +56,8 @@ def run(args: argparse.Namespace) -> int:
     code = emit(args, landmarks.diagnostics + result.diagnostics, sources)
     if result.graph is None or code != EXIT_OK:
         return code
+    if args.output and Path(args.output).suffix.lower() in PICTURES:
+        return write_graph_picture(result.graph, path.name, Path(args.output))
     fmt = args.format or _SUFFIXES.get(Path(args.output or "").suffix.lower(), "json")
     graph = result.graph
     if args.output:

@@ -10,7 +10,15 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from navlang.cli.common import EXIT_INPUT, UsageError, add_common, emit, existing_path, write_atomic
+from navlang.cli.common import (
+    EXIT_INPUT,
+    EXIT_OK,
+    UsageError,
+    add_common,
+    emit,
+    existing_path,
+    write_atomic,
+)
 from navlang.diagnostics import Diagnostic, Severity
 
 if TYPE_CHECKING:
@@ -66,7 +74,13 @@ def run(args: argparse.Namespace) -> int:
         scene, diagnostics = _path(session, program)
     if scene is None or any(d.severity is Severity.ERROR for d in diagnostics):
         return max(emit(args, diagnostics, session.sources), EXIT_INPUT)
-    if suffix == ".png":
+    write_picture(scene, output)
+    return emit(args, diagnostics, session.sources)
+
+
+def write_picture(scene: Scene, output: Path) -> None:
+    """Draw `scene` in the format of `output`'s suffix (one of SUFFIXES) and write it."""
+    if output.suffix.lower() == ".png":
         from navlang.render.png import render_png
 
         write_atomic(output, render_png(scene))
@@ -75,7 +89,14 @@ def run(args: argparse.Namespace) -> int:
 
         write_atomic(output, render_svg(scene))
     print(f"wrote {output.as_posix()}", flush=True)
-    return emit(args, diagnostics, session.sources)
+
+
+def write_graph_picture(graph: MotionGraph, title: str, output: Path) -> int:
+    """`navlang graph -o FILE.png|FILE.svg`: the motion-command graph (paper Fig. 7)."""
+    from navlang.render.graph_picture import graph_scene
+
+    write_picture(graph_scene(graph, title=title), output)
+    return EXIT_OK
 
 
 def _roadmap(session: Session, program: Path | None) -> tuple[Scene | None, list[Diagnostic]]:
