@@ -134,7 +134,8 @@ class _Loader:
         if len(ids) != len(nodes):
             self.fail("$.nodes", "has two nodes with the same `id`")
         edges = [e for i, r in enumerate(raw_edges) if (e := self.edge(r, f"$.edges[{i}]"))]
-        self.references(nodes, edges, ids, entry)
+        if not self.problems:  # a dropped node would make every reference to it a problem
+            self.references(nodes, edges, ids, entry)
         if self.problems:
             raise DiagnosticError(self.problems)
         return MotionGraph(program, entry, tuple(nodes), tuple(edges))

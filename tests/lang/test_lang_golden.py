@@ -8,16 +8,19 @@ cases also record `navlang fmt --check` (<case>.fmtcheck.stderr).
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
 
 from navlang.cli import main
+from navlang.diagnostics import DiagnosticError
 from navlang.lang.formatter import format_program
 from navlang.lang.graph_json import dump_graph, load_graph
 from navlang.lang.parser import parse
 from navlang.lang.pipeline import front_end
 from navlang.lang.reader import read_source
+from navlang.report import Sources, render_text
 from navlang.source import SourceFile
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -70,3 +73,25 @@ def test_golden(case: str, golden, capsys: pytest.CaptureFixture[str]) -> None:
         code, stderr = _run(["fmt", "--check", str(path)], capsys)
         golden.check(ROOT / FOLDER / f"{case}.fmtcheck.stderr", stderr)
         assert code == 1
+
+
+LOADS = sorted(p.stem for p in (ROOT / FOLDER).glob("load_*.json"))
+
+
+@pytest.mark.parametrize("case", LOADS)
+def test_golden_graph_file_errors(case: str, golden) -> None:
+    """Broken graph files (tests/golden/lang/load_*.json) and the diagnostics they give."""
+    name = f"{FOLDER.as_posix()}/{case}.json"
+    text = (ROOT / name).read_text(encoding="utf-8")
+    with pytest.raises(DiagnosticError) as caught:
+        load_graph(text, name)
+    sources = Sources({name: SourceFile(name, text)})
+    golden.check(ROOT / FOLDER / f"{case}.stderr", render_text(caught.value.diagnostics, sources))
+
+
+def test_golden_too_large(tmp_path: Path, golden, capsys: pytest.CaptureFixture[str]) -> None:
+    (tmp_path / "big.nav").write_bytes(b"go to pillar\n" * (4 * 2**20 // 13 + 1))
+    os.chdir(tmp_path)  # the autouse fixture restores the folder
+    code, stderr = _run(["check", "big.nav"], capsys)
+    assert code == 1
+    golden.check(ROOT / FOLDER / "too_large.stderr", stderr)
