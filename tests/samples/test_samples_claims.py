@@ -147,3 +147,18 @@ def test_scoped_avoid_keeps_every_move_inside_clear(
     text = Path(PROGRAMS / kind / program).read_text(encoding="utf-8")
     plain = compile_text(kind, re.sub(r"avoid \S+ within \S+ m <", "loop 1 <", text))
     assert plain.length < path.length
+
+
+@pytest.mark.parametrize("kind", ["office", "garage"])
+def test_world_loads_cleanly_and_the_drive_never_crosses_an_obstacle(kind: str) -> None:
+    world, roadmap, _ = loaded(kind)
+    assert world.warnings == []
+    assert roadmap.stats["pose_graph_edges_through_obstacles"] == 0
+    if kind == "office":
+        # The column at the top-right inner corner cuts the diagonal there.
+        assert roadmap.stats["dropped_by_collision_check"] >= 1
+
+
+def test_committed_sample_data_stays_small() -> None:
+    total = sum(p.stat().st_size for p in PROGRAMS.rglob("*") if p.is_file())
+    assert total < 10 * 2**20
