@@ -11,7 +11,9 @@ from navlang.diagnostics import DiagnosticError
 from navlang.world.model import WorldConfig
 
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg")
-MAX_SIZE = 16384
+# Beyond these the tables and temporaries need gigabytes.
+MAX_PANORAMA_WIDTH = 8192
+MAX_VIEW_SIDE = 4096
 
 
 def world_config(args: argparse.Namespace) -> WorldConfig:
@@ -44,9 +46,9 @@ def panorama_width(text: str) -> int:
         value = int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"{text}: not an integer") from None
-    if value < 8 or value % 2 or value > MAX_SIZE:
+    if value < 8 or value % 2 or value > MAX_PANORAMA_WIDTH:
         raise argparse.ArgumentTypeError(
-            f"{text}: the width must be an even number from 8 to {MAX_SIZE}"
+            f"{text}: the width must be an even number from 8 to {MAX_PANORAMA_WIDTH}"
         )
     return value
 
@@ -57,8 +59,8 @@ def view_size(text: str) -> tuple[int, int]:
         width, height = (int(p) for p in parts)
     except ValueError:
         raise argparse.ArgumentTypeError(f"{text}: expected WIDTHxHEIGHT, e.g. 960x600") from None
-    if not (0 < width <= MAX_SIZE and 0 < height <= MAX_SIZE):
-        raise argparse.ArgumentTypeError(f"{text}: sizes lie in 1..{MAX_SIZE}")
+    if not (0 < width <= MAX_VIEW_SIDE and 0 < height <= MAX_VIEW_SIDE):
+        raise argparse.ArgumentTypeError(f"{text}: sizes lie in 1..{MAX_VIEW_SIDE}")
     return width, height
 
 
