@@ -7,6 +7,7 @@ must be written as a whole number) and printing a tree gives back exactly its va
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 
@@ -15,9 +16,11 @@ from navlang.source import Span
 
 # Words of the language. Any of them is still a landmark name where a name is expected.
 KEYWORDS = ("start", "at", "go", "to", "stop", "left", "right", "avoid", "loop", "within", "m")
+_KEYWORD_SET = frozenset(KEYWORDS)
+_IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_\-]*")
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True)
 class Name:
     """A landmark name as the program means it (without quotes)."""
 
@@ -25,7 +28,7 @@ class Name:
     span: Span = field(compare=False)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True)
 class Number:
     """A number as written, normalised: no sign on zero, no leading zeros, no trailing zeros
     after the point (but a written point keeps one digit: `2.00` -> `2.0`)."""
@@ -42,7 +45,7 @@ class Number:
         return float(self.text)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True)
 class Command:
     """`start at`, `go to`, `stop at`, `left at` or `right at` a landmark."""
 
@@ -51,7 +54,7 @@ class Command:
     span: Span = field(compare=False)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True)
 class Avoid:
     """`avoid L [within R [m]]`: applies to the next move. `radius` is None without `within`."""
 
@@ -60,7 +63,7 @@ class Avoid:
     span: Span = field(compare=False)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True)
 class AvoidBlock:
     """`avoid L [within R [m]] < ... >`: applies to every move inside. `head` spans the words
     before `<`; `open`/`close` the brackets."""
@@ -74,7 +77,7 @@ class AvoidBlock:
     close: Span = field(compare=False)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True)
 class Loop:
     """`loop N < ... >`. `count` is checked later (whole, at least 1)."""
 
@@ -90,7 +93,7 @@ Statement = Command | Avoid | AvoidBlock | Loop
 Block = AvoidBlock | Loop
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True)
 class Program:
     statements: tuple[Statement, ...]
     span: Span = field(compare=False)
@@ -116,3 +119,20 @@ def names(statements: tuple[Statement, ...]) -> Iterator[Name]:
     for statement, _ in walk(statements):
         if not isinstance(statement, Loop):
             yield statement.landmark
+
+
+def quote(name: str) -> str:
+    """A landmark name as a program writes it: bare when it is an identifier and no keyword."""
+    if _IDENTIFIER.fullmatch(name) and name not in _KEYWORD_SET:
+        return name
+    return f'"{name}"'
+
+
+def head_text(statement: Statement) -> str:
+    """A statement's words before any `<`, in canonical form (as `navlang fmt` writes them)."""
+    if isinstance(statement, Command):
+        return f"{statement.kind.value} {quote(statement.landmark.text)}"
+    if isinstance(statement, Loop):
+        return f"loop {statement.count.text}"
+    text = f"avoid {quote(statement.landmark.text)}"
+    return f"{text} within {statement.radius.text} m" if statement.radius else text

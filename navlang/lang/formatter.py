@@ -10,33 +10,14 @@ fits in 100 columns. Formatting its own output changes nothing.
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 
-from navlang.lang.ast import KEYWORDS, Avoid, AvoidBlock, Command, Loop, Program, Statement
+from navlang.lang.ast import Avoid, AvoidBlock, Command, Loop, Program, Statement, head_text
 from navlang.lang.grammar import parser as lark_parser
 from navlang.source import SourceFile
 
 INDENT = "    "
 WIDTH = 100
-_IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_\-]*")
-_KEYWORDS = frozenset(KEYWORDS)
-
-
-def quote(name: str) -> str:
-    if _IDENTIFIER.fullmatch(name) and name not in _KEYWORDS:
-        return name
-    return f'"{name}"'
-
-
-def head_text(statement: Statement) -> str:
-    """A statement's words before any `<`, in canonical form."""
-    if isinstance(statement, Command):
-        return f"{statement.kind.value} {quote(statement.landmark.text)}"
-    if isinstance(statement, Loop):
-        return f"loop {statement.count.text}"
-    text = f"avoid {quote(statement.landmark.text)}"
-    return f"{text} within {statement.radius.text} m" if statement.radius else text
 
 
 @dataclass

@@ -4,8 +4,7 @@ from __future__ import annotations
 
 from collections import deque
 
-from navlang.lang.ast import Avoid, AvoidBlock, Command, Loop, Program, Statement, walk
-from navlang.lang.formatter import head_text
+from navlang.lang.ast import Avoid, AvoidBlock, Command, Loop, Program, Statement, head_text, walk
 from navlang.lang.motion import Condition, Edge, Kind, MotionGraph, Node, Op
 
 

@@ -125,12 +125,17 @@ def _name_text(token: Token) -> str:
 # --- the fast path: lark's tree -> Program, iteratively -------------------------------------
 
 
-@dataclass
 class _Frame:
-    tree: Tree[Token] | None
-    children: Iterator[Tree[Token] | Token]
-    out: list[Statement]
-    depth: int
+    __slots__ = ("children", "depth", "out", "tree")
+
+    def __init__(
+        self,
+        tree: Tree[Token] | None,
+        children: Iterator[Tree[Token] | Token],
+        out: list[Statement],
+        depth: int,
+    ) -> None:
+        self.tree, self.children, self.out, self.depth = tree, children, out, depth
 
 
 class _Builder:
