@@ -162,3 +162,17 @@ def test_world_loads_cleanly_and_the_drive_never_crosses_an_obstacle(kind: str) 
 def test_committed_sample_data_stays_small() -> None:
     total = sum(p.stat().st_size for p in PROGRAMS.rglob("*") if p.is_file())
     assert total < 10 * 2**20
+
+
+def test_shipped_programs_match_their_golden_outputs(capsys: pytest.CaptureFixture[str]) -> None:
+    """`navlang test programs/` passes: every example's path file (or expected diagnostics
+    for the broken one) is current, and the programs check clean and are formatted."""
+    from navlang.cli import main
+
+    assert main(["test", str(PROGRAMS)]) == 0, capsys.readouterr().out
+    examples = sorted([*PROGRAMS.glob("office/*.nav"), *PROGRAMS.glob("garage/*.nav")])
+    goldens = [p for p in examples if p.with_suffix(".path.json").is_file()]
+    assert len(goldens) == len(examples) - 1
+    assert (PROGRAMS / "office" / "broken.stderr").is_file()
+    assert main(["check", str(PROGRAMS)]) == 0
+    assert main(["fmt", "--check", str(PROGRAMS)]) == 0
