@@ -65,6 +65,10 @@ class Roadmap:
         return np.repeat(np.arange(self.node_count, dtype=np.int64), np.diff(self.indptr))
 
     @cached_property
+    def longest_edge(self) -> float:
+        return float(self.weights.max()) if self.weights.size else 0.0
+
+    @cached_property
     def entry_keys(self) -> npt.NDArray[np.int64]:
         """`row * n + column` of every entry: ascending, because rows are sorted and each
         row's columns are sorted, so `searchsorted` finds an entry from its two nodes."""

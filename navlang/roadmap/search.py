@@ -2,8 +2,9 @@
 
 The search is scipy's `csgraph.dijkstra` from the source with a distance `limit`: no path is
 shorter than the straight line, so the first limit is a little above the Euclidean distance
-source–target and it doubles until the target is reached or nothing more can be reached
-(DECISIONS: Roadmap and search). Blocked entries are set to inf in the roadmap's private search
+source–target and it grows until the target is reached or nothing more can be reached
+(DECISIONS: Roadmap and search); the work is then about that of one search to the target's
+distance, not of one over the whole roadmap. Blocked entries are set to inf in the roadmap's private search
 matrix and restored in a `finally`, so a failed search never leaves the roadmap edited.
 """
 
@@ -20,6 +21,10 @@ from navlang.roadmap.model import Roadmap
 # source and target (distance 0) still explore their zero-length neighbourhood.
 _FIRST_LIMIT_SCALE = 1.5
 _FIRST_LIMIT_FLOOR = 1.0
+# Each retry multiplies the limit by this; once a search has reached this share of the
+# nodes, the next one is unlimited.
+_GROWTH = 4.0
+_FULL_SEARCH_SHARE = 0.25
 
 
 @dataclass(frozen=True)
@@ -67,31 +72,28 @@ def shortest_path(
 def _search(roadmap: Roadmap, graph: object, source: int, target: int) -> Route | None:
     from scipy.sparse.csgraph import dijkstra
 
+    longest = roadmap.longest_edge
     limit = distance(roadmap, source, target) * _FIRST_LIMIT_SCALE + _FIRST_LIMIT_FLOOR
+    previous = -1
     while True:
         dist, pred = dijkstra(
             graph, directed=True, indices=source, return_predecessors=True, limit=limit
         )
         if np.isfinite(dist[target]):
             return _route(roadmap, pred, source, target)
-        if not _cut_by_limit(roadmap, graph, dist):
+        if not np.isfinite(limit):
             return None
-        limit *= 2.0
-
-
-def _cut_by_limit(roadmap: Roadmap, graph: object, dist: npt.NDArray[np.float64]) -> bool:
-    """Whether an unreached node is one usable edge away from a reached one, i.e. whether a
-    larger limit could reach more."""
-    reached = np.isfinite(dist)
-    data: npt.NDArray[np.float64] = graph.data  # type: ignore[attr-defined]
-    rows = np.flatnonzero(reached)
-    starts = roadmap.indptr[rows]
-    counts = roadmap.indptr[rows + 1] - starts
-    if counts.sum() == 0:
-        return False
-    entries = np.repeat(starts - np.cumsum(counts) + counts, counts) + np.arange(counts.sum())
-    frontier = ~reached[roadmap.indices[entries]] & np.isfinite(data[entries])
-    return bool(frontier.any())
+        reached = int(np.count_nonzero(np.isfinite(dist)))
+        # A node beyond the limit that can be reached has a path whose first node past the
+        # limit is within one edge of it: when growing the limit by more than the longest
+        # edge reached nothing new, nothing more can be reached.
+        if reached == previous and limit - limit / _GROWTH >= longest:
+            return None
+        if reached > roadmap.node_count * _FULL_SEARCH_SHARE:
+            limit = np.inf  # most of the graph explored already: one last unlimited search
+        else:
+            previous = reached
+            limit *= _GROWTH
 
 
 def _route(roadmap: Roadmap, pred: npt.NDArray[np.int32], source: int, target: int) -> Route:
