@@ -134,7 +134,7 @@ def _scene(
 
     items: list[Item] = [layout.grid(page, step)]
     if world.map is not None:
-        items.append(map_raster(world.map, plane))
+        items.append(map_raster(world.map, plane, view.scale))
     items.extend(_roadmap_items(roadmap, nodes))
     items.extend(_ring(a) for a in avoided)
     if path is not None:
@@ -321,7 +321,8 @@ def _legend_rows(
         rows.append(Row("stop", STOP))
     rows.append(Row(f"pose-graph edge ({pose})", POSE_EDGE))
     rows.append(Row(f"added edge ({added})", ADDED_EDGE))
-    rows.append(Row("landmark", LANDMARK))
+    if world.landmarks:
+        rows.append(Row("landmark", LANDMARK))
     if avoided:
         rows.append(Row("avoided region", AVOID))
     if world.map is not None:

@@ -6,6 +6,7 @@ cells land where the map's own transforms put them.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -58,18 +59,38 @@ def cell_affine(occupancy: OccupancyMap, plane: Plane) -> Array:
     return np.column_stack([along_col, along_row, origin])
 
 
-def map_raster(occupancy: OccupancyMap, plane: Plane) -> Raster:
-    """Obstacles and unknown cells; free cells are transparent so the grid shows through."""
+def map_raster(occupancy: OccupancyMap, plane: Plane, scale: float) -> Raster:
+    """Obstacles and unknown cells; free cells are transparent so the grid shows through.
+    Where a cell would be under a pixel wide at `scale` (pixels per metre), blocks of cells
+    are merged first, an obstacle anywhere in a block winning, so thin walls stay visible."""
     grid = np.asarray(occupancy.grid)
     classes = np.full(grid.shape, FREE, dtype=np.uint8)
     classes[grid >= OCCUPIED_FROM] = OCCUPIED
     classes[grid < 0] = UNKNOWN
     a = cell_affine(occupancy, plane)
+    block = max(1, math.ceil(1.0 / (occupancy.resolution * scale) - 1e-9))
+    if block > 1:
+        classes = _merge_blocks(classes, block)
+        offset = (block - 1) / 2.0
+        a = a @ np.array([[block, 0.0, offset], [0.0, block, offset], [0.0, 0.0, 1.0]])
     affine = (
         (float(a[0, 0]), float(a[0, 1]), float(a[0, 2])),
         (float(a[1, 0]), float(a[1, 1]), float(a[1, 2])),
     )
     return Raster(classes, (None, palette.OCCUPIED, palette.UNKNOWN), affine)
+
+
+def _merge_blocks(classes: npt.NDArray[np.uint8], block: int) -> npt.NDArray[np.uint8]:
+    """One cell per block x block cells: occupied if any is, else free if any is, else unknown
+    (the grid is padded with unknown cells to whole blocks)."""
+    rows, cols = classes.shape
+    padded = np.full((-(-rows // block) * block, -(-cols // block) * block), UNKNOWN, np.uint8)
+    padded[:rows, :cols] = classes
+    blocks = padded.reshape(padded.shape[0] // block, block, padded.shape[1] // block, block)
+    merged = np.full((blocks.shape[0], blocks.shape[2]), UNKNOWN, dtype=np.uint8)
+    merged[(blocks == FREE).any(axis=(1, 3))] = FREE
+    merged[(blocks == OCCUPIED).any(axis=(1, 3))] = OCCUPIED
+    return merged
 
 
 def known_extent(occupancy: OccupancyMap, plane: Plane) -> Array | None:

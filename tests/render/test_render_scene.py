@@ -3,7 +3,9 @@ drawing the same scene."""
 
 from __future__ import annotations
 
+import dataclasses
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,9 +15,10 @@ from navlang.render import palette
 from navlang.render.lanes import Lanes
 from navlang.render.picture import command_colours, path_scene, roadmap_scene
 from navlang.render.png import draw, render_png
-from navlang.render.project import Plane
+from navlang.render.project import Plane, map_raster
 from navlang.render.scene import Scene
 from navlang.render.svg import number, render_svg
+from navlang.world.model import OccupancyMap
 
 
 def _scene(**kwargs: object) -> Scene:
@@ -154,3 +157,24 @@ def test_svg_numbers_are_short_and_stable() -> None:
         "10.5",
         "-3.2",
     ]
+
+
+def test_thin_walls_survive_a_small_scale() -> None:
+    """A one-cell wall in a 100 m map drawn at a few pixels per metre: blocks of cells are
+    merged with obstacles winning, so the wall still darkens the pixels it runs through."""
+    grid = np.zeros((2000, 2000), dtype=np.int8)
+    grid[:, 1001] = 100  # a wall 5 cm thick at x = 50.05 m
+    occupancy_map = OccupancyMap(Path("big.yaml"), Path("big.pgm"), 0.05, (0.0, 0.0, 0.0), grid)
+    raster = map_raster(occupancy_map, Plane.facing((0.0, 0.0, 1.0)), 10.0)
+    assert raster.classes.shape == (1000, 1000)  # 0.5 px cells: merged two by two
+    assert (raster.classes[:, 500] == 1).all() and (raster.classes[:, 501] == 0).all()
+    affine = np.array(raster.affine)
+    assert affine @ [500, 0, 1] == pytest.approx([50.05, 0.05])  # centre of cells 1000-1001
+
+    world = dataclasses.replace(F.world(with_map=False), map=occupancy_map)
+    scene = roadmap_scene(world, F.roadmap(world), title="big")
+    image = draw(scene).astype(int)
+    for v in (10.0, 30.0, 70.0):
+        x, y = scene.view.to_px((50.05, v))
+        row = image[round(y), round(x) - 2 : round(x) + 3].sum(axis=1)
+        assert row.min() < 3 * 200, v  # darker than the free background (white)
