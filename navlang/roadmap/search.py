@@ -4,8 +4,9 @@ The search is scipy's `csgraph.dijkstra` from the source with a distance `limit`
 shorter than the straight line, so the first limit is a little above the Euclidean distance
 source–target and it grows until the target is reached or nothing more can be reached
 (DECISIONS: Roadmap and search); the work is then about that of one search to the target's
-distance, not of one over the whole roadmap. Blocked entries are set to inf in the roadmap's private search
-matrix and restored in a `finally`, so a failed search never leaves the roadmap edited.
+distance, not of one over the whole roadmap. Blocked entries are set to inf in the roadmap's
+private search matrix and restored in a `finally`, so a failed search never leaves the roadmap
+edited.
 """
 
 from __future__ import annotations
