@@ -42,9 +42,8 @@ def test_compile_writes_beside_the_program_and_says_so(tree: Path, capsys) -> No
 
 
 def test_several_programs_share_one_world_load(tree: Path, monkeypatch, capsys) -> None:  # type: ignore[no-untyped-def]
-    import navlang.world.load as load
-
     import navlang.roadmap.build as build
+    import navlang.world.load as load
 
     calls = {"load": 0, "build": 0}
     real_load, real_build = load.load_world, build.build_roadmap
@@ -161,30 +160,30 @@ def test_a_writer_failing_halfway_leaves_the_old_file_intact(tree: Path, monkeyp
     assert out.read_text(encoding="utf-8") == "old\n"
 
 
-@pytest.mark.parametrize("fmt", ["json", "csv", "geojson", "nav2-yaml", "ros-path"])
-def test_output_is_identical_across_hash_seeds(tree: Path, fmt: str) -> None:
-    outputs = set()
+SEEDED_RUN = """
+import sys
+from navlang.cli import main
+for fmt in ("json", "csv", "geojson", "nav2-yaml", "ros-path"):
+    code = main(["compile", "world/programs", "--format", fmt, "--out-dir", sys.argv[1]])
+    assert code == 1, code  # the error cases fail, the others are written
+"""
+
+
+def test_output_is_identical_across_hash_seeds(tree: Path) -> None:
+    outputs = []
     for seed in ("0", "1", "4242"):
         env = {**os.environ, "PYTHONHASHSEED": seed}
-        done = subprocess.run(
-            [
-                sys.executable,
-                "-c",
-                "import sys; from navlang.cli import main; sys.exit(main())",
-                "compile",
-                "world/programs/tour.nav",
-                "--format",
-                fmt,
-                "-o",
-                "-",
-            ],
+        subprocess.run(
+            [sys.executable, "-c", SEEDED_RUN, f"out-{seed}"],
             capture_output=True,
             env=env,
             check=True,
             cwd=tree,
         )
-        outputs.add(done.stdout)
-    assert len(outputs) == 1
+        folder = tree / f"out-{seed}"
+        outputs.append({p.name: p.read_bytes() for p in sorted(folder.iterdir())})
+    assert len(outputs[0]) == 5
+    assert outputs[0] == outputs[1] == outputs[2]
 
 
 def test_navlang_test_passes_fails_with_a_diff_and_blesses(tree: Path, capsys) -> None:  # type: ignore[no-untyped-def]
