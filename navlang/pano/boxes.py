@@ -27,6 +27,9 @@ from navlang.pano import sphere
 from navlang.world.model import Camera, Rig
 
 EDGE_SAMPLES = 257
+# A box drawn exactly on an image border must not count as leaving that image because of
+# rounding: a sample this many pixels outside still counts as seen (and is clipped).
+EDGE_TOLERANCE = 0.5
 INNER_SAMPLES = 33
 Box = tuple[int, int, int, int]
 
@@ -103,7 +106,10 @@ def map_box(rig: Rig, box: PanoBox) -> tuple[CameraBox, list[Diagnostic]]:
     points = sphere.directions(u, v) * rig.sphere_radius
     projected = [cam.project(camera, points) for camera in rig.cameras]
     seen = np.stack(
-        [valid & cam.inside(c, xy) for c, (xy, valid) in zip(rig.cameras, projected, strict=True)]
+        [
+            valid & cam.inside(c, xy, EDGE_TOLERANCE)
+            for c, (xy, valid) in zip(rig.cameras, projected, strict=True)
+        ]
     )
     counts = seen.sum(axis=1)
     if not counts.any():

@@ -134,11 +134,14 @@ def project(camera: Camera, points: Array) -> tuple[Array, Mask]:
     return np.stack([fx * xn + cx, fy * yn + cy], axis=-1), valid
 
 
-def inside(camera: Camera, pixels: Array) -> Mask:
+def inside(camera: Camera, pixels: Array, margin: float = 0.0) -> Mask:
     """Whether pixel coordinates fall on the image (pixel centres at integers, so the image
-    spans −0.5 .. size − 0.5)."""
+    spans −0.5 .. size − 0.5), widened by `margin` pixels on every side."""
     x, y = pixels[..., 0], pixels[..., 1]
-    return (x >= -0.5) & (x < camera.width - 0.5) & (y >= -0.5) & (y < camera.height - 0.5)
+    lo = -0.5 - margin
+    return (
+        (x >= lo) & (x < camera.width - lo - 1) & (y >= lo) & (y < camera.height - lo - 1)
+    )
 
 
 def to_sphere(camera: Camera, pixels: Array, radius: float) -> Array:

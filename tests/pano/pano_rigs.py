@@ -124,13 +124,17 @@ def write_world(folder: Path, rig: Rig, keyframes: tuple[int, ...] = (0, 1)) -> 
 
 
 def pano_box_of(rig: Rig, index: int, bbox: tuple[int, int, int, int]) -> PanoBox:
-    """The panorama box whose image in level camera `index` is exactly `bbox`: its vertical
-    edges are meridians (straight image columns), and its top and bottom edges are the
-    latitude circles through the corners farthest from the image centre column, which are
-    the extreme rows of those curves."""
+    """The panorama box whose image in level camera `index` is exactly `bbox`. Its vertical
+    edges are meridians, which a level camera shows as straight columns. Its top edge is the
+    latitude circle through the lowest point of the box's top row (so the rest of that circle
+    runs below the row and just touches it), its bottom edge the one through the highest point
+    of the bottom row."""
     c = rig.cameras[index]
     x, y, w, h = bbox
     left, right, top, bottom = x - 0.5, x + w - 0.5, y - 0.5, y + h - 0.5
-    corners = np.array([[left, top], [right, top], [left, bottom], [right, bottom]])
-    u, v = sphere.texture_coords(cam.to_sphere(c, corners, rig.sphere_radius))
-    return PanoBox(u[0], max(v[0], v[1]), u[1], min(v[2], v[3]))
+    columns = np.linspace(left, right, 2001)
+    rows = [np.column_stack([columns, np.full_like(columns, r)]) for r in (top, bottom)]
+    _, v_top = sphere.texture_coords(cam.to_sphere(c, rows[0], rig.sphere_radius))
+    _, v_bottom = sphere.texture_coords(cam.to_sphere(c, rows[1], rig.sphere_radius))
+    u, _ = sphere.texture_coords(cam.to_sphere(c, rows[0][[0, -1]], rig.sphere_radius))
+    return PanoBox(u[0], float(v_top.max()), u[1], float(v_bottom.min()))

@@ -196,3 +196,17 @@ def test_camera_sees_nothing_behind_it() -> None:
     c = camera("front", 0.0)
     _, valid = cam.project(c, np.array([[0.0, 0.0, -2.0], [0.0, 0.0, 2.0]]))
     assert valid.tolist() == [False, True]
+
+
+def test_tables_built_band_by_band_equal_one_pass(monkeypatch: pytest.MonkeyPatch) -> None:
+    from navlang.pano import maps
+
+    rig = ring(4, fov=100, offset=0.1)
+    whole = build_maps(rig, sphere.grid_directions(128, 64))
+    monkeypatch.setattr(maps, "BAND_TEXELS", 1000)  # 7 rows a band
+    banded = panorama_maps(ring(4, fov=100, offset=0.1), 128)
+    assert np.array_equal(whole.owner, banded.owner)
+    for a, b in zip(whole.views, banded.views, strict=True):
+        assert a is not None and b is not None
+        assert np.array_equal(a.rows, b.rows) and np.array_equal(a.cols, b.cols)
+        assert np.allclose(a.map_x, b.map_x) and np.allclose(a.map_y, b.map_y)

@@ -1,5 +1,6 @@
 """The shipped sample worlds: every landmark's crop shows its object (by the object's colour in
-the rendered keyframe), and the panorama tools run on them."""
+the rendered keyframe), its box survives the trip through the panorama, and the panorama tools
+run on them."""
 
 from __future__ import annotations
 
@@ -8,8 +9,10 @@ from pathlib import Path
 import cv2
 import numpy as np
 import pytest
+from pano_rigs import pano_box_of
 
 from navlang import cli
+from navlang.pano.boxes import map_box
 from navlang.samples.raycast import MATERIALS
 from navlang.world.landmarks import read_landmark_file
 from navlang.world.rig import load_rig
@@ -54,6 +57,17 @@ def test_crop_of_every_shipped_landmark_contains_its_object(world: Path, name: s
     assert found[inside].mean() > 0.5, "the crop is mostly not the object"
     # JPEG ringing may put a few look-alike pixels just outside; the object is inside.
     assert found[inside].sum() / found.sum() > 0.99, "the object reaches outside its crop"
+
+
+@pytest.mark.parametrize(("world", "name"), CASES, ids=[f"{w.name}-{n}" for w, n in CASES])
+def test_pano_box_of_every_shipped_landmark_recovers_its_box(world: Path, name: str) -> None:
+    entry = read_landmark_file(world / "landmarks.yaml").entries[name]
+    assert entry.camera is not None and entry.bbox is not None
+    rig = load_rig(world / "rig.yaml")
+    known = tuple(int(v) for v in entry.bbox)
+    found, warnings = map_box(rig, pano_box_of(rig, entry.camera, known))  # type: ignore[arg-type]
+    assert found.camera == entry.camera and not warnings
+    assert np.abs(np.array(found.bbox) - np.array(known)).max() <= 1
 
 
 @pytest.mark.parametrize("world", [w for w in WORLDS if (w / "world.toml").is_file()])
