@@ -92,6 +92,24 @@ def test_grid_coordinates_with_offset_and_yaw() -> None:
     assert math.isclose(u, 0.5) and math.isclose(v, 1.5)
 
 
+@settings(max_examples=50, deadline=None)
+@given(
+    origin=st.tuples(st.floats(-5, 5), st.floats(-5, 5), st.floats(-math.pi, math.pi)),
+    resolution=st.sampled_from([0.05, 0.1, 0.5]),
+    seed=st.integers(0, 2**32 - 1),
+)
+def test_same_cells_as_the_world_transform(origin, resolution, seed) -> None:
+    from navlang.world.occupancy import world_to_cell
+
+    grid_map = occupancy(np.zeros((4, 4)), resolution, origin)
+    xy = np.random.default_rng(seed).uniform(-10, 10, (50, 2))
+    uv = grid_coordinates(grid_map, xy)
+    cells = world_to_cell(grid_map, xy)
+    # Away from cell borders (where rounding may differ) the cells agree.
+    clear = (np.abs(uv - np.round(uv)) > 1e-9).all(axis=1)
+    assert np.array_equal(np.floor(uv[clear][:, ::-1]).astype(np.int64), cells[clear])
+
+
 def test_inflation_is_a_disc() -> None:
     grid = np.zeros((9, 9))
     grid[4, 4] = 100

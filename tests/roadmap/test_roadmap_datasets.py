@@ -31,3 +31,16 @@ def test_edge_set_equals_reference(datasets, name) -> None:
     roadmap = build_from_arrays(np.array(ids), np.array(positions), np.array(edges), params)
     check_csr(roadmap)
     assert roadmap_edges(roadmap) == edge_set(reference_roadmap(ids, positions, edges, 5, 1.5))
+
+
+@pytest.mark.parametrize("name", ["CSAIL", "intel"])
+def test_through_the_world_reader(datasets, name) -> None:
+    # CSAIL has no vertex lines: the world reader chains positions from the edges.
+    from navlang.world.posegraph import read_posegraph
+
+    graph = read_posegraph(datasets / "posegraphs" / f"{name}.g2o")
+    ids, positions = graph.ids.tolist(), graph.positions.tolist()
+    edges = [tuple(e) for e in graph.edges.tolist()]
+    roadmap = build_from_arrays(graph.ids, graph.positions, graph.edges, RoadmapParams())
+    check_csr(roadmap)
+    assert roadmap_edges(roadmap) == edge_set(reference_roadmap(ids, positions, edges, 5, 1.5))
