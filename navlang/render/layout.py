@@ -24,6 +24,7 @@ from navlang.render.scene import (
 )
 
 MAP_MAX = (1100.0, 1000.0)  # the map box fits in this many pixels (width, height)
+MAP_MIN = (600.0, 420.0)  # ... and is at least this big
 MAX_SCALE = 120.0  # pixels per metre, for tiny worlds
 MARGIN = 24
 PANEL_WIDTH = 400
@@ -52,13 +53,17 @@ def scale_for(lo: Point, hi: Point) -> float:
 
 
 def fit(lo: Point, hi: Point, panel_height: float) -> Page:
-    """Scale the plane box [lo, hi] (metres) into the map box and put the panel beside it."""
-    width_m, height_m = max(hi[0] - lo[0], 1.0), max(hi[1] - lo[1], 1.0)
+    """Scale the plane box [lo, hi] (metres) into the map box and put the panel beside it;
+    a small world is centred in a box of at least MAP_MIN pixels."""
     scale = scale_for(lo, hi)
+    width_m = max(hi[0] - lo[0], MAP_MIN[0] / scale)
+    height_m = max(hi[1] - lo[1], MAP_MIN[1] / scale)
+    u_min = (lo[0] + hi[0]) / 2 - width_m / 2
+    v_max = (lo[1] + hi[1]) / 2 + height_m / 2
     map_w, map_h = math.ceil(width_m * scale), math.ceil(height_m * scale)
     width = MARGIN + map_w + MARGIN + PANEL_WIDTH + MARGIN
     height = MARGIN + max(map_h, math.ceil(panel_height)) + MARGIN
-    view = View(width, height, scale, lo[0], lo[1] + height_m, MARGIN, MARGIN)
+    view = View(width, height, scale, u_min, v_max, MARGIN, MARGIN)
     box = (float(MARGIN), float(MARGIN), float(MARGIN + map_w), float(MARGIN + map_h))
     return Page(view, box, (float(MARGIN + map_w + MARGIN), float(MARGIN)))
 

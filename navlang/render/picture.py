@@ -159,6 +159,10 @@ def _pt(p: Array) -> Point:
     return (float(p[0]), float(p[1]))
 
 
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}{'' if n == 1 else 's'}"
+
+
 def _iteration(iterations: tuple[int, ...]) -> str:
     return ".".join(str(i) for i in iterations)
 
@@ -307,7 +311,7 @@ def _legend_rows(
     rows = [Row(title, bold=True)]
     pose = int(np.count_nonzero(roadmap.kinds == POSE_GRAPH) // 2)
     added = int(np.count_nonzero(roadmap.kinds == ADDED) // 2)
-    rows.append(Row(f"{roadmap.node_count} nodes, {roadmap.edge_count} edges"))
+    rows.append(Row(f"{_count(roadmap.node_count, 'node')}, {_count(roadmap.edge_count, 'edge')}"))
     if path is not None:
         rows.append(Row(path.summary()))
         for command in listed[:MAX_COMMAND_ROWS]:
