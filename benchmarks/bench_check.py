@@ -23,6 +23,15 @@ import time
 from pathlib import Path
 
 CHECK = "import sys; from navlang.cli import main; sys.exit(main(sys.argv[1:]))"
+# The same command line with only the `check` subcommand registered: shows what building every
+# subcommand's parser (and importing its module) adds to each start-up.
+CHECK_ALONE = (
+    "import argparse, sys; from navlang.cli import check; "
+    "p = argparse.ArgumentParser(prog='navlang'); "
+    "check.register(p.add_subparsers(dest='command', required=True)); "
+    "a = p.parse_args(sys.argv[1:]); sys.exit(a.run(a))"
+)
+ROOT = Path(__file__).resolve().parent.parent
 
 
 def program(lines: int) -> str:
@@ -60,7 +69,17 @@ def main() -> int:
             "python -c pass": [sys.executable, "-c", "pass"],
             'python -c "import lark"': [sys.executable, "-c", "import lark"],
             "navlang check (100 lines)": [sys.executable, "-c", CHECK, "check", str(small)],
+            "  same, check command alone": [sys.executable, "-c", CHECK_ALONE, "check", str(small)],
         }
+        office = sorted((ROOT / "programs" / "office").glob("*.nav"))
+        if office:  # with world discovery and the landmark file (ruamel.yaml)
+            commands["  a shipped program, its world"] = [
+                sys.executable,
+                "-c",
+                CHECK,
+                "check",
+                str(office[0]),
+            ]
         for argv in commands.values():  # warm the file, bytecode and parser caches
             time_process(argv, env)
         samples: dict[str, list[float]] = {name: [] for name in commands}
@@ -97,12 +116,17 @@ def main() -> int:
             f"{check_ratio:.2f}",
             "PASS" if check_ratio <= 1.5 else "FAIL (> 1.5x import lark)",
         ),
+        *(
+            (name, median[name], f"{median[name] / lark_time:.2f}", "(information)")
+            for name in commands
+            if name.startswith("  ")
+        ),
         ("parse 10,000 lines", parse_time, "", "PASS" if parse_time <= 1.0 else "FAIL (> 1 s)"),
-        ("front end 10,000 lines", front_time, "", ""),
+        ("front end 10,000 lines", front_time, "", "(information)"),
     ]
-    print(f"{'measurement':28} {'seconds':>9} {'x lark':>7}  target")
+    print(f"{'measurement':32} {'seconds':>9} {'x lark':>7}  target")
     for name, seconds, ratio, verdict in rows:
-        print(f"{name:28} {seconds:9.4f} {ratio:>7}  {verdict}")
+        print(f"{name:32} {seconds:9.4f} {ratio:>7}  {verdict}")
     print(f"(median of {args.runs} cold processes each; python {sys.version.split()[0]})")
     return 0 if all(not row[3].startswith("FAIL") for row in rows) else 1
 
