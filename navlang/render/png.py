@@ -177,9 +177,7 @@ def _draw_marker(big: Image, scene: Scene, marker: Marker) -> None:
 
 
 def _draw_text(big: Image, scene: Scene, text: Text) -> None:
-    x, y = _big(scene.view.place(text.at, text.space))
-    x += text.offset[0] * SUPERSAMPLE
-    y += text.offset[1] * SUPERSAMPLE
+    x, y = _big(scene.view.text_origin(text))
     scale = text.size * SUPERSAMPLE / _FONT_EM
     weight = 2 if text.bold else 1  # OpenCV 5 draws a real font: thickness picks the weight
     (width, _), _ = cv2.getTextSize(text.text, _FONT, scale, weight)

@@ -57,6 +57,11 @@ class View:
     def place(self, point: Point, space: Space) -> Point:
         return self.to_px(point) if space is Space.WORLD else point
 
+    def text_origin(self, text: Text) -> Point:
+        """The canvas point a text's anchor sits on: its place, moved by its offset."""
+        x, y = self.place(text.at, text.space)
+        return (x + text.offset[0], y + text.offset[1])
+
     def affine(self) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
         """The 2x3 matrix of `to_px`, for composing with a raster's cell transform."""
         s = self.scale
@@ -144,7 +149,6 @@ class Scene:
 # Text metrics are estimated, not measured, so the scene stays independent of any font
 # engine; both backends use sans-serif faces of about this advance width.
 CHAR_WIDTH = 0.52
-ASCENT = 0.72
 
 
 def text_width(text: str, size: float) -> float:

@@ -13,6 +13,7 @@ import numpy as np
 
 from navlang.render.scene import (
     RGB,
+    Anchor,
     Line,
     Marker,
     Point,
@@ -82,14 +83,14 @@ def _element(tag: str, attributes: str, title: str | None) -> str:
 
 
 def _line(line: Line, view: View) -> str:
-    commands = []
-    for part in line.parts:
-        placed = [view.place(p, line.space) for p in part]
-        commands.append(
-            "M" + "L".join(f"{number(x)} {number(y)}" for x, y in placed) if placed else ""
-        )
+    commands = "".join(
+        "M"
+        + "L".join(f"{number(x)} {number(y)}" for x, y in (view.place(p, line.space) for p in part))
+        for part in line.parts
+        if part
+    )
     attributes = (
-        f'{_class(line.role)} d="{"".join(commands)}" fill="none" stroke="{colour(line.colour)}"'
+        f'{_class(line.role)} d="{commands}" fill="none" stroke="{colour(line.colour)}"'
         f' stroke-width="{number(line.width)}" stroke-linecap="round" stroke-linejoin="round"'
     )
     if line.dash is not None:
@@ -126,14 +127,12 @@ def _marker(marker: Marker, view: View) -> str:
 
 
 def _text(text: Text, view: View) -> str:
-    x, y = view.place(text.at, text.space)
-    x += text.offset[0]
-    y += text.offset[1]
+    x, y = view.text_origin(text)
     attributes = (
         f'{_class(text.role)} x="{number(x)}" y="{number(y)}" font-size="{number(text.size)}"'
         f' fill="{colour(text.colour)}"'
     )
-    if text.anchor.value != "start":
+    if text.anchor is not Anchor.START:
         attributes += f' text-anchor="{text.anchor.value}"'
     if text.bold:
         attributes += ' font-weight="bold"'
