@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import os
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -86,3 +89,17 @@ def test_program_with_errors_exits_1_and_writes_nothing(
     broken = tmp_path / "broken.svg"
     assert main(["render", str(OFFICE / "broken.nav"), "-o", str(broken)]) == 1
     assert not broken.exists()
+
+
+def test_output_does_not_depend_on_the_hash_seed_or_folder(tmp_path: Path) -> None:
+    outputs = []
+    for seed, folder in (("1", ROOT), ("2", tmp_path)):
+        out = tmp_path / f"seed{seed}.svg"
+        env = {**os.environ, "PYTHONHASHSEED": seed}
+        entry = "import sys; from navlang.cli import main; sys.exit(main())"
+        command = [sys.executable, "-c", entry, "render", str(OFFICE / "mcs2.nav")]
+        subprocess.run(
+            [*command, "-o", str(out)], check=True, cwd=folder, env=env, capture_output=True
+        )
+        outputs.append(out.read_bytes())
+    assert outputs[0] == outputs[1]
