@@ -90,7 +90,6 @@ class Loop:
 
 
 Statement = Command | Avoid | AvoidBlock | Loop
-Block = AvoidBlock | Loop
 
 
 @dataclass(frozen=True)

@@ -25,10 +25,6 @@ class FrontEnd:
     graph: MotionGraph | None
     diagnostics: list[Diagnostic]
 
-    @property
-    def ok(self) -> bool:
-        return self.graph is not None
-
 
 def front_end(
     source: SourceFile,
