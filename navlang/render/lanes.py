@@ -2,7 +2,8 @@
 
 The first traversal of an edge is drawn on the edge; later ones (a loop iteration, the way
 back) are shifted sideways, alternately to either side of it and farther each time, so every
-segment stays visible and the bundle stays centred on the edge. Offsets are in plane metres.
+segment stays visible and the bundle stays centred on the edge (at most LANES wide, however
+often a loop drives it). Offsets are in plane metres.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from collections.abc import Sequence
 from navlang.render.scene import Point
 
 _MITER_LIMIT = 3.0
+LANES = 5  # the edge and two either side; traversals beyond reuse them in turn
 
 
 class Lanes:
@@ -36,7 +38,7 @@ class Lanes:
         shifts = []
         for a, b in itertools.pairwise(kept_nodes):
             key = (min(a, b), max(a, b))
-            lane = self._used.get(key, 0)
+            lane = self._used.get(key, 0) % LANES
             self._used[key] = lane + 1
             # lanes 0, 1, 2, 3, 4 ... sit at 0, +1, -1, +2, -2 ... spacings to the right of
             # the edge seen from its lower node id, whichever way this traversal drives it

@@ -46,6 +46,9 @@ def test_render_svg_has_a_titled_element_per_moving_segment(tmp_path: Path) -> N
     assert len(titles) == 7
     assert sum("go to pillar (iteration" in t for t in titles) == 2
     assert text.count('class="segment"') == len(titles)
+    legend = re.findall(r'<text class="legend" [^>]*>([^<]*)</text>', text)
+    assert "5:5 go to pillar (iterations 1, 2)" in legend
+    assert "9:1 stop at ramp" in legend
 
 
 def test_roadmap_only_finds_the_world_from_the_current_folder(

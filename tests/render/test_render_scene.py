@@ -178,3 +178,9 @@ def test_thin_walls_survive_a_small_scale() -> None:
         x, y = scene.view.to_px((50.05, v))
         row = image[round(y), round(x) - 2 : round(x) + 3].sum(axis=1)
         assert row.min() < 3 * 200, v  # darker than the free background (white)
+
+
+def test_a_much_driven_edge_stays_within_five_lanes() -> None:
+    lanes = Lanes(1.0)
+    ys = {lanes.offset([1, 2], [(0.0, 0.0), (1.0, 0.0)])[0][1] for _ in range(50)}
+    assert ys == {0.0, 1.0, -1.0, 2.0, -2.0}
