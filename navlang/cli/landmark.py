@@ -142,7 +142,7 @@ def run_add(args: argparse.Namespace) -> int:
     from navlang.pano.thumbnail import thumbnail_name
     from navlang.world.files import display_name
     from navlang.world.landmark_edit import set_landmark
-    from navlang.world.landmarks import read_landmark_file
+    from navlang.world.load import load_world
 
     name: str = args.name
     if not name.strip() or any(ord(c) < 32 for c in name):
@@ -150,11 +150,21 @@ def run_add(args: argparse.Namespace) -> int:
     try:
         config = world_config(args)
         path = _landmark_file(config)
-        text = ""
-        if path.exists():
-            # Check the file as `navlang check` would, so an edit never builds on a broken file.
-            read_landmark_file(path)
-            text = path.read_text(encoding="utf-8").removeprefix("\ufeff")
+        # Check the world as `navlang check` would, so an edit never builds on a broken
+        # landmark file, and the new landmark's keyframe is a node of the pose graph.
+        world = load_world(config)
+        if not bool((world.posegraph.ids == args.keyframe).any()):
+            raise DiagnosticError(
+                [
+                    error(
+                        "E617",
+                        f"keyframe {args.keyframe} is not a vertex of the pose graph",
+                        file=display_name(config.posegraph),
+                        help="a keyframe is the id of the keypose whose images it holds",
+                    )
+                ]
+            )
+        text = path.read_text(encoding="utf-8").removeprefix("\ufeff") if path.exists() else ""
         keyframe = open_keyframe(config, args.keyframe)
         entry, thumbnail, warnings = _locate(args, keyframe)
         relative = f"thumbnails/{thumbnail_name(name)}"

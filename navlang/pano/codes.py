@@ -88,6 +88,12 @@ CODES: dict[str, CodeDoc] = {
         "unless keyframes are panoramas).",
         "landmarks:\n  dock: {node: 4}   # no keyframe, no bbox",
     ),
+    "E617": CodeDoc(
+        "keyframe is not a pose-graph vertex",
+        "`navlang landmark add` puts the landmark at its keyframe's roadmap node, so the "
+        "keyframe must be the id of a vertex of the world's pose graph.",
+        "navlang landmark add door --keyframe 9999 --camera 0 --box 10,10,50,80",
+    ),
     "W610": CodeDoc(
         "box clipped to the image",
         "Part of the box lies outside the camera image that sees the rest, and no other "

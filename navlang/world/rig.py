@@ -230,7 +230,7 @@ def parse_rig(text: str, display: str, source: Path) -> Rig:
             )
         else:
             radius = float(value)
-    first = cameras[0] if cameras and cameras_node[0] is not None else None
+    first = next((c for c in cameras if c.line == _item_position(cameras_node, 0)[0] + 1), None)
     if first is not None and (
         float(np.abs(first.R - np.eye(3)).max()) > ORTHONORMAL_TOLERANCE
         or float(np.abs(first.t).max()) > 1e-9

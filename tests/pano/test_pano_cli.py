@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import shutil
 from pathlib import Path
 
 import cv2
@@ -267,3 +268,23 @@ def test_landmark_list_json_has_exactly_the_keys(navlang: Run, world: Path) -> N
 
 def test_rig_written_by_the_test_helper_is_valid(world: Path) -> None:
     assert len(load_rig(world / "rig.yaml").cameras) == 4
+
+
+def test_landmark_add_needs_a_pose_graph_keyframe(navlang: Run, world: Path) -> None:
+    shutil.copytree(world / "keyframes" / "0", world / "keyframes" / "7")
+    before = (world / "landmarks.yaml").read_bytes()
+    code, _, err = navlang(
+        "landmark", "add", "x", "--keyframe", "7", "--camera", "0", "--box", "1,1,5,5"
+    )
+    assert code == 1 and "E617" in err and "keyframe 7 is not a vertex" in err
+    _untouched(world, before)
+
+
+def test_landmark_add_refuses_a_broken_landmark_file(navlang: Run, world: Path) -> None:
+    (world / "landmarks.yaml").write_text(LANDMARKS + "  door: {keyframe: 2}\n", encoding="utf-8")
+    before = (world / "landmarks.yaml").read_bytes()
+    code, _, err = navlang(
+        "landmark", "add", "x", "--keyframe", "0", "--camera", "0", "--box", "1,1,5,5"
+    )
+    assert code == 1 and "landmarks.yaml:" in err and "door" in err, err
+    _untouched(world, before)

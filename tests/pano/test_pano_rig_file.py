@@ -123,6 +123,13 @@ def test_rig_mistakes(old: str, new: str, line: int, words: str) -> None:
     )
 
 
+def test_a_broken_camera_zero_is_reported_once() -> None:
+    found = problems(
+        GOOD.replace("[[1, 0, 0], [0, 1, 0], [0, 0, 1]]", "[[1, 0, 0.5], [0, 1, 0], [0, 0, 1]]")
+    )
+    assert len(found) == 1 and "not a rotation" in found[0][2]
+
+
 def test_missing_key_and_did_you_mean() -> None:
     found = problems(GOOD.replace("    t: [0.05, 0, 0]\n", "    tt: [0.05, 0, 0]\n"))
     messages = [m for _, _, m in found]
