@@ -138,20 +138,17 @@ def _values(program: Program) -> Iterator[Diagnostic]:
 
 
 def _budget(program: Program, max_steps: int) -> list[Diagnostic]:
-    """Count executed commands bottom-up without running anything: a command counts 1, a
-    scoped avoid 2 plus its body, a loop of count N counts N + 1 (its head) plus N times its
-    body. Reports the innermost loops over the limit by themselves, else the whole program."""
+    """Count executed commands bottom-up without running anything, as the executor counts
+    them: each search or edit command once per run, so a loop of count N costs N times its
+    body and a scoped avoid what its body costs. Reports the innermost loops over the limit by
+    themselves, else the whole program."""
     over: list[Diagnostic] = []
     cost: dict[int, int] = {}  # id(block) -> steps of one execution of the block
     over_ids: set[int] = set()  # blocks over the limit, by themselves or through a child
     blocks = [s for s, _ in walk(program.statements) if isinstance(s, AvoidBlock | Loop)]
     for block in reversed(blocks):  # a block's children come after it in `walk` order
-        body = sum(cost.get(id(s), 1) for s in block.body)
-        if isinstance(block, Loop):
-            n = _budget_count(block, max_steps)
-            total = n + 1 + n * body
-        else:
-            total = 2 + body
+        body = min(sum(cost.get(id(s), 1) for s in block.body), _CAP)
+        total = _budget_count(block) * body if isinstance(block, Loop) else body
         cost[id(block)] = min(total, _CAP)
         if any(id(s) in over_ids for s in block.body):
             over_ids.add(id(block))
@@ -177,7 +174,7 @@ def _budget(program: Program, max_steps: int) -> list[Diagnostic]:
     return []
 
 
-def _budget_count(loop: Loop, max_steps: int) -> int:
+def _budget_count(loop: Loop) -> int:
     """The count for the budget: 0 for invalid counts (reported elsewhere), the cap for
     counts too long to convert."""
     text = loop.count.text

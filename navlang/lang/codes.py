@@ -78,10 +78,10 @@ CODES: dict[str, CodeDoc] = {
     "E022": CodeDoc(
         "too many executed commands",
         "Counted without running the program, it would execute more commands than the limit "
-        "(100000 by default, `--max-steps` changes it). Every command counts once each time it "
-        "runs; a loop head counts once per iteration and once more on exit, and a scoped avoid "
-        "counts its begin and its end. The diagnostic names the innermost loop that is over "
-        "the limit by itself.",
+        "(100000 by default, `--max-steps` changes it). Every search or edit command (`go to`, "
+        "`avoid`, `left at`, ...) counts once each time it runs, as when the program is "
+        "compiled; so `loop N` costs N times its body. The diagnostic names the innermost loop "
+        "that is over the limit by itself.",
         "start at door\nloop 1000000000 < go to pillar >\n",
     ),
     "E040": CodeDoc(

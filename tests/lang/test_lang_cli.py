@@ -77,7 +77,7 @@ def test_check_machine_formats(tmp_path: Path, capsys: pytest.CaptureFixture[str
 
 
 def test_check_max_steps(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    path = write(tmp_path, "p.nav", "start at a\nloop 100 < go to b >\n")
+    path = write(tmp_path, "p.nav", "start at a\nloop 101 < go to b >\n")
     assert run(["check", str(path)], capsys)[0] == 0
     code, _, err = run(["check", "--max-steps", "100", str(path)], capsys)
     assert code == 1 and "more than the limit of 100" in err
