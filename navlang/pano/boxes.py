@@ -158,7 +158,7 @@ def map_box(rig: Rig, box: PanoBox) -> tuple[CameraBox, list[Diagnostic]]:
             [
                 error(
                     "E612",
-                    f"part of the box lies behind camera {_names(rig, [best])}",
+                    f"part of the box lies behind camera {_names(rig, [best])} or beyond its lens",
                     help="draw a smaller box",
                 )
             ]

@@ -139,9 +139,7 @@ def inside(camera: Camera, pixels: Array, margin: float = 0.0) -> Mask:
     spans −0.5 .. size − 0.5), widened by `margin` pixels on every side."""
     x, y = pixels[..., 0], pixels[..., 1]
     lo = -0.5 - margin
-    return (
-        (x >= lo) & (x < camera.width - lo - 1) & (y >= lo) & (y < camera.height - lo - 1)
-    )
+    return (x >= lo) & (x < camera.width - lo - 1) & (y >= lo) & (y < camera.height - lo - 1)
 
 
 def to_sphere(camera: Camera, pixels: Array, radius: float) -> Array:

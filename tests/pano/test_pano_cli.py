@@ -288,3 +288,15 @@ def test_landmark_add_refuses_a_broken_landmark_file(navlang: Run, world: Path) 
     )
     assert code == 1 and "landmarks.yaml:" in err and "door" in err, err
     _untouched(world, before)
+
+
+def test_outputs_are_byte_identical_across_runs(navlang: Run, world: Path) -> None:
+    for name in ("a.png", "b.png"):
+        assert (
+            navlang("pano", "build", "--keyframe", "0", "--width", "256", "--blend", "-o", name)[0]
+            == 0
+        )
+    assert (world / "a.png").read_bytes() == (world / "b.png").read_bytes()
+    for name in ("a.png", "b.png"):
+        assert navlang("landmark", "show", "door", "--width", "256", "-o", name)[0] == 0
+    assert (world / "a.png").read_bytes() == (world / "b.png").read_bytes()

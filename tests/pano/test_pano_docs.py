@@ -40,7 +40,8 @@ def test_doc_example_runs(
     monkeypatch.setattr(cli, "COMMANDS", ("pano", "landmark"))
     # Outputs the doc sends to /tmp go to this test's folder instead; earlier blocks' outputs
     # that later ones read are made first.
-    for earlier in examples()[:index]:
+    reads_a_panorama = any("--pano /tmp/" in line for line in lines)
+    for earlier in examples()[:index] if reads_a_panorama else []:
         for line in earlier[1]:
             if "pano build" in line:
                 assert cli.main(shlex.split(line.replace("/tmp/", f"{tmp_path}/"))[1:]) == 0
