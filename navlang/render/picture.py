@@ -11,7 +11,7 @@ import numpy as np
 import numpy.typing as npt
 
 from navlang.compile.path import CompiledPath, Segment
-from navlang.lang.motion import Kind, MotionGraph
+from navlang.lang.motion import Kind, MotionGraph, Node
 from navlang.render import layout, palette
 from navlang.render.lanes import Lanes
 from navlang.render.layout import Row, Swatch
@@ -67,6 +67,7 @@ class Avoided:
     name: str
     centre: Point
     radius: float
+    commands: tuple[tuple[Key, str], ...]  # position and legend text of each avoid it draws
 
 
 def roadmap_scene(world: World, roadmap: Roadmap, *, title: str) -> Scene:
@@ -128,7 +129,7 @@ def _scene(
     listed = commands(path, command_colours(graph, path)) if path is not None else []
     lo, hi = _bounds(world, plane, nodes, waypoints, avoided)
     step = layout.grid_step(layout.scale_for(lo, hi))
-    rows = _legend_rows(world, roadmap, path, listed, title, bool(avoided), step)
+    rows = _legend_rows(world, roadmap, path, listed, title, avoided, step)
     page = layout.fit(lo, hi, layout.panel_height(rows))
     view = page.view
 
@@ -264,23 +265,36 @@ def _landmark_points(world: World, roadmap: Roadmap, nodes: Array) -> list[tuple
 def _avoided(
     world: World, roadmap: Roadmap, graph: MotionGraph | None, nodes: Array
 ) -> list[Avoided]:
-    """Every distinct (landmark, radius) the program avoids, sorted."""
+    """One ring per distinct (landmark, radius) the program avoids, sorted, naming the
+    commands that avoid it."""
     if graph is None:
         return []
-    found: set[tuple[str, float]] = set()
+    found: dict[tuple[str, float], list[tuple[Key, str]]] = {}
     for node in graph.nodes:
         if node.kind in (Kind.AVOID, Kind.AVOID_BEGIN) and node.landmark is not None:
             landmark = world.landmarks.get(node.landmark)
             if landmark is not None and roadmap.has_node(landmark.node):
-                found.add((node.landmark, node.radius or 0.0))
+                key = (node.landmark, node.radius or 0.0)
+                where = (node.span.line, node.span.column)
+                found.setdefault(key, []).append((where, _avoid_text(node, graph)))
     return [
         Avoided(
             name,
             _pt(nodes[roadmap.index(world.landmarks[name].node)]),
             max(radius, MIN_AVOID_RADIUS),
+            tuple(texts),
         )
-        for name, radius in sorted(found)
+        for (name, radius), texts in sorted(found.items())
     ]
+
+
+def _avoid_text(node: Node, graph: MotionGraph) -> str:
+    """`5:1 avoid sign (next move)`, or for a block `4:1 avoid object within 3 m (lines 4-9)`."""
+    where = f"{node.span.line}:{node.span.column} {node.text}"
+    if node.kind is Kind.AVOID:
+        return f"{where} (next move)"
+    end = next(n for n in graph.nodes if n.kind is Kind.AVOID_END and n.scope == node.id)
+    return f"{where} (lines {node.span.line}-{end.span.line})"
 
 
 def _ring(avoided: Avoided) -> Line:
@@ -290,7 +304,7 @@ def _ring(avoided: Avoided) -> Line:
         (u + r * math.cos(2 * math.pi * k / steps), v + r * math.sin(2 * math.pi * k / steps))
         for k in range(steps + 1)
     )
-    title = f"avoid {avoided.name}" + (f" within {avoided.radius:g} m")
+    title = "; ".join(text for _, text in avoided.commands)
     return Line((ring,), AVOID.colour, AVOID.width, dash=AVOID.dash, title=title, role="avoid")
 
 
@@ -305,7 +319,7 @@ def _legend_rows(
     path: CompiledPath | None,
     listed: list[Command],
     title: str,
-    avoided: bool,
+    avoided: list[Avoided],
     grid_step: float,
 ) -> list[Row]:
     rows = [Row(title, bold=True)]
@@ -327,8 +341,7 @@ def _legend_rows(
     rows.append(Row(f"added edge ({added})", ADDED_EDGE))
     if world.landmarks:
         rows.append(Row("landmark", LANDMARK))
-    if avoided:
-        rows.append(Row("avoided region", AVOID))
+    rows.extend(Row(text, AVOID) for _, text in sorted(c for a in avoided for c in a.commands))
     if world.map is not None:
         rows.append(Row("obstacle", Swatch(palette.OCCUPIED, width=8.0)))
     rows.append(Row(f"grid {grid_step:g} m", Swatch(palette.GRID, width=1.0)))

@@ -11,13 +11,15 @@ import numpy as np
 import pytest
 import render_fixtures as F
 
+from navlang.lang.motion import Edge, Kind, MotionGraph, Node
 from navlang.render import palette
 from navlang.render.lanes import Lanes
 from navlang.render.picture import command_colours, path_scene, roadmap_scene
 from navlang.render.png import draw, render_png
 from navlang.render.project import Plane, map_raster
-from navlang.render.scene import Scene
+from navlang.render.scene import Line, Scene, Text
 from navlang.render.svg import number, render_svg
+from navlang.source import Span
 from navlang.world.model import OccupancyMap
 
 
@@ -184,3 +186,25 @@ def test_a_much_driven_edge_stays_within_five_lanes() -> None:
     lanes = Lanes(1.0)
     ys = {lanes.offset([1, 2], [(0.0, 0.0), (1.0, 0.0)])[0][1] for _ in range(50)}
     assert ys == {0.0, 1.0, -1.0, 2.0, -2.0}
+
+
+def test_avoided_landmarks_get_a_ring_and_a_legend_row() -> None:
+    world = F.world()
+    span = Span("demo.nav", 2, 1, 2, 11, 14, 24)
+    graph = MotionGraph(
+        "demo.nav",
+        0,
+        (
+            Node(0, Kind.START, Span("demo.nav", 1, 1, 1, 14, 0, 13), "start at door", "door"),
+            Node(1, Kind.AVOID, span, "avoid sign", "sign"),
+        ),
+        (Edge(0, 1),),
+    )
+    scene = path_scene(world, F.roadmap(world), F.path(world), title="demo.nav", graph=graph)
+    rings = [i for i in scene.items if isinstance(i, Line) and i.role == "avoid"]
+    assert [r.title for r in rings] == ["2:1 avoid sign (next move)"]
+    centre = world.posegraph.positions[26][:2]  # the sign's node
+    radii = {round(float(np.hypot(u - centre[0], v - centre[1])), 9) for u, v in rings[0].parts[0]}
+    assert radii == {0.4}
+    legend = [i.text for i in scene.items if isinstance(i, Text) and i.role == "legend"]
+    assert "2:1 avoid sign (next move)" in legend
