@@ -2,9 +2,9 @@
 
 It walks the motion-command graph with the same visit-count rules as Algorithm 2 but shares no
 code with `navlang.compile`: the roadmap is an `nx.Graph` whose weights are recomputed from
-positions, searches are `nx.dijkstra_path` on a view without the blocked edges, avoided sets
-and turn angles are computed from scratch in plain Python. The differential test compares it
-with the compiler; the benchmark uses it as the baseline.
+positions, searches are `nx.dijkstra_path` with a weight function hiding the blocked edges,
+avoided sets and turn angles are computed from scratch in plain Python. The differential test
+compares it with the compiler; the benchmark uses it as the baseline.
 
 It stops at the first error and returns its code (the compiler continues and reports more).
 """
@@ -210,9 +210,15 @@ class _Walker:
         if target == self.current:
             result.segments.append(RefSegment(node.text, start, start, 0.0, frozenset(blocked)))
             return
-        view = nx.subgraph_view(self.g, filter_edge=lambda a, b: frozenset((a, b)) not in blocked)
+
+        # A weight function returning None hides an edge (networkx's own way to block edges).
+        def weight(a: int, b: int, data: dict[str, float]) -> float | None:
+            return None if frozenset((a, b)) in blocked else data["weight"]
+
         try:
-            route = nx.dijkstra_path(view, self.current, target, weight="weight")
+            route = nx.dijkstra_path(
+                self.g, self.current, target, weight=weight if blocked else "weight"
+            )
         except nx.NetworkXNoPath:
             try:
                 nx.dijkstra_path(self.g, self.current, target, weight="weight")
