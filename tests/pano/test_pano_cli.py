@@ -151,6 +151,11 @@ def test_landmark_add_clips_a_camera_box_with_a_warning(navlang: Run, world: Pat
     )
     assert code == 0 and "W610" in err
     assert "bbox: [300, 180, 20, 20]" in (world / "landmarks.yaml").read_text(encoding="utf-8")
+    code, _, err = navlang(
+        "landmark", "add", "left", "--keyframe", "0", "--camera", "0", "--box=-20,10,100,80"
+    )
+    assert code == 0 and "W610" in err
+    assert "bbox: [0, 10, 80, 80]" in (world / "landmarks.yaml").read_text(encoding="utf-8")
 
 
 def test_thumbnail_names_are_sanitised(navlang: Run, world: Path) -> None:
