@@ -61,9 +61,11 @@ CODES: dict[str, CodeDoc] = {
     ),
     "E612": CodeDoc(
         "box reaches behind the camera",
-        "Part of the panorama box lies behind the only camera that sees the rest of it, "
-        "so its image box is unbounded. Draw a smaller box.",
-        "navlang landmark add sky --keyframe 3 --pano-box 0.0,0.1,0.6,0.4",
+        "Part of the panorama box lies behind the only camera that sees the rest of it (or "
+        "beyond the range of its lens model), so its image box is unbounded. Draw a smaller "
+        "box.",
+        "# a rig of one forward camera: the box reaches 90° to either side\n"
+        "navlang landmark add wall --keyframe 3 --pano-box 0.0,0.4,0.5,0.6",
     ),
     "E613": CodeDoc(
         "landmark already exists",

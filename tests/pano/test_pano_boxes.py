@@ -119,3 +119,10 @@ def test_problem_boxes() -> None:
     assert "empty" in (PanoBox(0.1, 0.3, 0.2, 0.3).problem() or "")
     assert "empty" in (PanoBox(0.1, 0.2, 0.1, 0.3).problem() or "")
     assert PanoBox(0.9, 0.2, 0.1, 0.3).problem() is None
+
+
+def test_box_reaching_behind_the_only_camera_is_an_error() -> None:
+    rig = Rig(source=ring(1).source, cameras=(camera("front", 0.0),), sphere_radius=4.0)
+    with pytest.raises(DiagnosticError) as caught:
+        map_box(rig, PanoBox(0.0, 0.4, 0.5, 0.6))
+    assert [d.code for d in caught.value.diagnostics] == ["E612"]
