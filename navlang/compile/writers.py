@@ -39,28 +39,45 @@ def _dump(value: object) -> str:
 
 def _lines(items: list[object], indent: str) -> str:
     """A JSON array with one compact item per line (diff-friendly)."""
-    if not items:
+    return _array([_dump(item) for item in items], indent)
+
+
+def _array(texts: list[str], indent: str) -> str:
+    """A JSON array of already-serialised items, one per line."""
+    if not texts:
         return "[]"
-    body = ",\n".join(f"{indent}  {_dump(item)}" for item in items)
+    body = ",\n".join(f"{indent}  {text}" for text in texts)
     return f"[\n{body}\n{indent}]"
 
 
 def write_json(path: CompiledPath, ctx: WriteContext) -> str:
-    waypoints: list[object] = [
-        {"node": w.node, "position": [num(c) for c in w.position], "landmark": w.landmark}
+    names: dict[str | None, str] = {}  # landmark -> its JSON text (paths repeat a few names)
+
+    def name(landmark: str | None) -> str:
+        if landmark not in names:
+            names[landmark] = _dump(landmark)
+        return names[landmark]
+
+    # Written by hand, not json.dumps per item: paths have many waypoints. Same bytes as
+    # json.dumps (floats by repr, the same separators).
+    waypoints = [
+        f'{{"node": {w.node}, "position": [{num(w.position[0])!r}, {num(w.position[1])!r}, '
+        f'{num(w.position[2])!r}], "landmark": {name(w.landmark)}}}'
         for w in path.waypoints
     ]
-    segments: list[object] = [
-        {
-            "command": s.command,
-            "line": s.line,
-            "column": s.column,
-            "iterations": list(s.iterations),
-            "landmark": s.landmark,
-            "from": s.start,
-            "to": s.end,
-            "length": num(s.length),
-        }
+    segments = [
+        _dump(
+            {
+                "command": s.command,
+                "line": s.line,
+                "column": s.column,
+                "iterations": list(s.iterations),
+                "landmark": s.landmark,
+                "from": s.start,
+                "to": s.end,
+                "length": num(s.length),
+            }
+        )
         for s in path.segments
     ]
     head = [
@@ -72,8 +89,8 @@ def write_json(path: CompiledPath, ctx: WriteContext) -> str:
     ]
     out = ["{"]
     out += [f"  {_dump(k)}: {_dump(v)}," for k, v in head]
-    out.append(f'  "waypoints": {_lines(waypoints, "  ")},')
-    out.append(f'  "segments": {_lines(segments, "  ")}')
+    out.append(f'  "waypoints": {_array(waypoints, "  ")},')
+    out.append(f'  "segments": {_array(segments, "  ")}')
     out.append("}")
     return "\n".join(out) + "\n"
 

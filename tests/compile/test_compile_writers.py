@@ -142,3 +142,17 @@ def test_empty_path_writes_valid_files() -> None:
     assert json.loads(WRITERS["json"](empty, CONTEXT))["waypoints"] == []
     assert YAML(typ="safe").load(WRITERS["nav2-yaml"](empty, CONTEXT)) == {"waypoints": {}}
     assert json.loads(WRITERS["ros-path"](empty, CONTEXT))["poses"] == []
+
+
+def test_json_escapes_landmark_names_and_keeps_unicode() -> None:
+    odd = CompiledPath(
+        "p.nav",
+        "map",
+        (Waypoint(1, (0.1 + 0.2, -0.0, 1e-7), 'say "hi"'), Waypoint(2, (1.0, 2.0, 3.0), "café")),
+        (),
+    )
+    text = WRITERS["json"](odd, CONTEXT)
+    data = json.loads(text)
+    assert [w["landmark"] for w in data["waypoints"]] == ['say "hi"', "café"]
+    assert data["waypoints"][0]["position"] == [0.3, 0.0, 0.0]
+    assert "café" in text and "-0.0" not in text
