@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import os
 import posixpath
+import re
 from typing import Any
 
 from navlang.diagnostics import Diagnostic, DiagnosticError, error
@@ -77,16 +78,23 @@ def load_graph(text: str, name: str) -> MotionGraph:
         raise DiagnosticError(
             [error("E040", f"graph file is not valid JSON: {exc.msg.lower()}", span, "here")]
         ) from None
-    return _Loader(name).graph(data)
+    return _Loader(SourceFile(name, text)).graph(data)
 
 
 class _Loader:
-    def __init__(self, name: str) -> None:
-        self.name = name
+    def __init__(self, source: SourceFile) -> None:
+        self.source = source
+        self.name = source.name
         self.problems: list[Diagnostic] = []
+        self.count = 0  # problems found, also those past the cap
 
     def fail(self, path: str, message: str) -> None:
-        self.problems.append(error("E041", f"`{path}` {message}", file=self.name))
+        self.count += 1
+        if self.count > _MAX_PROBLEMS:  # locating each one costs a scan of the file
+            return
+        start, end = _locate(self.source.text, path)
+        span = self.source.span(start, end)
+        self.problems.append(error("E041", f"`{path}` {message}", span, "here"))
 
     def field(self, obj: dict[str, Any], key: str, path: str, kinds: tuple[type, ...]) -> Any:
         if key not in obj:
@@ -105,18 +113,19 @@ class _Loader:
 
     def graph(self, data: Any) -> MotionGraph:
         if not isinstance(data, dict):
-            raise DiagnosticError(
-                [error("E041", "graph file must hold a JSON object", file=self.name)]
-            )
+            self.fail("$", "must be a JSON object")
+            raise DiagnosticError(self.problems)
         fmt = data.get("format")
         if fmt != FORMAT:
             shown = json.dumps(fmt) if fmt is not None else "missing"
+            span = self.source.span(*_locate(self.source.text, "$.format"))
             raise DiagnosticError(
                 [
                     error(
                         "E042",
                         f"unsupported graph format {shown}: this navlang reads `{FORMAT}`",
-                        file=self.name,
+                        span,
+                        "unknown format",
                     )
                 ]
             )
@@ -134,7 +143,7 @@ class _Loader:
         if len(ids) != len(nodes):
             self.fail("$.nodes", "has two nodes with the same `id`")
         edges = [e for i, r in enumerate(raw_edges) if (e := self.edge(r, f"$.edges[{i}]"))]
-        if not self.problems:  # a dropped node would make every reference to it a problem
+        if not self.count:  # a dropped node would make every reference to it a problem
             self.references(nodes, edges, ids, entry)
         if self.problems:
             raise DiagnosticError(self.problems)
@@ -144,7 +153,7 @@ class _Loader:
         if not isinstance(raw, dict):
             self.fail(path, "must be an object")
             return None
-        before = len(self.problems)
+        before = self.count
         node_id = self.field(raw, "id", path, (int,))
         kind_text = self.field(raw, "kind", path, (str,))
         text = self.field(raw, "text", path, (str,))
@@ -164,14 +173,14 @@ class _Loader:
             self.fail(f"{path}.loops", "must be a list of node ids")
         if span is not None and (len(span) != 6 or not all(_is_int(x) and x >= 0 for x in span)):
             self.fail(f"{path}.span", "must be [line, column, end_line, end_column, start, end]")
-        if kind is not None and len(self.problems) == before:
+        if kind is not None and self.count == before:
             if (kind.is_search or kind.is_edit or kind is Kind.AVOID_BEGIN) and landmark is None:
                 self.fail(f"{path}.landmark", f"is required for `{kind.value}`")
             if kind is Kind.LOOP and (count is None or count < 1):
                 self.fail(f"{path}.count", "must be a whole number of at least 1 for `loop`")
             if kind is Kind.AVOID_END and scope is None:
                 self.fail(f"{path}.scope", "must name the `avoid_begin` node")
-        if len(self.problems) != before or kind is None:
+        if self.count != before or kind is None:
             return None
         line, column, end_line, end_column, start, end = span
         return Node(
@@ -190,7 +199,7 @@ class _Loader:
         if not isinstance(raw, dict):
             self.fail(path, "must be an object")
             return None
-        before = len(self.problems)
+        before = self.count
         source = self.field(raw, "source", path, (int,))
         target = self.field(raw, "target", path, (int,))
         resets = self.field(raw, "resets", path, (list,))
@@ -202,11 +211,11 @@ class _Loader:
             value = self.field(cond, "value", f"{path}.condition", (int,))
             if op is not None and op not in {o.value for o in Op}:
                 self.fail(f"{path}.condition.op", f"is not a comparison: {json.dumps(op)}")
-            elif len(self.problems) == before:
+            elif self.count == before:
                 condition = Condition(node, Op(op), value)
         if resets is not None and not all(_is_int(x) for x in resets):
             self.fail(f"{path}.resets", "must be a list of node ids")
-        if len(self.problems) != before:
+        if self.count != before:
             return None
         return Edge(source, target, condition, tuple(resets))
 
@@ -231,6 +240,62 @@ class _Loader:
             for key, value in named:
                 if value not in ids:
                     self.fail(f"$.edges[{i}].{key}", f"names no node: {value}")
+
+
+_MAX_PROBLEMS = 100
+_WHITESPACE = re.compile(r"[ \t\n\r]*")
+_DECODER = json.JSONDecoder()
+_STEP = re.compile(r"\.([A-Za-z_]+)|\[(\d+)\]")
+
+
+def _locate(text: str, path: str) -> tuple[int, int]:
+    """Offsets of the JSON value at `path` (`$.nodes[3].kind`) in valid JSON `text`, or of
+    its nearest existing parent (a missing key points at the object that lacks it)."""
+    start = _skip(text, 0)
+    end = _DECODER.raw_decode(text, start)[1]
+    for key, index in _STEP.findall(path):
+        found = _member(text, start, key) if key else _item(text, start, int(index))
+        if found is None:
+            break
+        start, end = found
+    return start, end
+
+
+def _skip(text: str, pos: int) -> int:
+    match = _WHITESPACE.match(text, pos)
+    return match.end() if match else pos
+
+
+def _member(text: str, pos: int, key: str) -> tuple[int, int] | None:
+    if text[pos] != "{":
+        return None
+    pos = _skip(text, pos + 1)
+    while text[pos] != "}":
+        name, pos = _DECODER.raw_decode(text, pos)
+        pos = _skip(text, _skip(text, pos) + 1)  # past the `:`
+        end = _DECODER.raw_decode(text, pos)[1]
+        if name == key:
+            return pos, end
+        pos = _skip(text, end)
+        if text[pos] == ",":
+            pos = _skip(text, pos + 1)
+    return None
+
+
+def _item(text: str, pos: int, index: int) -> tuple[int, int] | None:
+    if text[pos] != "[":
+        return None
+    pos = _skip(text, pos + 1)
+    count = 0
+    while text[pos] != "]":
+        end = _DECODER.raw_decode(text, pos)[1]
+        if count == index:
+            return pos, end
+        count += 1
+        pos = _skip(text, end)
+        if text[pos] == ",":
+            pos = _skip(text, pos + 1)
+    return None
 
 
 _WRONG = object()

@@ -151,3 +151,21 @@ def test_graph_structure_matches_a_networkx_reference() -> None:
     dot = to_dot(graph)
     assert dot.startswith('digraph "progs/p.nav" {') and dot.count(" -> ") == len(graph.edges)
     assert 'n1 -> n2 [label="visits(n1) <= 2"];' in dot
+
+
+def test_graph_content_errors_point_at_the_value() -> None:
+    text = _graph_text().replace('"count": 2', '"count": "two"')
+    with pytest.raises(DiagnosticError) as caught:
+        load_graph(text, "p.graph.json")
+    [problem] = caught.value.diagnostics
+    span = problem.primary.span  # type: ignore[union-attr]
+    line = text.splitlines()[span.line - 1]
+    assert line[span.column - 1 : span.end_column - 1] == '"two"'
+
+
+def test_a_graph_with_very_many_problems_is_reported_quickly() -> None:
+    graph = json.loads(_graph_text())
+    graph["nodes"] = [{"id": i} for i in range(5000)]
+    with pytest.raises(DiagnosticError) as caught:
+        load_graph(json.dumps(graph), "p.graph.json")
+    assert len(caught.value.diagnostics) == 100
