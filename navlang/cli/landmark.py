@@ -6,12 +6,16 @@ import argparse
 import json
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from navlang.cli.common import EXIT_OK, UsageError, add_common, emit, write_atomic
 from navlang.cli.pano import add_world, output_path, panorama_width, world_config
 from navlang.diagnostics import Diagnostic, DiagnosticError, error, suggestion_help
 from navlang.report import Sources
+
+if TYPE_CHECKING:
+    from navlang.pano.keyframe import Keyframe
+    from navlang.world.model import WorldConfig
 
 LIST_KEYS = ("name", "label", "keyframe", "camera", "bbox", "node", "component")
 
@@ -75,7 +79,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     show.set_defaults(run=run_show)
 
 
-def _landmark_file(config: Any) -> Path:
+def _landmark_file(config: WorldConfig) -> Path:
     if config.landmarks is None:
         raise DiagnosticError(
             [
@@ -92,7 +96,7 @@ def _landmark_file(config: Any) -> Path:
 
 
 def _locate(
-    args: argparse.Namespace, keyframe: Any
+    args: argparse.Namespace, keyframe: Keyframe
 ) -> tuple[dict[str, Any], Any, list[Diagnostic]]:
     """The entry fields, the crop and any warnings for the box on the command line."""
     from navlang.pano import boxes
@@ -112,6 +116,7 @@ def _locate(
         entry = {"keyframe": keyframe.id, "camera": None, "bbox": list(bbox)}
         return entry, boxes.crop(keyframe.panorama, bbox, wrap=True), []
     rig = keyframe.rig
+    assert rig is not None  # a keyframe holds either a panorama or the rig's images
     if args.pano_box is not None:
         found, warnings = boxes.map_box(rig, box)
         index, bbox = found.camera, found.bbox
@@ -186,7 +191,7 @@ def run_add(args: argparse.Namespace) -> int:
     return emit(args, warnings, summary=False)
 
 
-def _rows(config: Any) -> list[dict[str, Any]]:
+def _rows(config: WorldConfig) -> list[dict[str, Any]]:
     from navlang.roadmap.build import build_roadmap
     from navlang.roadmap.components import components
     from navlang.world.load import load_world

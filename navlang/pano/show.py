@@ -78,7 +78,7 @@ def highlight(panorama: Image, mask: Mask, text: str) -> Image:
     thickness = max(1, round(2 * scale))
     (tw, th), base = cv2.getTextSize(text, cv2.FONT_HERSHEY_SIMPLEX, scale, thickness)
     left, top = _label_anchor(mask)
-    left = min(left, panorama.shape[1] - tw - 4)
+    left = max(0, min(left, panorama.shape[1] - tw - 4))
     y = top - 6 if top - th - base - 6 >= 0 else top + th + 6
     cv2.rectangle(out, (left, y - th - 4), (left + tw + 4, y + base), (0, 0, 0), thickness=-1)
     cv2.putText(
