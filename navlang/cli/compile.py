@@ -158,7 +158,8 @@ class Session:
         except (OSError, UnicodeDecodeError) as exc:
             raise UsageError(f"cannot read {program}: {exc}") from exc
         if entry is None or graph is None:
-            return Outcome(None, found)
+            # A broken world.toml or landmark file is worth showing with the program's errors.
+            return Outcome(None, [*found, *(entry.diagnostics if entry else [])])
         self.load(entry)
         if entry.world is None or entry.roadmap is None:
             return Outcome(None, [*found, *entry.diagnostics], entry.path)

@@ -212,3 +212,14 @@ def test_two_programs_never_write_the_same_file(tree: Path, capsys) -> None:  # 
     assert main([*args, "--world", "world"]) == 2
     assert "would both be written to out/tour.path.json" in capsys.readouterr().err
     assert not (tree / "out").exists()
+
+
+def test_a_broken_world_is_reported_with_the_program(tree: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    toml = tree / "world" / "world.toml"
+    toml.write_text(toml.read_text().replace("radius = 1.1", "radious = 1.1"))
+    out = tree / "world" / "programs" / "tour.path.json"
+    out.unlink()
+    assert main(["compile", "world/programs/tour.nav"]) == 1
+    err = capsys.readouterr().err
+    assert "error[E302]" in err and "radious" in err
+    assert not out.exists()
