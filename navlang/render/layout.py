@@ -24,7 +24,7 @@ from navlang.render.scene import (
 )
 
 MAP_MAX = (1100.0, 1000.0)  # the map box fits in this many pixels (width, height)
-MAP_MIN = (600.0, 420.0)  # ... and is at least this big
+MAP_MIN = (780.0, 480.0)  # ... and is at least this big (so pictures are >= 1200 px wide)
 MAX_SCALE = 120.0  # pixels per metre, for tiny worlds
 MARGIN = 24
 PANEL_WIDTH = 400

@@ -19,8 +19,9 @@ from navlang.render.png import draw, render_png
 from navlang.render.project import Plane, map_raster
 from navlang.render.scene import Line, Scene, Text
 from navlang.render.svg import number, render_svg
+from navlang.roadmap.build import build_from_arrays
 from navlang.source import Span
-from navlang.world.model import OccupancyMap
+from navlang.world.model import OccupancyMap, PoseGraph, RoadmapParams
 
 
 def _scene(**kwargs: object) -> Scene:
@@ -208,3 +209,19 @@ def test_avoided_landmarks_get_a_ring_and_a_legend_row() -> None:
     assert radii == {0.4}
     legend = [i.text for i in scene.items if isinstance(i, Text) and i.role == "legend"]
     assert "2:1 avoid sign (next move)" in legend
+
+
+@pytest.mark.parametrize("length", [0.0, 3.0, 400.0])
+def test_pictures_of_any_world_size_are_readme_sized(length: float) -> None:
+    """A single node, a short corridor and a 400 m one all give 1200-1600 px wide pictures."""
+    ids = np.array([1, 2], dtype=np.int64)
+    positions = np.array([[0.0, 0.0, 0.0], [0.0, length, 0.0]])
+    world = dataclasses.replace(
+        F.world(with_map=False),
+        posegraph=PoseGraph(Path("p.g2o"), ids, positions, np.array([[1, 2]])),
+        landmarks={},
+    )
+    roadmap = build_from_arrays(ids, positions, np.array([[1, 2]]), RoadmapParams())
+    scene = roadmap_scene(world, roadmap, title="corridor")
+    assert 1200 <= scene.view.width <= 1600
+    assert scene.view.height <= 1100
