@@ -288,8 +288,8 @@ class _Recovery:
                     return self.diagnostics
                 last = sync
                 if sync.type == "CLOSE" and not opens:
-                    if sync is not token:
-                        self._stray_close(sync)
+                    if sync is not token and not self._stray_close(sync):
+                        return self.diagnostics
                     continue
                 pending = sync
                 continue
@@ -333,24 +333,26 @@ class _Recovery:
             token = next(tokens, None)
         return None
 
-    def _stray_close(self, token: Token) -> None:
-        if self._count():
-            self.diagnostics.append(
-                error(
-                    "E003",
-                    "unmatched `>`",
-                    _token_span(self.source, token),
-                    "no block is open here",
-                    help="remove it, or open the block with `loop N <` or `avoid L <`",
-                )
+    def _stray_close(self, token: Token) -> bool:
+        """Report a `>` outside any block; False once the error limit is reached."""
+        if not self._count():
+            return False
+        self.diagnostics.append(
+            error(
+                "E003",
+                "unmatched `>`",
+                _token_span(self.source, token),
+                "no block is open here",
+                help="remove it, or open the block with `loop N <` or `avoid L <`",
             )
+        )
+        return True
 
     def _explain(
         self, ip: InteractiveParser, token: Token, partial: list[Token], in_block: bool
     ) -> bool:
         if token.type == "CLOSE" and not in_block:
-            self._stray_close(token)
-            return self.syntax_errors <= MAX_SYNTAX_ERRORS
+            return self._stray_close(token)
         if not self._count():
             return False
         self.diagnostics.append(self._syntax_error(ip.accepts(), token, partial))

@@ -169,3 +169,9 @@ def test_a_graph_with_very_many_problems_is_reported_quickly() -> None:
     with pytest.raises(DiagnosticError) as caught:
         load_graph(json.dumps(graph), "p.graph.json")
     assert len(caught.value.diagnostics) == 100
+
+
+def test_error_limit_stops_the_parser_once() -> None:
+    diagnostics = parse(SourceFile("p.nav", "start at a\n" + ">\n" * 300)).diagnostics
+    codes = [d.code for d in diagnostics]
+    assert codes.count("E003") == 100 and codes.count("E009") == 1
