@@ -279,7 +279,7 @@ def run_show(args: argparse.Namespace) -> int:
         keyframe = open_keyframe(config, mark.keyframe)
         panorama = keyframe.build(args.width)
         if keyframe.panorama is not None:
-            mask = show.panorama_region(mark.bbox, keyframe.panorama.shape[1], args.width)
+            mask = show.panorama_region(mark.bbox, keyframe.panorama.shape[:2], args.width)
         else:
             rig = keyframe.rig
             assert rig is not None

@@ -39,17 +39,15 @@ def camera_region(rig: Rig, camera: int, bbox: Region, width: int) -> Mask:
     )
 
 
-def panorama_region(bbox: Region, source_width: int, width: int) -> Mask:
-    """Texels of a panorama-pixel box (from an image `source_width` wide), wrapping at the seam."""
-    height = width // 2
-    scale = width / source_width
+def panorama_region(bbox: Region, source: tuple[int, int], width: int) -> Mask:
+    """Texels (width / 2, width) inside a box given in pixels of a panorama image of
+    `source` = (height, width); columns wrap at the seam."""
+    source_height, source_width = source
+    u, v = sphere.grid(width, width // 2)
+    col, row = sphere.to_pixels(u[0], v[:, 0], source_width, source_height)
     x, y, w, h = bbox
-    u, v = sphere.grid(width, height)
-    col = u[0] * width - 0.5
-    row = v[:, 0] * height - 0.5
-    start = (x - 0.5) * scale
-    cols = np.mod(col - start, width) < w * scale
-    rows = (row >= (y - 0.5) * scale) & (row < (y + h - 0.5) * scale)
+    cols = np.mod(col - (x - 0.5), source_width) < w
+    rows = (row >= y - 0.5) & (row < y + h - 0.5)
     return np.asarray(rows[:, np.newaxis] & cols[np.newaxis, :])
 
 

@@ -126,3 +126,14 @@ def test_box_reaching_behind_the_only_camera_is_an_error() -> None:
     with pytest.raises(DiagnosticError) as caught:
         map_box(rig, PanoBox(0.0, 0.4, 0.5, 0.6))
     assert [d.code for d in caught.value.diagnostics] == ["E612"]
+
+
+def test_panorama_region_of_a_box_scales_and_wraps() -> None:
+    from navlang.pano.show import panorama_region
+
+    # A 300×100 source (not 2:1): columns 290..309 wrap to 290..299 and 0..9.
+    mask = panorama_region((290, 50, 20, 50), (100, 300), 60)
+    cols = np.flatnonzero(mask.any(axis=0))
+    rows = np.flatnonzero(mask.any(axis=1))
+    assert cols.tolist() == [0, 1, 58, 59]
+    assert rows.tolist() == list(range(15, 30))  # v in 0.5 .. 1 of 30 rows
