@@ -18,6 +18,7 @@ import numpy as np
 import numpy.typing as npt
 
 from navlang.diagnostics import DiagnosticError, error
+from navlang.roadmap.blocks import for_blocks
 from navlang.roadmap.knn import index_dtype, nearest
 from navlang.roadmap.model import ADDED, POSE_GRAPH, Roadmap
 from navlang.world.model import OccupancyMap, RoadmapParams, World
@@ -104,13 +105,16 @@ def build_from_arrays(
     stats["pose_graph_edges"] = pose_entries // 2
     stats["duplicate_pose_graph_edges_merged"] = int(a.shape[0]) - pose_entries // 2
     stats["added_edges"] = (int(kinds.shape[0]) - pose_entries) // 2
-    weights = _weights(points, indptr, indices)
+    weights = _weights(points, indptr, indices, workers)
     report(1.0)
     return Roadmap(node_ids, points, indptr, indices, weights, kinds, stats)
 
 
 def _weights(
-    points: npt.NDArray[np.float64], indptr: npt.NDArray[np.int64], indices: npt.NDArray[np.int64]
+    points: npt.NDArray[np.float64],
+    indptr: npt.NDArray[np.int64],
+    indices: npt.NDArray[np.int64],
+    workers: int,
 ) -> npt.NDArray[np.float64]:
     """Euclidean length of every entry, by the formula of `knn.distances` (same operations in
     the same order, so bit-identical), one block of rows at a time on per-axis coordinate
@@ -118,9 +122,8 @@ def _weights(
     axes = np.ascontiguousarray(points.T)
     counts = np.diff(indptr)
     weights = np.empty(indices.shape[0], dtype=np.float64)
-    n = indptr.shape[0] - 1
-    for first in range(0, n, _ROW_BLOCK):
-        last = min(n, first + _ROW_BLOCK)
+
+    def fill(first: int, last: int) -> None:
         lo, hi = int(indptr[first]), int(indptr[last])
         rows = np.repeat(np.arange(first, last), counts[first:last])
         cols = indices[lo:hi]
@@ -131,6 +134,8 @@ def _weights(
         x += y
         x += z
         np.sqrt(x, out=weights[lo:hi])
+
+    for_blocks(indptr.shape[0] - 1, _ROW_BLOCK, workers, fill)
     return weights
 
 
@@ -207,13 +212,13 @@ def _csr(
 
     small = index_dtype(n)
     shape = (n, n)
-    present = near >= 0
+    present = near >= 0  # rows are sorted with the padding last (`knn.nearest`)
     knn_indptr = np.zeros(n + 1, dtype=small)
     np.cumsum(present.sum(axis=1), out=knn_indptr[1:])
     knn_cols = near[present].astype(small, copy=False)
     del present
     knn = csr_matrix((np.ones(knn_cols.shape[0], np.uint8), knn_cols, knn_indptr), shape=shape)
-    knn.sort_indices()  # per row, in C; rows hold at most k entries
+    knn.has_sorted_indices = True
     pose = coo_matrix(
         (np.ones(a.shape[0], np.uint8), (a.astype(small), b.astype(small))), shape=shape
     ).tocsr()

@@ -25,6 +25,8 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from navlang.roadmap.blocks import for_blocks
+
 # Slack between cKDTree's distances and the exact formula: far above float64 rounding of
 # distances (a few ulps), far below any meaningful length.
 _REL = 1e-13
@@ -65,18 +67,24 @@ def nearest(
     progress: Callable[[float], None] | None = None,
 ) -> npt.NDArray[np.signedinteger[Any]]:
     """(n, k) node indices: row i holds the k nearest other nodes of i within the radius by
-    the rule, in no particular order, padded with -1 when there are fewer. `progress` gets
-    the fraction of rows done after each chunk."""
+    the rule, ascending, padded with -1 at the end when there are fewer. `progress` gets
+    the fraction of rows done after each chunk.
+
+    `workers` threads (-1: one per CPU, as cKDTree counts them) each take whole chunks, query
+    and post-processing alike; the result does not depend on the thread count."""
     n = positions.shape[0]
     k = max(k, 0)
     result = np.full((n, k), -1, dtype=index_dtype(n))
     if k == 0 or n < 2 or not radius > 0:
         return result
-    for start in range(0, n, _ROWS):
-        stop = min(n, start + _ROWS)
-        result[start:stop] = _chunk(positions, ids, tree, start, stop, k, radius, workers)
-        if progress is not None:
-            progress(stop / n)
+
+    def fill(start: int, stop: int) -> None:
+        block = _chunk(positions, ids, tree, start, stop, k, radius)
+        # Sorted rows (padding last) make the k-NN matrix canonical for the CSR merge.
+        block = np.sort(np.where(block < 0, n, block), axis=1)
+        result[start:stop] = np.where(block == n, -1, block)
+
+    for_blocks(n, _ROWS, workers, fill, progress)
     return result
 
 
@@ -88,14 +96,11 @@ def _chunk(
     stop: int,
     k: int,
     radius: float,
-    workers: int,
 ) -> IntArray:
     n = positions.shape[0]
     want = min(k + 2, n)
     bound = _slack(radius)
-    kd_dist, found = tree.query(
-        positions[start:stop], k=want, distance_upper_bound=bound, workers=workers
-    )
+    kd_dist, found = tree.query(positions[start:stop], k=want, distance_upper_bound=bound)
     kd_dist = kd_dist.reshape(stop - start, want)
     found = found.reshape(stop - start, want)
     rows = np.arange(start, stop, dtype=np.int64)
@@ -114,7 +119,7 @@ def _chunk(
     redo = np.flatnonzero(~settled)
     if redo.size:
         result[redo] = _rerank(
-            positions, ids, tree, rows[redo], kd_dist[redo], found[redo], k, radius, workers
+            positions, ids, tree, rows[redo], kd_dist[redo], found[redo], k, radius
         )
     return result
 
@@ -128,7 +133,6 @@ def _rerank(
     found: IntArray,
     k: int,
     radius: float,
-    workers: int,
 ) -> IntArray:
     """The rule on the points the query returned, then ball queries where they may not be
     enough."""
@@ -151,7 +155,7 @@ def _rerank(
         unsure = np.flatnonzero(valid[:, -1] & (kd_dist[:, -1] <= _slack(kth)))
         if unsure.size:
             reach = np.minimum(_slack(kth[unsure]), _slack(radius))
-            result[unsure] = _ball(positions, ids, tree, rows[unsure], reach, k, radius, workers)
+            result[unsure] = _ball(positions, ids, tree, rows[unsure], reach, k, radius)
     return result
 
 
@@ -163,11 +167,10 @@ def _ball(
     reach: FloatArray,
     k: int,
     radius: float,
-    workers: int,
 ) -> IntArray:
     """The rule on every point within `reach` of each row (ball queries, in chunks of about
     _BALL_CHUNK points, so a big cluster of coincident nodes stays in memory)."""
-    counts = tree.query_ball_point(positions[rows], reach, workers=workers, return_length=True)
+    counts = tree.query_ball_point(positions[rows], reach, return_length=True)
     ends = np.cumsum(counts)
     cuts = np.searchsorted(ends, np.arange(0, int(ends[-1]), _BALL_CHUNK), side="right")
     bounds = sorted({0, *cuts.tolist(), rows.shape[0]})

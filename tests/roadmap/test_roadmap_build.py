@@ -116,3 +116,15 @@ def test_differential_random_floats(seed, n) -> None:
     rng = np.random.default_rng(seed)
     positions = rng.uniform(0, 6, (n, 3)) * [1, 1, 0.1]
     compare(list(range(n)), positions.tolist(), [(i, i + 1) for i in range(n - 1)], 5, 1.5)
+
+
+def test_threads_do_not_change_the_result() -> None:
+    rng = np.random.default_rng(4)
+    n = 20_000  # several chunks of rows
+    positions = np.round(rng.uniform(0, 30, (n, 3)) * [1, 1, 0], 2)
+    edges = np.stack([np.arange(n - 1), np.arange(1, n)], axis=1)
+    one = build_from_arrays(np.arange(n), positions, edges, RoadmapParams(), workers=1)
+    four = build_from_arrays(np.arange(n), positions, edges, RoadmapParams(), workers=4)
+    for name in ("indptr", "indices", "weights", "kinds"):
+        assert np.array_equal(getattr(one, name), getattr(four, name))
+    check_csr(one)
