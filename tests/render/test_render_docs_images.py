@@ -17,6 +17,13 @@ IMAGES = ROOT / "docs" / "images"
 # The commands as docs/formats.md gives them, run from the project folder.
 PICTURES = {
     "office-mcs2.png": ["render", "programs/office/mcs2.nav", "-o", "docs/images/office-mcs2.png"],
+    "garage-mcs3.png": ["render", "programs/garage/mcs3.nav", "-o", "docs/images/garage-mcs3.png"],
+    "garage-mcs3-graph.png": [
+        "graph",
+        "programs/garage/mcs3.nav",
+        "-o",
+        "docs/images/garage-mcs3-graph.png",
+    ],
     "garage-roadmap.png": [
         "render",
         "--roadmap-only",
