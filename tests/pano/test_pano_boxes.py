@@ -7,6 +7,8 @@ import math
 import cv2
 import numpy as np
 import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 from pano_rigs import camera, pano_box_of, ring
 
 from navlang.diagnostics import DiagnosticError
@@ -137,3 +139,21 @@ def test_panorama_region_of_a_box_scales_and_wraps() -> None:
     rows = np.flatnonzero(mask.any(axis=1))
     assert cols.tolist() == [0, 1, 58, 59]
     assert rows.tolist() == list(range(15, 30))  # v in 0.5 .. 1 of 30 rows
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    yaw=st.floats(-180, 180),
+    x=st.integers(0, 250),
+    y=st.integers(0, 150),
+    w=st.integers(4, 70),
+    h=st.integers(4, 50),
+)
+def test_any_box_of_a_level_camera_is_recovered(yaw: float, x: int, y: int, w: int, h: int) -> None:
+    rig = Rig(source=ring(1).source, cameras=(camera("c", yaw),), sphere_radius=4.0)
+    box = pano_box_of(rig, 0, (x, y, w, h))
+    # A flat box far off-axis has no panorama box: its latitude circles would cross.
+    assume(box.problem() is None)
+    found, warnings = map_box(rig, box)
+    assert not warnings and found.camera == 0
+    assert np.abs(np.array(found.bbox) - np.array((x, y, w, h))).max() <= 1
