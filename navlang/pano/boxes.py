@@ -98,7 +98,11 @@ def _names(rig: Rig, indices: list[int]) -> str:
 
 
 def map_box(rig: Rig, box: PanoBox) -> tuple[CameraBox, list[Diagnostic]]:
-    """The camera image box of a panorama box; raises DiagnosticError (E610/E611/E612)."""
+    """The camera image box of a panorama box; raises DiagnosticError (E610/E611/E612).
+    The box must be valid (`PanoBox.problem()` is None): callers check the user's input."""
+    problem = box.problem()
+    if problem:
+        raise ValueError(f"panorama box {box} {problem}")
     inner_u, inner_v = box.grid(INNER_SAMPLES, INNER_SAMPLES)
     edge_u, edge_v = box.boundary(EDGE_SAMPLES)
     u = np.concatenate([inner_u.ravel(), edge_u])
