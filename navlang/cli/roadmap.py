@@ -8,12 +8,13 @@ current folder or its parents (DECISIONS: World discovery).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import sys
 import time
 from pathlib import Path
-from typing import Any, TextIO
+from typing import TYPE_CHECKING, Any, TextIO
 
 from navlang.cli.common import (
     EXIT_INPUT,
@@ -25,7 +26,12 @@ from navlang.cli.common import (
 )
 from navlang.diagnostics import Diagnostic, DiagnosticError, error
 
+if TYPE_CHECKING:
+    from navlang.roadmap.model import Roadmap
+    from navlang.world.model import World
+
 EXPORT_SUFFIXES = (".geojson", ".dot")
+CACHE_ENV = "NAVLANG_CACHE_DIR"
 
 
 def register(subparsers: Any) -> None:
@@ -52,6 +58,13 @@ def register(subparsers: Any) -> None:
         metavar="FILE",
         help="also write the roadmap: FILE.geojson (Nav2 route graph) or FILE.dot (Graphviz)",
     )
+    parser.add_argument(
+        "--cache-dir",
+        metavar="DIR",
+        default=os.environ.get(CACHE_ENV) or None,
+        help=f"keep built roadmaps in DIR, keyed by the content of every input (default: "
+        f"${CACHE_ENV}, else no cache)",
+    )
     add_common(parser)
     parser.set_defaults(run=run)
 
@@ -69,7 +82,6 @@ def run(args: argparse.Namespace) -> int:
         )
         return emit(args, [missing])
 
-    from navlang.roadmap.build import build_roadmap
     from navlang.roadmap.report import report_text, report_warnings, roadmap_report
     from navlang.world.config import load_config
     from navlang.world.load import load_world
@@ -78,11 +90,8 @@ def run(args: argparse.Namespace) -> int:
     try:
         world = load_world(load_config(world_file))
         diagnostics.extend(world.warnings)
-        progress = Progress(sys.stderr)
-        try:
-            roadmap = build_roadmap(world, progress=progress)
-        finally:
-            progress.close()
+        cache = Path(args.cache_dir) if args.cache_dir else None
+        roadmap = roadmap_for(world, cache, Progress(sys.stderr))
     except DiagnosticError as exc:
         return max(emit(args, [*diagnostics, *exc.diagnostics]), EXIT_INPUT)
 
@@ -104,6 +113,34 @@ def run(args: argparse.Namespace) -> int:
             sys.stdout.write(f"wrote {export.as_posix()}\n")
     sys.stdout.flush()
     return emit(args, diagnostics)
+
+
+def roadmap_for(world: World, cache: Path | None, progress: Progress | None = None) -> Roadmap:
+    """The world's roadmap: from the cache folder when it holds the entry for exactly these
+    inputs (`navlang.roadmap.cache`), else built (and then stored there). The cache is best
+    effort: an unreadable or unwritable cache only means building."""
+    from navlang.roadmap.build import build_roadmap
+    from navlang.roadmap.cache import cache_key, decode, encode
+
+    entry = None
+    if cache is not None:
+        key = cache_key(world)
+        entry = cache / f"roadmap-{key}.npz"
+        try:
+            cached = decode(entry.read_bytes(), world, key)
+        except OSError:
+            cached = None
+        if cached is not None:
+            return cached
+    try:
+        roadmap = build_roadmap(world, progress=progress)
+    finally:
+        if progress is not None:
+            progress.close()
+    if entry is not None:
+        with contextlib.suppress(UsageError):  # a cache that cannot be written is no cache
+            write_atomic(entry, encode(roadmap, key))
+    return roadmap
 
 
 def _world_file(given: str | None) -> Path | None:

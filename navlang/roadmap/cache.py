@@ -1,0 +1,128 @@
+"""A built roadmap as bytes for an on-disk cache, keyed so that a stale entry cannot be used.
+
+The key is a SHA-256 over everything the roadmap depends on, by content: the pose graph as
+loaded (vertex ids, frame positions, edges — so any change of a file, of `map_from_world` or
+of the reader shows), the `[roadmap]` parameters, the map's grid, resolution and origin, the
+source code of the roadmap build and the numpy and scipy versions. Equal keys mean equal
+inputs to a deterministic build, so a cached roadmap is the one a fresh build would give.
+The entry repeats its key and carries a digest of its arrays; anything that does not match
+(another key, a damaged or truncated file, arrays that do not form a valid roadmap) is a
+miss, never an error. Reading and writing files is the CLI's job.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import io
+import json
+import zipfile
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from navlang.roadmap.model import Roadmap
+from navlang.world.model import World
+
+FORMAT = "navlang.roadmap-cache/1"
+# The modules whose code decides the roadmap's arrays.
+_CODE = ("blocks.py", "build.py", "collision.py", "knn.py", "model.py")
+_ARRAYS = ("indptr", "indices", "weights", "kinds")
+
+
+def _code_digest() -> bytes:
+    folder = Path(__file__).resolve().parent
+    digest = hashlib.sha256()
+    for name in _CODE:
+        digest.update(name.encode())
+        digest.update((folder / name).read_bytes())
+    return digest.digest()
+
+
+def _add_array(digest: Any, array: Any) -> None:
+    data = np.ascontiguousarray(array)
+    digest.update(f"{data.dtype.str}{data.shape}".encode())
+    digest.update(data.tobytes())
+
+
+def cache_key(world: World) -> str:
+    import scipy
+
+    digest = hashlib.sha256()
+    digest.update(FORMAT.encode())
+    digest.update(_code_digest())
+    digest.update(f"numpy {np.__version__} scipy {scipy.__version__}".encode())
+    params = dataclasses.asdict(world.config.roadmap)
+    digest.update(json.dumps({k: repr(v) for k, v in sorted(params.items())}).encode())
+    graph = world.posegraph
+    _add_array(digest, np.asarray(graph.ids, dtype=np.int64))
+    _add_array(digest, np.asarray(graph.positions, dtype=np.float64))
+    _add_array(digest, np.asarray(graph.edges, dtype=np.int64).reshape(-1, 2))
+    grid_map = world.map
+    if grid_map is None:
+        digest.update(b"no map")
+    else:
+        digest.update(repr((grid_map.resolution, tuple(grid_map.origin))).encode())
+        _add_array(digest, grid_map.grid)
+    return digest.hexdigest()
+
+
+def _payload_digest(arrays: dict[str, Any], stats: str) -> str:
+    digest = hashlib.sha256(stats.encode())
+    for name in _ARRAYS:
+        _add_array(digest, arrays[name])
+    return digest.hexdigest()
+
+
+def encode(roadmap: Roadmap, key: str) -> bytes:
+    arrays = {name: getattr(roadmap, name) for name in _ARRAYS}
+    stats = json.dumps(roadmap.stats, sort_keys=True)
+    header = json.dumps({"format": FORMAT, "key": key, "digest": _payload_digest(arrays, stats)})
+    buffer = io.BytesIO()
+    np.savez(buffer, header=np.array(header), stats=np.array(stats), **arrays)
+    return buffer.getvalue()
+
+
+def decode(data: bytes, world: World, key: str) -> Roadmap | None:
+    """The cached roadmap, or None when `data` is not a sound entry for `key`."""
+    try:
+        with np.load(io.BytesIO(data), allow_pickle=False) as archive:
+            header = json.loads(str(archive["header"]))
+            stats_text = str(archive["stats"])
+            arrays = {name: archive[name] for name in _ARRAYS}
+        stats = json.loads(stats_text)
+    except (OSError, ValueError, KeyError, EOFError, TypeError, zipfile.BadZipFile):
+        return None
+    if header != {"format": FORMAT, "key": key, "digest": _payload_digest(arrays, stats_text)}:
+        return None
+    ids = np.ascontiguousarray(world.posegraph.ids, dtype=np.int64).reshape(-1)
+    positions = np.ascontiguousarray(world.posegraph.positions, dtype=np.float64)
+    if not _sound(ids.shape[0], arrays) or not isinstance(stats, dict):
+        return None
+    return Roadmap(
+        ids,
+        positions,
+        arrays["indptr"],
+        arrays["indices"],
+        arrays["weights"],
+        arrays["kinds"],
+        {str(k): int(v) for k, v in stats.items()},
+    )
+
+
+def _sound(n: int, arrays: dict[str, Any]) -> bool:
+    indptr, indices, weights, kinds = (arrays[name] for name in _ARRAYS)
+    expected = (np.int64, np.int64, np.float64, np.uint8)
+    if any(a.ndim != 1 or a.dtype != t for a, t in zip(arrays.values(), expected, strict=True)):
+        return False
+    m = indices.shape[0]
+    return bool(
+        indptr.shape[0] == n + 1
+        and indptr[0] == 0
+        and indptr[-1] == m
+        and weights.shape[0] == m
+        and kinds.shape[0] == m
+        and (np.diff(indptr) >= 0).all()
+        and (m == 0 or (indices.min() >= 0 and indices.max() < n))
+    )
