@@ -63,18 +63,22 @@ def obstacles(occupancy: OccupancyMap, params: RoadmapParams) -> Obstacles:
 
 
 def _inflate(blocked: BoolArray, reach: float, border_blocked: bool) -> BoolArray:
-    """Cells whose centre is within `reach` cells of a blocked cell's centre (exact disc,
-    via the Euclidean distance transform). With a blocking outside, the border counts."""
-    from scipy.ndimage import distance_transform_edt
+    """Cells whose centre is within `reach` cells of a blocked cell's centre: a dilation by
+    the exact disc of offsets (di, dj) with di² + dj² <= reach². With a blocking outside,
+    the border counts as blocked."""
+    import cv2
 
-    pad = math.ceil(reach) if border_blocked else 0
-    free = ~np.pad(blocked, pad, constant_values=border_blocked)
-    if not (~free).any():
-        return blocked
-    d2 = distance_transform_edt(free) ** 2
-    inflated: BoolArray = d2 <= reach * reach + _EPS
-    rows, cols = blocked.shape
-    return inflated[pad : pad + rows, pad : pad + cols]
+    radius = math.floor(reach + _EPS)
+    offsets = np.arange(-radius, radius + 1)
+    disc = (offsets[:, None] ** 2 + offsets[None, :] ** 2 <= reach * reach + _EPS).astype(np.uint8)
+    grown = cv2.dilate(
+        blocked.astype(np.uint8),
+        disc,
+        borderType=cv2.BORDER_CONSTANT,
+        borderValue=1 if border_blocked else 0,
+    )
+    inflated: BoolArray = grown.astype(bool)
+    return inflated
 
 
 def grid_coordinates(occupancy: OccupancyMap, xy: FloatArray) -> FloatArray:

@@ -118,6 +118,42 @@ def test_inflation_is_a_disc() -> None:
     assert np.array_equal(blocked, expected)
 
 
+@settings(max_examples=40, deadline=None)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    robot_radius=st.sampled_from([0.05, 0.1, 0.15, 0.25, 0.3]),
+    unknown_is_obstacle=st.booleans(),
+)
+def test_inflation_matches_brute_force(seed, robot_radius, unknown_is_obstacle) -> None:
+    rng = np.random.default_rng(seed)
+    grid = rng.choice(np.array([0] * 12 + [100, -1]), size=(7, 9))
+    params = RoadmapParams(robot_radius=robot_radius, unknown_is_obstacle=unknown_is_obstacle)
+    got = obstacles(occupancy(grid, 0.1), params).blocked
+    reach = robot_radius / 0.1
+
+    def source(r: int, c: int) -> bool:
+        if not (0 <= r < 7 and 0 <= c < 9):
+            return unknown_is_obstacle
+        return grid[r, c] == 100 or (unknown_is_obstacle and grid[r, c] == -1)
+
+    span = range(-4, 5)
+    expected = np.array(
+        [
+            [
+                any(
+                    source(r + i, c + j)
+                    for i in span
+                    for j in span
+                    if i * i + j * j <= reach**2 + 1e-9
+                )
+                for c in range(9)
+            ]
+            for r in range(7)
+        ]
+    )
+    assert np.array_equal(got, expected)
+
+
 def test_inflation_from_unknown_outside() -> None:
     blocked = obstacles(
         occupancy(np.zeros((5, 5)), 1.0), RoadmapParams(robot_radius=1.0, unknown_is_obstacle=True)
