@@ -15,36 +15,30 @@ def lower(program: Program) -> MotionGraph:
     ids: dict[int, int] = {}  # id(statement) -> node id of its entry
     ends: dict[int, int] = {}  # id(avoid block) -> node id of its avoid_end
     nodes: list[Node] = []
-    loops: list[tuple[int, Loop | None]] = []  # enclosing loop head ids, None for avoid blocks
+    heads: list[tuple[int, ...]] = [()]  # per open block: the enclosing loop heads inside it
     open_blocks: list[tuple[AvoidBlock | Loop, int]] = []  # (block, depth of its body)
     file = program.span.file
 
     def close_until(depth: int) -> None:
         while open_blocks and open_blocks[-1][1] > depth:
             block, _ = open_blocks.pop()
-            loops.pop()
+            heads.pop()
             if isinstance(block, AvoidBlock):
                 begin = ids[id(block)]
                 ends[id(block)] = len(nodes)
-                nodes.append(
-                    Node(
-                        len(nodes),
-                        Kind.AVOID_END,
-                        block.close,
-                        ">",
-                        scope=begin,
-                        loops=_heads(loops),
-                    )
+                end = Node(
+                    len(nodes), Kind.AVOID_END, block.close, ">", scope=begin, loops=heads[-1]
                 )
+                nodes.append(end)
 
     for statement, depth in walk(program.statements):
         close_until(depth)
         node_id = len(nodes)
         ids[id(statement)] = node_id
-        nodes.append(_node(node_id, statement, _heads(loops)))
+        nodes.append(_node(node_id, statement, heads[-1]))
         if isinstance(statement, AvoidBlock | Loop):
             open_blocks.append((statement, depth + 1))
-            loops.append((node_id, statement if isinstance(statement, Loop) else None))
+            heads.append(heads[-1] + (node_id,) if isinstance(statement, Loop) else heads[-1])
     close_until(0)
 
     edges: list[Edge] = []
@@ -72,10 +66,6 @@ def lower(program: Program) -> MotionGraph:
                 edges.append(Edge(here, succ))
     edges.sort(key=lambda e: (e.source, e.target))
     return MotionGraph(file, 0 if nodes else None, tuple(nodes), tuple(edges))
-
-
-def _heads(loops: list[tuple[int, Loop | None]]) -> tuple[int, ...]:
-    return tuple(node for node, loop in loops if loop is not None)
 
 
 def _node(node_id: int, statement: Statement, loops: tuple[int, ...]) -> Node:

@@ -96,6 +96,13 @@ def _token_span(source: SourceFile, token: Token) -> Span:
     )
 
 
+def _join(first: Span, last: Span) -> Span:
+    """From the start of `first` to the end of `last` (same file)."""
+    return Span(
+        first.file, first.line, first.column, last.end_line, last.end_column, first.start, last.end
+    )
+
+
 def _token_problem(source: SourceFile, token: Token) -> Diagnostic | None:
     """Tokens the grammar accepts as names but that are errors: an unclosed or empty quote."""
     if token.type == "OPEN_STRING":
@@ -171,8 +178,7 @@ class _Builder:
         return Parsed(Program(tuple(top), self.source.span(0, len(self.source.text))))
 
     def _span(self, first: Token, last: Token) -> Span:
-        end = _token_span(self.source, last).end
-        return self.source.span(first.start_pos or 0, end)
+        return _join(_token_span(self.source, first), _token_span(self.source, last))
 
     def _name(self, tree: Tree[Token]) -> Name:
         token = tree.children[0]
@@ -199,12 +205,12 @@ class _Builder:
         name_tree = tree.children[-1] if tree.data != "avoid" else tree.children[1]
         assert isinstance(first, Token) and isinstance(name_tree, Tree)
         name = self._name(name_tree)
+        start = _token_span(self.source, first)
         if tree.data == "avoid":
             radius, last = self._radius(tree.children)
-            end = _token_span(self.source, last).end if last else name.span.end
-            return Avoid(name, radius, self.source.span(first.start_pos or 0, end))
-        kind = _COMMANDS[str(tree.data)]
-        return Command(kind, name, self.source.span(first.start_pos or 0, name.span.end))
+            end = _token_span(self.source, last) if last else name.span
+            return Avoid(name, radius, _join(start, end))
+        return Command(_COMMANDS[str(tree.data)], name, _join(start, name.span))
 
     def _block(self, tree: Tree[Token], body: tuple[Statement, ...]) -> Statement:
         first = tree.children[0]
@@ -224,8 +230,8 @@ class _Builder:
         assert isinstance(name_tree, Tree)
         name = self._name(name_tree)
         radius, last = self._radius(tree.children)
-        head_end = _token_span(self.source, last).end if last else name.span.end
-        head = self.source.span(first.start_pos or 0, head_end)
+        head_end = _token_span(self.source, last) if last else name.span
+        head = _join(_token_span(self.source, first), head_end)
         return AvoidBlock(name, radius, body, span, head, open_span, close_span)
 
 
