@@ -56,8 +56,9 @@ CODES: dict[str, CodeDoc] = {
         "VERTEX_SE2 0 1.0 2.0",
     ),
     "E312": CodeDoc(
-        "not a finite number in a pose graph",
-        "A value is not a number, or is NaN or infinite.",
+        "invalid number in a pose graph",
+        "A value is not a number, is NaN or infinite, or an id is not a whole number (that "
+        "fits 64 bits).",
         "VERTEX_SE2 0 nan 2.0 0.0",
     ),
     "E313": CodeDoc(

@@ -323,6 +323,8 @@ def _integer(minimum: int | None) -> Any:
     def check(value: Any) -> tuple[str | None, Any]:
         if not isinstance(value, int) or isinstance(value, bool):
             return "must be a whole number", None
+        if abs(value) >= 2**63:
+            return "is too large for an id", None
         if minimum is not None and value < minimum:
             return f"must be at least {minimum}", None
         return None, int(value)

@@ -83,7 +83,8 @@ def read_navlang_json(path: Path, text: str, display: str) -> PoseGraph:
 
 
 def _is_int(value: Any) -> bool:
-    return isinstance(value, int) and not isinstance(value, bool)
+    """A whole number that fits an int64 id."""
+    return isinstance(value, int) and not isinstance(value, bool) and abs(value) < 2**63
 
 
 def _is_number(value: Any) -> bool:

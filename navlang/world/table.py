@@ -10,6 +10,7 @@ only job is to say exactly which line and token is wrong; it also parses odd-but
 from __future__ import annotations
 
 import io
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -149,9 +150,11 @@ class TextTable:
         if prefix:
             segment = segment.replace(prefix, b"")
         try:
-            values = np.loadtxt(
-                io.BytesIO(segment), dtype=np.float64, comments="#", ndmin=2, encoding="ascii"
-            )
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # "input contained no data": the slow path says
+                values = np.loadtxt(
+                    io.BytesIO(segment), dtype=np.float64, comments="#", ndmin=2, encoding="ascii"
+                )
         except (ValueError, UnicodeDecodeError):
             return None
         if values.shape != (len(lines), columns):

@@ -84,6 +84,7 @@ def test_duplicate_key_inside_an_entry(tmp_path: Path) -> None:
         ("node: [1]", "`node` of landmark `door` must be a whole number"),
         ("label: 3", "`label` of landmark `door` must be text"),
         ("camera: -1", "`camera` of landmark `door` must be at least 0"),
+        ("camera: 99999999999999999999", "`camera` of landmark `door` is too large for an id"),
         ("bbox: [1, 2, 3]", "`bbox` of landmark `door` must be `[x, y, w, h]` (4 numbers)"),
         ("bbox: [1, 2, 0, 3]", "`bbox` of landmark `door` must have positive width and height"),
         ("bbox: [1, 2, .nan, 3]", "`bbox` of landmark `door` must hold finite numbers"),
