@@ -82,7 +82,8 @@ def read_landmark_file(path: Path) -> LandmarkFile:
         if tree is not None:
             _duplicates(tree, source, (), sink)
         sink.raise_if_errors()
-        document = yaml.load(source.text)
+        # built from the same node tree: one parse, and the round-trip data of `yaml.load`
+        document = yaml.constructor.construct_document(tree) if tree is not None else None
     except MarkedYAMLError as exc:
         raise DiagnosticError([_yaml_error(source, exc)]) from None
     except YAMLError as exc:
