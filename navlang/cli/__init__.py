@@ -28,21 +28,24 @@ COMMANDS = (
 )
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The argument parser; with `only`, just that subcommand's (each module's import is part
+    of every start-up, and `navlang check` is meant to be fast)."""
     parser = argparse.ArgumentParser(
         prog="navlang",
         description="Compile robot navigation programs over named landmarks.",
     )
     parser.add_argument("--version", action="version", version="navlang 0.1.0")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
-    for name in COMMANDS:
+    for name in COMMANDS if only is None else (only,):
         importlib.import_module(f"navlang.cli.{name}").register(subparsers)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    argv = list(sys.argv[1:] if argv is None else argv)
+    command = argv[0] if argv and argv[0] in COMMANDS else None
+    args = build_parser(command).parse_args(argv)
     try:
         code: int = args.run(args)
     except UsageError as exc:
