@@ -40,3 +40,17 @@ def test_broken_world(case: str, golden, monkeypatch: pytest.MonkeyPatch) -> Non
         assert d.path and d.path.startswith(folder.as_posix()), d
     golden.check(BROKEN / case / "expected.txt", render_text(diagnostics, Sources()))
     assert sorted(p.name for p in folder.rglob("*")) == before
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_broken_world_exits_1_on_the_command_line(
+    case: str, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from navlang.cli import main
+
+    monkeypatch.chdir(ROOT)
+    folder = Path("tests/data/broken") / case
+    assert main(["roadmap", "--world", str(folder / "world.toml")]) == 1
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and "internal error" not in err
+    assert f"--> {folder.as_posix()}/" in err
