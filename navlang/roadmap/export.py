@@ -12,6 +12,10 @@ x, y in the frame (`world.toml` `frame`, after `map_from_world`). Nav2 reads ids
 from __future__ import annotations
 
 import json
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
 
 from navlang.diagnostics import DiagnosticError, error
 from navlang.roadmap.model import EDGE_KINDS, Roadmap
@@ -26,6 +30,14 @@ _POINTS_PER_METRE = 72.0
 def _number(value: float) -> str:
     """Shortest round-trip decimal, and never `-0` (which JSON readers handle differently)."""
     return repr(float(value) + 0.0)
+
+
+def _numbers(values: npt.NDArray[np.float64]) -> list[Any]:
+    """`_number` of every element (rows of a 2-D array become lists)."""
+    cleaned: list[Any] = (values + 0.0).tolist()
+    if values.ndim == 1:
+        return [repr(v) for v in cleaned]
+    return [[repr(v) for v in row] for row in cleaned]
 
 
 def nav2_geojson(roadmap: Roadmap, frame: str) -> str:
@@ -47,33 +59,30 @@ def nav2_geojson(roadmap: Roadmap, frame: str) -> str:
             ]
         )
     frame_text = json.dumps(frame)
-    lines = ['{"type": "FeatureCollection", "features": [']
-    features = []
-    xy = roadmap.positions[:, :2].tolist()
-    id_list = ids.tolist()
-    for vid, (x, y) in zip(id_list, xy, strict=True):
-        features.append(
-            f'{{"type": "Feature", "geometry": {{"type": "Point", "coordinates": '
-            f"[{_number(x)}, {_number(y)}]}}, "
-            f'"properties": {{"id": {vid}, "frame": {frame_text}}}}}'
+    # Each node's coordinate pair is formatted once and reused by every edge touching it.
+    points = [f"[{x}, {y}]" for x, y in _numbers(roadmap.positions[:, :2])]
+    names = [str(v) for v in ids.tolist()]
+    features = [
+        f'{{"type": "Feature", "geometry": {{"type": "Point", "coordinates": {point}}}, '
+        f'"properties": {{"id": {name}, "frame": {frame_text}}}}}'
+        for name, point in zip(names, points, strict=True)
+    ]
+    kinds = [json.dumps(EDGE_KINDS[k]) for k in range(len(EDGE_KINDS))]
+    costs = _numbers(roadmap.weights)
+    features += [
+        f'{{"type": "Feature", "geometry": {{"type": "LineString", "coordinates": '
+        f'[{points[a]}, {points[b]}]}}, "properties": {{"id": {edge}, "startid": {names[a]}, '
+        f'"endid": {names[b]}, "cost": {cost}, "metadata": {{"kind": {kinds[kind]}}}}}}}'
+        for edge, a, b, cost, kind in zip(
+            range(first_edge, first_edge + len(costs)),
+            roadmap.rows.tolist(),
+            roadmap.indices.tolist(),
+            costs,
+            roadmap.kinds.tolist(),
+            strict=True,
         )
-    rows = roadmap.rows.tolist()
-    cols = roadmap.indices.tolist()
-    kinds = [json.dumps(EDGE_KINDS[int(k)]) for k in range(len(EDGE_KINDS))]
-    for entry, (a, b, w, kind) in enumerate(
-        zip(rows, cols, roadmap.weights.tolist(), roadmap.kinds.tolist(), strict=True)
-    ):
-        (ax, ay), (bx, by) = xy[a], xy[b]
-        features.append(
-            f'{{"type": "Feature", "geometry": {{"type": "LineString", "coordinates": '
-            f"[[{_number(ax)}, {_number(ay)}], [{_number(bx)}, {_number(by)}]]}}, "
-            f'"properties": {{"id": {first_edge + entry}, "startid": {id_list[a]}, '
-            f'"endid": {id_list[b]}, "cost": {_number(w)}, '
-            f'"metadata": {{"kind": {kinds[kind]}}}}}}}'
-        )
-    lines.append(",\n".join(features))
-    lines.append("]}")
-    return "\n".join(lines) + "\n"
+    ]
+    return '{"type": "FeatureCollection", "features": [\n' + ",\n".join(features) + "\n]}\n"
 
 
 def dot(roadmap: Roadmap) -> str:
