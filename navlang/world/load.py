@@ -9,6 +9,7 @@ contents by size and modification time) is loaded once per process.
 from __future__ import annotations
 
 import dataclasses
+from collections import OrderedDict
 from pathlib import Path
 from typing import Any
 
@@ -29,7 +30,8 @@ UP_VECTORS = {
 }
 RIGID_TOLERANCE = 1e-6
 
-_CACHE: dict[tuple[Any, ...], World] = {}
+CACHE_SIZE = 8  # worlds kept per process; a fuzzing run over many worlds stays bounded
+_CACHE: OrderedDict[tuple[Any, ...], World] = OrderedDict()
 
 
 def load_world_file(path: Path) -> World:
@@ -42,9 +44,12 @@ def load_world(config: WorldConfig) -> World:
     key = _cache_key(config)
     cached = _CACHE.get(key)
     if cached is not None:
+        _CACHE.move_to_end(key)
         return cached
     world = _load(config)
     _CACHE[key] = world
+    while len(_CACHE) > CACHE_SIZE:
+        _CACHE.popitem(last=False)
     return world
 
 
