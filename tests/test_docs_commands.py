@@ -27,13 +27,11 @@ EXPECT = re.compile(r"\s+#\s*exit\s+(\d+)\s*$")
 def examples(doc: Path) -> list[tuple[str, list[str]]]:
     found = []
     for block in BLOCK.findall(doc.read_text(encoding="utf-8")):
-        lines = block.strip().splitlines()
-        if (
-            lines
-            and lines[0].startswith("cd ")
-            and all(line.startswith("navlang ") for line in lines[1:])
-        ):
-            found.append((lines[0][3:].strip(), lines[1:]))
+        lines = block.strip().splitlines() or [""]
+        commands = lines[1:]
+        is_example = lines[0].startswith("cd ") and commands
+        if is_example and all(line.startswith("navlang ") for line in commands):
+            found.append((lines[0][3:].strip(), commands))
     return found
 
 
