@@ -10,6 +10,7 @@ import difflib
 from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from enum import StrEnum
+from functools import partial
 
 from navlang.source import Span
 
@@ -63,7 +64,8 @@ class Diagnostic:
         )
 
 
-def error(
+def diagnostic(
+    severity: Severity,
     code: str,
     message: str,
     span: Span | None = None,
@@ -74,39 +76,12 @@ def error(
     help: str | None = None,
     file: str | None = None,
 ) -> Diagnostic:
-    return Diagnostic(
-        code,
-        Severity.ERROR,
-        message,
-        Label(span, label) if span else None,
-        tuple(secondary),
-        tuple(notes),
-        help,
-        file,
-    )
+    primary = Label(span, label) if span else None
+    return Diagnostic(code, severity, message, primary, tuple(secondary), tuple(notes), help, file)
 
 
-def warning(
-    code: str,
-    message: str,
-    span: Span | None = None,
-    label: str = "",
-    *,
-    secondary: Sequence[Label] = (),
-    notes: Sequence[str] = (),
-    help: str | None = None,
-    file: str | None = None,
-) -> Diagnostic:
-    return Diagnostic(
-        code,
-        Severity.WARNING,
-        message,
-        Label(span, label) if span else None,
-        tuple(secondary),
-        tuple(notes),
-        help,
-        file,
-    )
+error = partial(diagnostic, Severity.ERROR)
+warning = partial(diagnostic, Severity.WARNING)
 
 
 class DiagnosticError(Exception):
