@@ -126,7 +126,7 @@ class Session:
         from navlang.compile.execute import execute
         from navlang.lang.graph_json import load_graph
         from navlang.lang.pipeline import front_end
-        from navlang.lang.reader import read_source
+        from navlang.lang.reader import decode, read_source
 
         found: list[Diagnostic] = []
         graph: MotionGraph | None
@@ -142,7 +142,7 @@ class Session:
             )
         try:
             if graph_input:
-                graph = load_graph(program.read_text(encoding="utf-8"), display)
+                graph = load_graph(decode(program.read_bytes(), display).text, display)
             else:
                 source = read_source(program, display)
                 self.sources.add(source)
