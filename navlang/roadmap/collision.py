@@ -13,8 +13,8 @@ Blocked cells: occupied (value >= 100) cells, plus unknown ones (< 0) with
 blocked cell is within `robot_radius` of its centre. Cells outside the map are unknown.
 
 The test is vectorised by columns: a segment is walked along its longer grid axis, and for
-each column it crosses, the span of rows it touches is looked up in a per-column prefix sum of
-blocked cells, so each (segment, column) pair costs O(1) whatever the span.
+each column it crosses, the span of rows it touches is checked against that column's runs of
+blocked cells with one binary search, whatever the span's length.
 """
 
 from __future__ import annotations
@@ -30,8 +30,10 @@ from navlang.world.model import OccupancyMap, RoadmapParams
 
 _EPS = 1e-9
 _OCCUPIED = 100
-# (segment, column) pairs handled at once: bounds the temporary arrays.
+# (segment, column) pairs handled at once, and grid cells scanned at once for runs: bound
+# the temporary arrays.
 _CHUNK = 1 << 21
+_CELLS = 1 << 24
 
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
@@ -103,11 +105,11 @@ def segments_blocked(obs: Obstacles, a: FloatArray, b: FloatArray) -> BoolArray:
     result = np.zeros(a.shape[0], dtype=bool)
     flat = ~steep
     if flat.any():
-        result[flat] = _walk(_prefix(obs.blocked), obs.outside_blocked, ga[flat], gb[flat])
+        result[flat] = _walk(_Runs(obs.blocked.T), obs.outside_blocked, ga[flat], gb[flat])
     if steep.any():
         # Walk steep segments by rows: swap the axes of the points and the grid.
         result[steep] = _walk(
-            _prefix(obs.blocked.T), obs.outside_blocked, ga[steep][:, ::-1], gb[steep][:, ::-1]
+            _Runs(obs.blocked), obs.outside_blocked, ga[steep][:, ::-1], gb[steep][:, ::-1]
         )
     return result
 
@@ -124,12 +126,37 @@ def cells_touched(obs: Obstacles, a: FloatArray, b: FloatArray) -> set[tuple[int
     return {(c, r) for r, c in cells} if steep else cells
 
 
-def _prefix(blocked: BoolArray) -> npt.NDArray[np.int32]:
-    """prefix[r, c] = blocked cells in rows 0..r-1 of column c."""
-    rows, cols = blocked.shape
-    prefix = np.zeros((rows + 1, cols), dtype=np.int32)
-    np.cumsum(blocked, axis=0, dtype=np.int32, out=prefix[1:])
-    return prefix
+class _Runs:
+    """The blocked cells of each line of a grid (`lines[l]` is line l, e.g. the transposed
+    grid's lines are the map's columns) as maximal runs, sorted by (line, first cell): memory
+    grows with the obstacles' outline, not with the map's area."""
+
+    def __init__(self, lines: BoolArray) -> None:
+        self.count, self.length = (int(x) for x in lines.shape)
+        count = self.count
+        keys, ends = [], []
+        step = max(1, _CELLS // max(self.length, 1))
+        for first in range(0, count, step):
+            block = np.ascontiguousarray(lines[first : first + step]).astype(np.int8)
+            edges = np.diff(block, axis=1, prepend=0, append=0)
+            line, start = np.nonzero(edges == 1)
+            stop = np.nonzero(edges == -1)[1]  # same order: one end per start
+            keys.append((line + first).astype(np.int64) * self.length + start)
+            ends.append(stop.astype(np.int64) - 1)
+        self.keys = np.concatenate(keys) if keys else np.zeros(0, dtype=np.int64)
+        self.ends = np.concatenate(ends) if ends else np.zeros(0, dtype=np.int64)
+
+    def any_blocked(
+        self, line: npt.NDArray[np.int64], lo: npt.NDArray[np.int64], hi: npt.NDArray[np.int64]
+    ) -> BoolArray:
+        """Whether cells lo..hi (inclusive, inside the line) of each line hold a blocked cell:
+        the last run starting at or before hi must belong to the line and reach lo."""
+        if self.keys.size == 0:
+            return np.zeros(line.shape[0], dtype=bool)
+        at = np.searchsorted(self.keys, line * self.length + hi, side="right") - 1
+        run = np.maximum(at, 0)
+        hit: BoolArray = (at >= 0) & (self.keys[run] >= line * self.length) & (self.ends[run] >= lo)
+        return hit
 
 
 def _spans(
@@ -160,11 +187,9 @@ def _spans(
     return seg, col, lo, hi
 
 
-def _walk(
-    prefix: npt.NDArray[np.int32], outside_blocked: bool, a: FloatArray, b: FloatArray
-) -> BoolArray:
-    rows = prefix.shape[0] - 1
-    cols = prefix.shape[1]
+def _walk(runs: _Runs, outside_blocked: bool, a: FloatArray, b: FloatArray) -> BoolArray:
+    """Segments (|du| >= |dv|) against the runs of the grid's columns."""
+    rows, cols = runs.length, runs.count
     result = np.zeros(a.shape[0], dtype=bool)
     per_segment = np.floor(np.abs(b[:, 0] - a[:, 0])).astype(np.int64) + 3
     bounds = np.searchsorted(np.cumsum(per_segment), np.arange(0, per_segment.sum(), _CHUNK))
@@ -174,10 +199,11 @@ def _walk(
             continue
         seg, col, lo, hi = _spans(a[start:stop], b[start:stop])
         inside = (col >= 0) & (col < cols)
-        c = np.clip(col, 0, cols - 1)
-        top = np.clip(hi, -1, rows - 1) + 1
-        bottom = np.clip(lo, 0, rows)
-        hits = np.where(inside & (top > bottom), prefix[top, c] - prefix[bottom, c], 0) > 0
+        some = inside & (hi >= 0) & (lo < rows)  # the span reaches into the map
+        hits = np.zeros(seg.shape[0], dtype=bool)
+        hits[some] = runs.any_blocked(
+            col[some], np.maximum(lo[some], 0), np.minimum(hi[some], rows - 1)
+        )
         if outside_blocked:
             hits |= ~inside | (lo < 0) | (hi >= rows)
         result[start:stop] = np.bincount(seg[hits], minlength=stop - start) > 0
