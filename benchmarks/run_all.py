@@ -1,7 +1,7 @@
 """Every navlang benchmark in one run, one table, PASS/FAIL for each target the issues state.
 
     python benchmarks/run_all.py                    # quick: n = 1e3, 1e4; batch on 1e5
-    python benchmarks/run_all.py --smoke            # n = 1e3 only, batch on 1e3 (CI smoke)
+    python benchmarks/run_all.py --smoke            # n = 1e3, batch on 1e4, nothing judged
     python benchmarks/run_all.py --sizes 1e3,1e4,1e5,1e6 --repeat 3 --runs 15
 
 Stages, each on the same seeded random-walk world (benchmarks/worlds.py; k = 5, radius 1.5),
@@ -61,6 +61,7 @@ from navlang.roadmap.model import Roadmap
 from navlang.world.model import World
 from navlang.world.posegraph import read_posegraph
 
+STAGES = ("load", "roadmap", "search", "processes", "batch")
 OFFICE = Path(__file__).resolve().parents[1] / "programs" / "office"
 
 # Five searches (`start at` only sets the start) with a plain avoid, a turn and a scoped avoid.
@@ -114,10 +115,14 @@ class Result:
 
 @dataclass
 class Report:
+    """The rows so far; with `judging` off (--smoke) every target is only reported."""
+
+    judging: bool = True
     rows: list[Result] = field(default_factory=list)
     memory: list[tuple[str, int | None, float, str]] = field(default_factory=list)
 
     def add(self, row: Result) -> None:
+        row.judged = row.judged and self.judging
         self.rows.append(row)
         print(f"  {format_row(row)}", flush=True)
 
@@ -319,12 +324,14 @@ def time_process(argv: list[str], env: dict[str, str], cwd: Path) -> tuple[float
     )
     elapsed = time.perf_counter() - start
     if done.returncode != 0:
-        raise SystemExit(f"benchmark command failed ({done.returncode}): {' '.join(argv)}")
+        raise SystemExit(
+            f"benchmark command failed ({done.returncode}): {' '.join(argv)}\n{done.stderr}"
+        )
     last = done.stderr.strip().splitlines()[-1:] or [""]
     return elapsed, int(last[0]) * 1024 if gnu_time and last[0].isdigit() else None
 
 
-def stage_processes(report: Report, folder: Path, runs: int) -> None:
+def stage_processes(report: Report, folder: Path, runs: int, warm: bool = True) -> None:
     env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     env["PYTHONPYCACHEPREFIX"] = str(folder / "pycache")  # as bench_check: warm bytecode
     work = folder / "office"
@@ -339,7 +346,7 @@ def stage_processes(report: Report, folder: Path, runs: int) -> None:
         "check 100-line program": [*navlang, "check", str(small)],
         "compile office/mcs1.nav": [*navlang, "compile", "mcs1.nav", "-o", str(folder / "o")],
     }
-    for argv in commands.values():  # warm the file, bytecode and parser caches
+    for argv in commands.values() if warm else []:  # warm the bytecode and parser caches
         time_process(argv, env, work)
     samples: dict[str, list[float]] = {name: [] for name in commands}
     rss: dict[str, int] = {}
@@ -477,7 +484,7 @@ def verdict(row: Result) -> str:
     if ok is None:
         return ""
     word = "PASS" if ok else "FAIL"
-    return word if row.judged else f"info ({word.lower()} at this size)"
+    return word if row.judged else f"info (would {word.lower()})"
 
 
 def format_row(row: Result) -> str:
@@ -534,7 +541,11 @@ def environment() -> str:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", default="1e3,1e4", help="comma-separated world sizes")
-    parser.add_argument("--smoke", action="store_true", help="smallest size only, one run each")
+    parser.add_argument(
+        "--smoke",
+        action="store_true",
+        help="smallest size, one cold run each, nothing judged: does every stage still run?",
+    )
     parser.add_argument("--repeat", type=int, default=3, help="runs per timing (median)")
     parser.add_argument("--runs", type=int, default=5, help="cold processes per command")
     parser.add_argument("--batch-size", type=float, default=1e5, help="world size of the batch")
@@ -542,7 +553,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--networkx-max", type=float, default=1e6, help="largest n for networkx")
     parser.add_argument("--workers", type=int, default=-1, help="cKDTree workers (both sides)")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument(
+        "--stages", default=",".join(STAGES), help=f"comma-separated subset of {','.join(STAGES)}"
+    )
     args = parser.parse_args(argv)
+    stages = set(args.stages.split(","))
+    if not stages <= set(STAGES):
+        parser.error(f"--stages: choose from {', '.join(STAGES)}")
     if args.smoke:
         # The batch's generated programs need a world with more than one corridor (at 1e3 a
         # 2 m avoid can cut every route), so the smoke batch runs at 1e4.
@@ -550,7 +567,7 @@ def main(argv: list[str] | None = None) -> int:
         args.batch_size, args.batch_programs = 1e4, 10
     sizes = [int(float(s)) for s in args.sizes.split(",")]
     started = time.perf_counter()
-    report = Report()
+    report = Report(judging=not args.smoke)
     print(environment())
     print(
         f"sizes {sizes}, median of {args.repeat} (processes: {args.runs}), "
@@ -558,20 +575,24 @@ def main(argv: list[str] | None = None) -> int:
     )
     with tempfile.TemporaryDirectory(prefix="navlang-bench-") as tmp:
         folder = Path(tmp)
-        print("4. cold processes", flush=True)
-        stage_processes(report, folder, args.runs)
-        for n in sizes:
+        if "processes" in stages:
+            print("4. cold processes", flush=True)
+            stage_processes(report, folder, args.runs, warm=not args.smoke)
+        for n in sizes if stages & {"load", "roadmap", "search"} else []:
             print(f"n = {n}", flush=True)
             bench = random_walk_world(n, args.seed)
-            toml = stage_load(report, folder, bench, args.repeat)
-            stage_roadmap(report, bench, args.repeat, args.workers, args.networkx_max)
-            stage_search(report, bench, args.repeat, args.networkx_max, args.seed)
+            if "load" in stages:
+                shutil.rmtree(stage_load(report, folder, bench, args.repeat).parent)
+            if "roadmap" in stages:
+                stage_roadmap(report, bench, args.repeat, args.workers, args.networkx_max)
+            if "search" in stages:
+                stage_search(report, bench, args.repeat, args.networkx_max, args.seed)
             del bench
-            shutil.rmtree(toml.parent)
             gc.collect()
-        print(f"5. batch at n = {int(args.batch_size)}", flush=True)
-        batch_world = random_walk_world(int(args.batch_size), args.seed)
-        stage_batch(report, folder, batch_world, args.batch_programs, args.repeat, args.seed)
+        if "batch" in stages:
+            print(f"5. batch at n = {int(args.batch_size)}", flush=True)
+            batch_world = random_walk_world(int(args.batch_size), args.seed)
+            stage_batch(report, folder, batch_world, args.batch_programs, args.repeat, args.seed)
     return print_report(report, started)
 
 

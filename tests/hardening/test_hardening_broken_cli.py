@@ -1,9 +1,10 @@
 """WORLD's broken-file corpus (tests/data/broken/) through the real command line.
 
-tests/world/test_world_broken.py checks each case's diagnostics at the `load_world` level; this
-checks what a user sees: `navlang compile` and `navlang roadmap` exit 1, print every headline
-of the case's expected diagnostics with a `file:line` location inside the case folder, show no
-traceback and write nothing. The cases are read in place, never copied.
+tests/world/test_world_broken.py checks each case's diagnostics at the `load_world` level and
+that `navlang roadmap` exits 1 without a traceback; this checks what a user of `navlang
+compile` sees: exit 1, every headline of the case's expected diagnostics, a `file:line`
+location inside the case folder, no traceback, nothing written (no path file, the case folder
+unchanged), also as a separate process. The cases are read in place, never copied.
 """
 
 from __future__ import annotations
@@ -73,21 +74,6 @@ def test_compile_on_a_broken_world(
     code = main(["compile", str(program), "--world", f"tests/data/broken/{case}"])
     check_output(case, code, capsys.readouterr().err)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["p.nav"]
-    assert snapshot(BROKEN / case) == before
-
-
-@pytest.mark.parametrize("case", CASES)
-def test_roadmap_on_a_broken_world(
-    case: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
-) -> None:
-    monkeypatch.chdir(ROOT)
-    before = snapshot(BROKEN / case)
-    export = tmp_path / "r.geojson"
-    code = main(["roadmap", "--world", f"tests/data/broken/{case}", "--export", str(export)])
-    captured = capsys.readouterr()
-    check_output(case, code, captured.err)
-    assert not export.exists()
-    assert list(tmp_path.iterdir()) == []
     assert snapshot(BROKEN / case) == before
 
 

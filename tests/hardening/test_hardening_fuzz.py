@@ -1,0 +1,90 @@
+"""Bounded fuzzing: generated and mutated programs, motion-graph JSON and world files (g2o, map
+YAML and image, landmark YAML, world.toml, whole generated worlds) through `check` and
+`compile` in-process. Anything but exit 0/1 with diagnostics is a bug.
+
+The generators and the harness are benchmarks/fuzz.py's (its long run does >= 100,000 inputs,
+docs/fuzzing.md); here hypothesis drives their random choices, a few dozen inputs per kind.
+"""
+
+from __future__ import annotations
+
+import random
+import sys
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
+
+import fuzz
+
+from navlang.cli import main
+
+EXAMPLES = 30
+
+
+@pytest.fixture(scope="module")
+def harness(tmp_path_factory: pytest.TempPathFactory) -> Iterator[fuzz.Harness]:
+    yield fuzz.Harness(tmp_path_factory.mktemp("fuzz"))
+    from navlang.world import load
+
+    load._CACHE.clear()  # the fuzzed worlds are gone; do not keep them for later tests
+
+
+@pytest.mark.parametrize("kind", sorted(fuzz.KINDS))
+@settings(
+    max_examples=EXAMPLES,
+    deadline=None,
+    suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
+)
+@given(rng=st.randoms(use_true_random=False), fmt=st.sampled_from(fuzz.PATH_FORMATS))
+def test_inputs_give_diagnostics_only(
+    kind: str, rng: random.Random, fmt: str, harness: fuzz.Harness
+) -> None:
+    case = fuzz.KINDS[kind][1](rng, harness.pristine)
+    case.path_format = fmt
+    outcome = harness.run(case)
+    assert outcome.ok, outcome.detail
+
+
+def test_the_harness_reports_an_internal_error(
+    harness: fuzz.Harness, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    def broken(*args: object, **kwargs: object) -> None:
+        raise ZeroDivisionError("bug")
+
+    monkeypatch.setattr("navlang.compile.execute.execute", broken)
+    outcome = harness.run(fuzz.Case("known good", program=harness.pristine["mcs2.nav"]))
+    assert not outcome.ok and "ZeroDivisionError: bug" in outcome.detail
+
+
+def test_the_harness_passes_a_good_program(harness: fuzz.Harness) -> None:
+    outcome = harness.run(fuzz.Case("known good", program=harness.pristine["mcs2.nav"]))
+    assert outcome.ok and outcome.codes == (0, 0), outcome.detail
+
+
+def test_generation_is_deterministic_per_seed(harness: fuzz.Harness) -> None:
+    kinds = list(fuzz.KINDS)
+    first = [fuzz.make_case(7, i, harness.pristine, kinds) for i in range(50)]
+    again = [fuzz.make_case(7, i, harness.pristine, kinds) for i in range(50)]
+    assert first == again
+    assert len({c.kind for c in first}) >= 6
+
+
+# -- findings of the long run, kept as regression tests ------------------------------------------
+
+
+def test_a_graph_file_that_is_not_utf8_is_a_diagnostic(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # fuzz finding: `compile --graph` with invalid UTF-8 was exit 2 "cannot read" (usage).
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "g.json").write_bytes(b'{"format": "navlang.graph/1", "x": "\xa2"}')
+    world = Path(fuzz.OFFICE)
+    assert main(["compile", "--graph", "g.json", "--world", str(world), "-o", "out.json"]) == 1
+    err = capsys.readouterr().err
+    assert "error[E010]: `g.json` is not UTF-8 text: byte 0xA2 on line 1" in err
+    assert not (tmp_path / "out.json").exists()
