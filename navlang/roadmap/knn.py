@@ -168,25 +168,37 @@ def _ball(
     k: int,
     radius: float,
 ) -> IntArray:
-    """The rule on every point within `reach` of each row (ball queries, in chunks of about
-    _BALL_CHUNK points, so a big cluster of coincident nodes stays in memory)."""
-    counts = tree.query_ball_point(positions[rows], reach, return_length=True)
+    """The rule on every point within `reach` of each row, by ball queries. Rows at the same
+    position share one query and one ranking (a robot that stood still leaves a cluster of
+    identical keyposes: this keeps it linear in the cluster's size); the queries go in chunks
+    of about _BALL_CHUNK points, so the memory stays bounded."""
+    here = positions[rows]
+    _, first, group = np.unique(here, axis=0, return_index=True, return_inverse=True)
+    group = group.reshape(-1)
+    reach_of = np.zeros(first.shape[0])
+    np.maximum.at(reach_of, group, reach)
+    # Each group's first k + 1 candidates by (distance, id), itself included: dropping the
+    # member itself leaves its first k.
+    best = np.full((first.shape[0], k + 1), -1, dtype=np.int64)
+    counts = tree.query_ball_point(here[first], reach_of, return_length=True)
     ends = np.cumsum(counts)
     cuts = np.searchsorted(ends, np.arange(0, int(ends[-1]), _BALL_CHUNK), side="right")
-    bounds = sorted({0, *cuts.tolist(), rows.shape[0]})
-    result = np.full((rows.shape[0], k), -1, dtype=np.int64)
-    for start, stop in itertools.pairwise(bounds):
-        lists = tree.query_ball_point(positions[rows[start:stop]], reach[start:stop])
+    for start, stop in itertools.pairwise(sorted({0, *cuts.tolist(), first.shape[0]})):
+        lists = tree.query_ball_point(here[first[start:stop]], reach_of[start:stop])
         sizes = np.fromiter((len(x) for x in lists), dtype=np.int64, count=len(lists))
         cols = np.fromiter((j for x in lists for j in x), dtype=np.int64, count=int(sizes.sum()))
         slot = np.repeat(np.arange(start, stop, dtype=np.int64), sizes)
-        owner = rows[slot]
-        d = distances(positions[owner], positions[cols])
-        ok = (cols != owner) & (d < radius)
+        d = distances(here[first[slot]], positions[cols])
+        ok = d < radius
         slot, cols, d = slot[ok], cols[ok], d[ok]
         order = np.lexsort((ids[cols], d, slot))
         slot, cols = slot[order], cols[order]
         rank = np.arange(slot.shape[0]) - np.searchsorted(slot, slot, side="left")
-        take = rank < k
-        result[slot[take], rank[take]] = cols[take]
+        take = rank <= k
+        best[slot[take], rank[take]] = cols[take]
+    mine = best[group]
+    usable = (mine >= 0) & (mine != rows[:, None])
+    order = np.argsort(~usable, axis=1, kind="stable")[:, :k]
+    picked = np.take_along_axis(mine, order, axis=1)
+    result: IntArray = np.where(np.take_along_axis(usable, order, axis=1), picked, -1)
     return result

@@ -128,3 +128,18 @@ def test_threads_do_not_change_the_result() -> None:
     for name in ("indptr", "indices", "weights", "kinds"):
         assert np.array_equal(getattr(one, name), getattr(four, name))
     check_csr(one)
+
+
+def test_a_big_cluster_of_identical_keyposes() -> None:
+    # A robot that stood still: many keyposes at one spot, ranked by id.
+    n = 10_000
+    rng = np.random.default_rng(5)
+    ids = rng.permutation(n) + 100
+    positions = np.tile([1.0, 2.0, 0.0], (n, 1))
+    roadmap = build_from_arrays(ids, positions, [], RoadmapParams(k=3, radius=1.0))
+    near = nearest(positions, ids, cKDTree(positions), 3, 1.0)
+    smallest = np.argsort(ids)[:4]  # indices of the four smallest ids
+    for i in (0, 1, int(smallest[0]), int(smallest[2])):
+        expected = [j for j in smallest.tolist() if j != i][:3]
+        assert sorted(near[i].tolist()) == sorted(expected)
+    assert roadmap.edge_count == 3 * n - 6  # every node joins the 3 (or 4) smallest ids
