@@ -31,9 +31,10 @@ from navlang.roadmap.blocks import for_blocks
 # distances (a few ulps), far below any meaningful length.
 _REL = 1e-13
 _ABS = 1e-12
-# Points gathered per ball query when re-ranking rows with ties; rows per query chunk.
+# Points gathered per ball query when re-ranking rows with ties.
 _BALL_CHUNK = 1 << 20
-_ROWS = 1 << 13
+# Query results (rows x (k + 2)) per chunk of rows: about 9000 rows for k = 5.
+_QUERY_ENTRIES = 1 << 16
 
 IntArray = npt.NDArray[np.int64]
 FloatArray = npt.NDArray[np.float64]
@@ -84,7 +85,8 @@ def nearest(
         block = np.sort(np.where(block < 0, n, block), axis=1)
         result[start:stop] = np.where(block == n, -1, block)
 
-    for_blocks(n, _ROWS, workers, fill, progress)
+    rows = max(64, _QUERY_ENTRIES // (k + 2)) // 64 * 64
+    for_blocks(n, rows, workers, fill, progress)
     return result
 
 
