@@ -23,6 +23,7 @@ import json
 import random
 import re
 import shutil
+import signal
 import string
 import sys
 import tempfile
@@ -184,7 +185,8 @@ def generated_world(rng: random.Random) -> tuple[dict[str, bytes], tuple[str, ..
     vertices, random roadmap and turn settings, sometimes a random map."""
     n = rng.randint(1, 40)
     ids = rng.sample(range(-3, 3 * n + 5), n) if rng.random() < 0.3 else list(range(n))
-    span = rng.choice([0.0, 0.5, 3.0, 10.0, 1e6])
+    # Rarely a world 1000 km across: with a map, its long edges meet the collision check.
+    span = rng.choice([0.0, 0.5, 3.0, 10.0, 100.0]) if rng.random() < 0.995 else 1e6
     se3 = rng.random() < 0.5
     lines = []
     for i in ids:
@@ -331,12 +333,23 @@ class Outcome:
     diagnostics: tuple[str, ...] = ()
 
 
+class InputTimeout(BaseException):
+    """Raised by the alarm in the middle of an input that takes longer than --timeout (a
+    BaseException, so `navlang.cli.main`'s handler of internal errors does not catch it)."""
+
+
+def _alarm(signum: int, frame: object) -> None:
+    raise InputTimeout
+
+
 class Harness:
     """A working copy of the office world in `folder`; each case rewrites only the files it
     changes and puts back those the previous case changed."""
 
-    def __init__(self, folder: Path) -> None:
+    def __init__(self, folder: Path, timeout: float = 0.0) -> None:
         from navlang.cli import build_parser
+
+        self.timeout = timeout
 
         # `navlang.cli.main` is build_parser + parse_args + args.run + mapping exceptions to
         # exit codes; the parser is built once here (it costs more than most inputs), and
@@ -416,7 +429,13 @@ class Harness:
         seen: set[str] = set()
         for argv in runs:
             try:
-                code, err = self.call(argv)
+                if self.timeout:
+                    signal.signal(signal.SIGALRM, _alarm)
+                    signal.setitimer(signal.ITIMER_REAL, self.timeout)
+                try:
+                    code, err = self.call(argv)
+                finally:
+                    signal.setitimer(signal.ITIMER_REAL, 0)
             except KeyboardInterrupt:
                 raise
             except BaseException as exc:  # anything but UsageError is what main calls internal
@@ -473,11 +492,21 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--slow", type=float, default=2.0, help="report inputs slower than this")
     parser.add_argument("--replay", metavar="SEED:INDEX", help="run one input and print it")
     parser.add_argument("--every", type=int, default=5000, help="progress line every N inputs")
+    parser.add_argument("--timeout", type=float, default=10.0, help="seconds per input (finding)")
+    parser.add_argument(
+        "--memory-gb", type=float, default=4.0, help="address-space limit of this process"
+    )
     args = parser.parse_args(argv)
+    if args.memory_gb:
+        # An input that would take the machine's memory becomes a MemoryError: a finding.
+        import resource
+
+        limit = int(args.memory_gb * 2**30)
+        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
     kinds = args.kinds.split(",")
     findings = Path(args.findings)
     with tempfile.TemporaryDirectory(prefix="navlang-fuzz-") as tmp:
-        harness = Harness(Path(tmp))
+        harness = Harness(Path(tmp), args.timeout)
         if args.replay:
             seed, index = (int(x) for x in args.replay.split(":"))
             case = make_case(seed, index, harness.pristine, kinds)
