@@ -7,7 +7,8 @@ For each size, on the same seeded random-walk world (benchmarks/worlds.py), k = 
 no map, medians of --repeat runs:
   * kd-tree: `cKDTree(points)` + the one k-NN query Algorithm 1 needs (k + 1 nearest, self
     included, within the radius), same `workers` as navlang — the floor any implementation
-    pays (DECISIONS: roadmap build baseline);
+    pays (DECISIONS: roadmap build baseline); navlang builds its tree with other options
+    (`KD_TREE_OPTIONS`), and the ratio against a baseline with those options is printed too;
   * navlang: `build_from_arrays` (pose-graph edges, the exact k-NN rule, symmetric CSR);
   * networkx, naive: Algorithm 1 as the paper writes it — an `nx.Graph` of the pose graph,
     then for each vertex one kd-tree k-NN search and the edges the graph lacks (the judged
@@ -37,7 +38,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from worlds import BenchWorld, random_walk_world
 
-from navlang.roadmap.build import build_from_arrays
+from navlang.roadmap.build import KD_TREE_OPTIONS, build_from_arrays
 from navlang.roadmap.model import Roadmap
 from navlang.world.model import RoadmapParams
 
@@ -57,10 +58,10 @@ def median_time(run: Callable[[], Any], repeat: int) -> float:
     return statistics.median(times)
 
 
-def kdtree_baseline(world: BenchWorld, workers: int) -> Any:
+def kdtree_baseline(world: BenchWorld, workers: int, **options: Any) -> Any:
     from scipy.spatial import cKDTree
 
-    tree = cKDTree(world.positions)
+    tree = cKDTree(world.positions, **options)
     tree.query(world.positions, k=K + 1, distance_upper_bound=RADIUS, workers=workers)
     return tree
 
@@ -169,6 +170,9 @@ def main(argv: list[str] | None = None) -> int:
     for n in sizes:
         world = random_walk_world(n, args.seed)
         base = median_time(lambda w=world: kdtree_baseline(w, args.workers), args.repeat)
+        same = median_time(
+            lambda w=world: kdtree_baseline(w, args.workers, **KD_TREE_OPTIONS), args.repeat
+        )
         ours = median_time(lambda w=world: navlang_build(w, args.workers), args.repeat)
         peak, roadmap = traced_peak(lambda w=world: navlang_build(w, args.workers))
         final = csr_bytes(roadmap) + tree_bytes(world)
@@ -200,6 +204,10 @@ def main(argv: list[str] | None = None) -> int:
                     f"{nx_time / ours:.1f}x",
                 )
             )
+        verdicts.append(
+            f"INFO n={n}: build vs the kd-tree built with navlang's options {KD_TREE_OPTIONS}: "
+            f"{ours / same:.2f}x"
+        )
         verdicts.append(
             _verdict(
                 judged,

@@ -26,6 +26,10 @@ from navlang.world.model import OccupancyMap, RoadmapParams, World
 # Pose-graph entries are summed with this weight when duplicates merge: an added entry
 # appears at most twice (from both ends' queries), so any sum >= it marks a pose-graph edge.
 _POSE_MARK = 4
+# Sliding-midpoint splits build faster and answer this query faster than scipy's default
+# median splits on pose graphs (measured on the benchmark worlds and the real datasets); the
+# edges do not depend on the tree.
+KD_TREE_OPTIONS = {"balanced_tree": False}
 # Rough shares of the build time, for the progress callback.
 _KNN_SHARE = 0.75
 _CSR_DONE = 0.9
@@ -76,7 +80,7 @@ def build_from_arrays(
     near = nearest(
         points,
         node_ids,
-        cKDTree(points),
+        cKDTree(points, **KD_TREE_OPTIONS),
         params.k,
         params.radius,
         workers,
