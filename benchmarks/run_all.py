@@ -391,8 +391,20 @@ def stage_processes(report: Report, folder: Path, runs: int, warm: bool = True) 
     big = SourceFile("p10000.nav", bench_check.program(10_000))
     parse(SourceFile("warm.nav", bench_check.program(10)))
     seconds = median_time(lambda: parse(big), 3)
+    cpu = time.process_time()
+    parse(big)
+    cpu = time.process_time() - cpu  # on a shared machine, wall time also counts waiting
     report.add(
-        Result("parse 10,000 lines vs 1 s", None, seconds, 1.0, rule="le", limit=1, judged=True)
+        Result(
+            "parse 10,000 lines vs 1 s",
+            None,
+            seconds,
+            1.0,
+            rule="le",
+            limit=1,
+            judged=True,
+            note=f"cpu time {cpu:.2f} s",
+        )
     )
 
 
