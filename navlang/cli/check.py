@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from navlang.cli.common import UsageError, add_common, emit, existing_path
+from navlang.cli.worlds import landmark_table, world_argument, world_near
 from navlang.diagnostics import Diagnostic, DiagnosticError
 from navlang.report import Sources
 
@@ -94,20 +95,13 @@ class Landmarks:
             self._fixed = self._read(existing_path(args.landmarks))
             self._has_fixed = True
         elif args.world:
-            world = existing_path(args.world)
-            if world.is_dir():
-                world = world / "world.toml"
-                if not world.is_file():
-                    raise UsageError(f"no world.toml in {args.world}")
-            self._fixed = self._world(world)
+            self._fixed = self._world(world_argument(args.world))
             self._has_fixed = True
 
     def table(self, program: Path) -> LandmarkTable | None:
         if self._has_fixed:
             return self._fixed
-        from navlang.world.config import find_world
-
-        world = find_world(program)
+        world = world_near(None, program)
         return self._world(world) if world is not None else None
 
     def _world(self, world: Path) -> LandmarkTable | None:
@@ -125,15 +119,11 @@ class Landmarks:
         return self._by_world[key]
 
     def _read(self, path: Path) -> LandmarkTable | None:
-        from navlang.lang.names import LandmarkTable
-        from navlang.world.landmarks import read_landmark_file
-
         try:
-            found = read_landmark_file(path)
+            return landmark_table(path)
         except DiagnosticError as exc:
             self.diagnostics += exc.diagnostics
             return None
-        return LandmarkTable(found.display, dict(found.spans))
 
 
 def run(args: argparse.Namespace) -> int:

@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from navlang.cli.common import UsageError, add_common, emit, write_atomic
+from navlang.cli.worlds import landmark_table, world_argument, world_near
 from navlang.diagnostics import Diagnostic, DiagnosticError, error
 from navlang.report import Sources
 
@@ -85,16 +86,16 @@ class Session:
     """Compiles programs, loading each distinct world (and its roadmap) once."""
 
     def __init__(self, world: str | None, start_from: str | None, max_steps: int) -> None:
-        self.world_override = _world_file(Path(world)) if world else None
+        self.world_override = world_argument(world) if world else None
         self.start_from = start_from
         self.max_steps = max_steps
         self.sources = Sources()
         self.worlds: dict[Path, LoadedWorld] = {}
 
     def world_of(self, near: Path) -> LoadedWorld | None:
-        from navlang.world.config import find_world, load_config
+        from navlang.world.config import load_config
 
-        path = self.world_override or find_world(near)
+        path = self.world_override or world_near(None, near)
         if path is None:
             return None
         key = path.resolve()
@@ -102,7 +103,8 @@ class Session:
             entry = self.worlds[key] = LoadedWorld(path)
             try:
                 entry.config = load_config(path)
-                entry.table = _landmark_table(entry.config)
+                if entry.config.landmarks is not None:
+                    entry.table = landmark_table(entry.config.landmarks)
             except DiagnosticError as exc:
                 entry.diagnostics.extend(exc.diagnostics)
         return self.worlds[key]
@@ -261,24 +263,6 @@ def _output(args: argparse.Namespace, program: Path, base: Path | None, suffix: 
         inner = name.relative_to(base) if base is not None else Path(name.name)
         return Path(args.out_dir) / inner
     return name
-
-
-def _world_file(path: Path) -> Path:
-    if path.is_dir():
-        path = path / "world.toml"
-    if not path.is_file():
-        raise UsageError(f"no such world: {path}")
-    return path
-
-
-def _landmark_table(config: WorldConfig) -> LandmarkTable | None:
-    from navlang.lang.names import LandmarkTable
-    from navlang.world.landmarks import read_landmark_file
-
-    if config.landmarks is None:
-        return None
-    landmarks = read_landmark_file(config.landmarks)
-    return LandmarkTable(landmarks.display, dict(landmarks.spans))
 
 
 def _start_from(text: str | None, world: World, roadmap: Roadmap) -> StartFrom | None:

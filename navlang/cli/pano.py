@@ -7,6 +7,7 @@ import math
 from pathlib import Path
 
 from navlang.cli.common import EXIT_OK, UsageError, add_common, emit, write_atomic
+from navlang.cli.worlds import world_near
 from navlang.diagnostics import DiagnosticError
 from navlang.world.model import WorldConfig
 
@@ -19,18 +20,11 @@ MAX_VIEW_SIDE = 4096
 def world_config(args: argparse.Namespace) -> WorldConfig:
     """`--world` (a world.toml or its folder), else the nearest world.toml from the current
     folder upward. Raises DiagnosticError for a bad world.toml, UsageError when none exists."""
-    from navlang.world.config import find_world, load_config
+    from navlang.world.config import load_config
 
-    given: Path | None = args.world
-    if given is not None:
-        if not given.exists():
-            raise UsageError(f"no such file or folder: {given}")
-        found = find_world(given) if given.is_dir() else given
-    else:
-        found = find_world(Path("."))
+    found = world_near(args.world, Path("."))
     if found is None:
-        where = f"in {given} or its parents" if given else "here or in any parent folder"
-        raise UsageError(f"no world.toml {where} (pass --world)")
+        raise UsageError("no world.toml here or in any parent folder (pass --world)")
     return load_config(found)
 
 

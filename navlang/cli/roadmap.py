@@ -21,9 +21,9 @@ from navlang.cli.common import (
     UsageError,
     add_common,
     emit,
-    existing_path,
     write_atomic,
 )
+from navlang.cli.worlds import world_near
 from navlang.diagnostics import Diagnostic, DiagnosticError, error
 
 if TYPE_CHECKING:
@@ -73,7 +73,7 @@ def run(args: argparse.Namespace) -> int:
     export = Path(args.export) if args.export else None
     if export is not None and export.suffix.lower() not in EXPORT_SUFFIXES:
         raise UsageError(f"--export writes .geojson or .dot files, not `{export.name}`")
-    world_file = _world_file(args.world)
+    world_file = world_near(args.world, Path.cwd())
     if world_file is None:
         missing = error(
             "E402",
@@ -141,19 +141,6 @@ def roadmap_for(world: World, cache: Path | None, progress: Progress | None = No
         with contextlib.suppress(UsageError):  # a cache that cannot be written is no cache
             write_atomic(entry, encode(roadmap, key))
     return roadmap
-
-
-def _world_file(given: str | None) -> Path | None:
-    if given is None:
-        from navlang.world.config import find_world
-
-        return find_world(Path.cwd())
-    path = existing_path(given)
-    if path.is_dir():
-        path = path / "world.toml"
-        if not path.is_file():
-            raise UsageError(f"no world.toml in {given}")
-    return path
 
 
 def _display(path: Path) -> str:

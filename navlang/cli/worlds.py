@@ -1,0 +1,45 @@
+"""Which world a command works in (DECISIONS: World discovery), shared by every command.
+
+`--world` names a `world.toml` or the folder holding it; without it, commands over programs
+look from each program's folder upward and commands over a world from the current folder.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from navlang.cli.common import UsageError, existing_path
+
+if TYPE_CHECKING:
+    from navlang.lang.names import LandmarkTable
+
+WORLD_FILE = "world.toml"
+
+
+def world_argument(text: str | Path) -> Path:
+    """The `world.toml` that `--world TEXT` names (UsageError when there is none)."""
+    path = existing_path(str(text))
+    if path.is_dir():
+        path = path / WORLD_FILE
+        if not path.is_file():
+            raise UsageError(f"no {WORLD_FILE} in {text}")
+    return path
+
+
+def world_near(given: str | Path | None, near: Path) -> Path | None:
+    """`--world` when given, else the nearest `world.toml` from `near` upward (or None)."""
+    if given is not None:
+        return world_argument(given)
+    from navlang.world.config import find_world
+
+    return find_world(near)
+
+
+def landmark_table(path: Path) -> LandmarkTable:
+    """The names of a landmark file with where each is defined (raises DiagnosticError)."""
+    from navlang.lang.names import LandmarkTable
+    from navlang.world.landmarks import read_landmark_file
+
+    found = read_landmark_file(path)
+    return LandmarkTable(found.display, dict(found.spans))
