@@ -10,20 +10,19 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from navlang.cli.common import UsageError, existing_path
+from navlang.world.discover import FILENAME, find_world
 
 if TYPE_CHECKING:
     from navlang.lang.names import LandmarkTable
-
-WORLD_FILE = "world.toml"
 
 
 def world_argument(text: str | Path) -> Path:
     """The `world.toml` that `--world TEXT` names (UsageError when there is none)."""
     path = existing_path(str(text))
     if path.is_dir():
-        path = path / WORLD_FILE
+        path = path / FILENAME
         if not path.is_file():
-            raise UsageError(f"no {WORLD_FILE} in {text}")
+            raise UsageError(f"no {FILENAME} in {text}")
     return path
 
 
@@ -31,8 +30,6 @@ def world_near(given: str | Path | None, near: Path) -> Path | None:
     """`--world` when given, else the nearest `world.toml` from `near` upward (or None)."""
     if given is not None:
         return world_argument(given)
-    from navlang.world.config import find_world
-
     return find_world(near)
 
 

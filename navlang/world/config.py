@@ -8,7 +8,6 @@ No numpy here: `navlang check` reads the config.
 from __future__ import annotations
 
 import math
-import os
 import re
 import tomllib
 from collections.abc import Callable
@@ -21,7 +20,6 @@ from navlang.source import SourceFile, Span
 from navlang.world.files import display_name, read_text
 from navlang.world.model import RoadmapParams, TurnParams, WorldConfig
 
-FILENAME = "world.toml"
 POSEGRAPH_FORMATS = ("auto", "g2o", "tum", "kitti", "navlang-json")
 UP_AXES = ("z", "-z", "y", "-y", "x", "-x")
 
@@ -42,20 +40,6 @@ ROADMAP_KEYS = ("k", "radius", "collision_check", "robot_radius", "unknown_is_ob
 TURN_KEYS = ("min_angle", "max_angle")
 TABLES = {"world": WORLD_KEYS, "roadmap": ROADMAP_KEYS, "turns": TURN_KEYS}
 FILE_KEYS = ("posegraph", "map", "landmarks", "rig")
-
-
-def find_world(start: Path) -> Path | None:
-    """The nearest `world.toml` in `start` (a folder) or `start`'s folder, then its parents.
-    A relative `start` gives a path relative to the current folder."""
-    folder = start if start.is_dir() else start.parent
-    here = folder.absolute()
-    for candidate in (here, *here.parents):
-        found = candidate / FILENAME
-        if found.is_file():
-            if start.is_absolute():
-                return found
-            return Path(os.path.relpath(found))
-    return None
 
 
 @dataclass(frozen=True)

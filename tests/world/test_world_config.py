@@ -7,7 +7,8 @@ from pathlib import Path
 import pytest
 
 from navlang.diagnostics import DiagnosticError
-from navlang.world.config import find_world, load_config
+from navlang.world.config import load_config
+from navlang.world.discover import find_world
 
 
 def write(folder: Path, text: str, files: tuple[str, ...] = ("pg.g2o",)) -> Path:
