@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -176,6 +175,8 @@ def diagnostic_json(d: Diagnostic) -> dict[str, object]:
 
 
 def render_json(diagnostics: Sequence[Diagnostic]) -> str:
+    import json  # only the json and sarif formats need it; keep it off the start-up path
+
     payload = {
         "format": "navlang.diagnostics/1",
         "diagnostics": [diagnostic_json(d) for d in diagnostics],
@@ -236,6 +237,8 @@ def _sarif_location(label: Label) -> dict[str, object]:
 
 
 def render_sarif(diagnostics: Sequence[Diagnostic]) -> str:
+    import json
+
     rule_ids = sorted({d.code for d in diagnostics})
     results = []
     for d in diagnostics:
