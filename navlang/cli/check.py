@@ -8,8 +8,8 @@ import os
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from navlang.cli.common import UsageError, add_common, emit, existing_path
-from navlang.cli.worlds import landmark_table, world_argument, world_near
+from navlang.cli.common import UsageError, add_common, add_max_steps, emit, existing_path
+from navlang.cli.worlds import add_world_option, landmark_table, world_argument, world_near
 from navlang.diagnostics import Diagnostic, DiagnosticError
 from navlang.report import Sources
 
@@ -34,26 +34,8 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
 
 def add_program_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--landmarks", metavar="FILE", help="landmark file to resolve names in")
-    parser.add_argument(
-        "--world", metavar="PATH", help="world.toml (or its folder) whose landmarks to use"
-    )
-    parser.add_argument(
-        "--max-steps",
-        type=positive_int,
-        default=100_000,
-        metavar="N",
-        help="most commands a program may execute (default: 100000)",
-    )
-
-
-def positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a whole number: {text}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1: {text}")
-    return value
+    add_world_option(parser)
+    add_max_steps(parser)
 
 
 def program_paths(texts: list[str]) -> list[tuple[Path, str]]:

@@ -43,6 +43,26 @@ def add_common(parser: argparse.ArgumentParser, *, diagnostic_format: bool = Fal
     parser.add_argument("--debug", action="store_true", help="show tracebacks of internal errors")
 
 
+def positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1: {text}")
+    return value
+
+
+def add_max_steps(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--max-steps",
+        type=positive_int,
+        default=100_000,
+        metavar="N",
+        help="most commands a program may execute (default: 100000)",
+    )
+
+
 def error_format(args: argparse.Namespace) -> str:
     chosen = getattr(args, "error_format", None)
     if chosen is None and getattr(args, "format", None) in FORMATS:

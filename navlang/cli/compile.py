@@ -13,8 +13,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from navlang.cli.common import UsageError, add_common, emit, write_atomic
-from navlang.cli.worlds import landmark_table, world_argument, world_near
+from navlang.cli.common import UsageError, add_common, add_max_steps, emit, write_atomic
+from navlang.cli.worlds import add_world_option, landmark_table, world_argument, world_near
 from navlang.diagnostics import Diagnostic, DiagnosticError, error
 from navlang.report import Sources
 
@@ -38,7 +38,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         "X.path.json beside it.",
     )
     parser.add_argument("programs", nargs="*", metavar="PROGRAM", help=".nav files or folders")
-    parser.add_argument("--world", help="world.toml (or its folder); default: found upward")
+    add_world_option(parser)
     parser.add_argument("-o", "--output", help="output file (one program only); - for stdout")
     parser.add_argument("--out-dir", help="write the path files under this folder")
     # Not `dest="format"`: common.py reads `args.format` as the diagnostic format on commands
@@ -53,9 +53,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         metavar="LANDMARK|node:ID",
         help="where the robot is: `start at` then searches from here",
     )
-    parser.add_argument(
-        "--max-steps", type=int, default=100_000, help="executed-command budget (default 100000)"
-    )
+    add_max_steps(parser)
     add_common(parser)
     parser.set_defaults(run=run)
 

@@ -9,7 +9,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from navlang.cli.common import EXIT_OK, UsageError, add_common, emit, write_atomic
-from navlang.cli.pano import add_world, output_path, panorama_width, world_config
+from navlang.cli.pano import output_path, panorama_width, world_config
+from navlang.cli.worlds import add_world_option
 from navlang.diagnostics import Diagnostic, DiagnosticError, error, suggestion_help
 from navlang.report import Sources
 
@@ -60,13 +61,13 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     add.add_argument("--camera", type=int, help="camera index, with --box")
     add.add_argument("--label", help="a human-readable label")
     add.add_argument("--replace", action="store_true", help="replace an existing landmark")
-    add_world(add)
+    add_world_option(add, over_programs=False)
     add_common(add)
     add.set_defaults(run=run_add)
 
     listing = commands.add_parser("list", help="every landmark with its node and component")
     listing.add_argument("--format", choices=("text", "json"), default="text")
-    add_world(listing)
+    add_world_option(listing, over_programs=False)
     add_common(listing)
     listing.set_defaults(run=run_list)
 
@@ -74,7 +75,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     show.add_argument("name", help="landmark name")
     show.add_argument("--width", type=panorama_width, default=2048, help="panorama width")
     show.add_argument("-o", "--output", type=output_path, required=True, help="PNG or JPEG")
-    add_world(show)
+    add_world_option(show, over_programs=False)
     add_common(show)
     show.set_defaults(run=run_show)
 

@@ -7,7 +7,7 @@ import math
 from pathlib import Path
 
 from navlang.cli.common import EXIT_OK, UsageError, add_common, emit, write_atomic
-from navlang.cli.worlds import world_near
+from navlang.cli.worlds import add_world_option, world_near
 from navlang.diagnostics import DiagnosticError
 from navlang.world.model import WorldConfig
 
@@ -58,15 +58,6 @@ def view_size(text: str) -> tuple[int, int]:
     return width, height
 
 
-def add_world(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "--world",
-        type=Path,
-        default=None,
-        help="world.toml or its folder (default: the nearest world.toml from here upward)",
-    )
-
-
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     pano = subparsers.add_parser("pano", help="build and look around a keyframe's panorama")
     commands = pano.add_subparsers(dest="pano_command", metavar="ACTION", required=True)
@@ -85,7 +76,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         help="feather the seams between cameras instead of a hard cut",
     )
     build.add_argument("-o", "--output", type=output_path, required=True, help="PNG or JPEG")
-    add_world(build)
+    add_world_option(build, over_programs=False)
     add_common(build)
     build.set_defaults(run=run_build)
 
@@ -106,7 +97,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     view.add_argument("--size", type=view_size, default=(960, 600), help="WIDTHxHEIGHT")
     view.add_argument("--blend", action="store_true", help="feather seams between cameras")
     view.add_argument("-o", "--output", type=output_path, required=True, help="PNG or JPEG")
-    add_world(view)
+    add_world_option(view, over_programs=False)
     add_common(view)
     view.set_defaults(run=run_view)
 

@@ -15,10 +15,12 @@ from navlang.cli.common import (
     EXIT_OK,
     UsageError,
     add_common,
+    add_max_steps,
     emit,
     existing_path,
     write_atomic,
 )
+from navlang.cli.worlds import add_world_option
 from navlang.diagnostics import Diagnostic, Severity
 
 if TYPE_CHECKING:
@@ -38,16 +40,14 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         "-o (.png or .svg).",
     )
     parser.add_argument("program", nargs="?", metavar="PROGRAM", help="the .nav program")
-    parser.add_argument("--world", help="world.toml (or its folder); default: found upward")
+    add_world_option(parser)
     parser.add_argument("-o", "--output", required=True, help="picture file: FILE.png or FILE.svg")
     parser.add_argument(
         "--roadmap-only",
         action="store_true",
         help="draw only the roadmap and landmarks (the program may then be omitted)",
     )
-    parser.add_argument(
-        "--max-steps", type=int, default=100_000, help="executed-command budget (default 100000)"
-    )
+    add_max_steps(parser)
     add_common(parser)
     parser.set_defaults(run=run)
 

@@ -23,7 +23,7 @@ from navlang.cli.common import (
     emit,
     write_atomic,
 )
-from navlang.cli.worlds import world_near
+from navlang.cli.worlds import add_world_option, world_near
 from navlang.diagnostics import Diagnostic, DiagnosticError, error
 
 if TYPE_CHECKING:
@@ -42,9 +42,7 @@ def register(subparsers: Any) -> None:
         "checked against the map) and print nodes, edges by kind, edges dropped by the "
         "collision check, connected components and where the landmarks sit.",
     )
-    parser.add_argument(
-        "--world", metavar="PATH", help="world.toml (or its folder); default: found upward"
-    )
+    add_world_option(parser, over_programs=False)
     # Its own dest: `args.format` would also pick the diagnostic format (cli.common).
     parser.add_argument(
         "--format",

@@ -12,8 +12,16 @@ import argparse
 import difflib
 from pathlib import Path
 
-from navlang.cli.common import EXIT_INPUT, EXIT_OK, UsageError, add_common, write_atomic
+from navlang.cli.common import (
+    EXIT_INPUT,
+    EXIT_OK,
+    UsageError,
+    add_common,
+    add_max_steps,
+    write_atomic,
+)
 from navlang.cli.compile import Session, find_programs, relative
+from navlang.cli.worlds import add_world_option
 from navlang.diagnostics import Sink
 from navlang.report import render, summary_line
 
@@ -32,10 +40,8 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         "paths", nargs="*", default=["."], metavar="PATH", help=".nav files or folders (default: .)"
     )
     parser.add_argument("--bless", action="store_true", help="rewrite the expected files")
-    parser.add_argument("--world", help="world.toml (or its folder); default: found upward")
-    parser.add_argument(
-        "--max-steps", type=int, default=100_000, help="executed-command budget (default 100000)"
-    )
+    add_world_option(parser)
+    add_max_steps(parser)
     add_common(parser)
     parser.set_defaults(run=run)
 

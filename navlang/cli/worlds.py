@@ -6,6 +6,7 @@ look from each program's folder upward and commands over a world from the curren
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -14,6 +15,15 @@ from navlang.world.discover import FILENAME, find_world
 
 if TYPE_CHECKING:
     from navlang.lang.names import LandmarkTable
+
+
+def add_world_option(parser: argparse.ArgumentParser, *, over_programs: bool = True) -> None:
+    where = "each program's folder" if over_programs else "the current folder"
+    parser.add_argument(
+        "--world",
+        metavar="PATH",
+        help=f"world.toml or its folder (default: the nearest one from {where} upward)",
+    )
 
 
 def world_argument(text: str | Path) -> Path:
