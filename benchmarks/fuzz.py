@@ -477,10 +477,12 @@ def save(findings: Path, label: str, case: Case, detail: str) -> Path:
 
 
 def signature(detail: str) -> str:
-    """The exception line and innermost navlang frame of a traceback: groups duplicates."""
+    """The exception type and innermost navlang frame of a traceback, numbers blanked (an
+    allocation's size varies with the input): groups duplicates."""
     lines = [line.strip() for line in detail.splitlines() if line.strip()]
     frames = [line for line in lines if line.startswith('File "') and "/navlang/" in line]
-    return f"{lines[-1][:120] if lines else '?'} @ {frames[-1] if frames else '?'}"
+    last = re.sub(r"\d+(\.\d+)?", "N", lines[-1][:120]) if lines else "?"
+    return f"{last} @ {frames[-1] if frames else '?'}"
 
 
 def main(argv: list[str] | None = None) -> int:

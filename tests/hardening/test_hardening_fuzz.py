@@ -88,3 +88,24 @@ def test_a_graph_file_that_is_not_utf8_is_a_diagnostic(
     err = capsys.readouterr().err
     assert "error[E010]: `g.json` is not UTF-8 text: byte 0xA2 on line 1" in err
     assert not (tmp_path / "out.json").exists()
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="open (ROADMAP): the collision check walks every grid column a segment spans, also "
+    "far outside the map; a coordinate of 4e33 overflows the column count (docs/fuzzing.md)",
+)
+def test_an_absurd_coordinate_is_not_an_internal_error(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # fuzz finding 2-8867: one vertex of the office pose graph at x = 3.987411e33.
+    import shutil
+
+    world = tmp_path / "office"
+    shutil.copytree(fuzz.OFFICE, world)
+    g2o = world / "posegraph.g2o"
+    text = g2o.read_text(encoding="utf-8")
+    g2o.write_text(text.replace("VERTEX_SE2 9 3.987413 ", "VERTEX_SE2 9 3.987411e33 "), "utf-8")
+    monkeypatch.chdir(world)
+    code = main(["compile", "mcs2.nav", "-o", "out.json"])
+    assert code in (0, 1) and "internal error" not in capsys.readouterr().err
