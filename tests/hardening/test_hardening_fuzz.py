@@ -109,3 +109,22 @@ def test_an_absurd_coordinate_is_not_an_internal_error(
     monkeypatch.chdir(world)
     code = main(["compile", "mcs2.nav", "-o", "out.json"])
     assert code in (0, 1) and "internal error" not in capsys.readouterr().err
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="open (WORLD): OpenCV prints its own error line to stderr on a corrupt PNM header "
+    "(docs/fuzzing.md)",
+)
+def test_a_corrupt_map_image_prints_only_navlang_diagnostics(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capfd: pytest.CaptureFixture[str]
+) -> None:
+    import shutil
+
+    world = tmp_path / "office"
+    shutil.copytree(fuzz.OFFICE, world)
+    (world / "map.pgm").write_bytes(b"P5\n2 -\n255\n" + bytes(4))
+    monkeypatch.chdir(world)
+    assert main(["compile", "mcs2.nav", "-o", "out.json", "--error-format", "json"]) == 1
+    err = capfd.readouterr().err  # file descriptor 2, where OpenCV writes
+    assert err.lstrip().startswith("{"), err
