@@ -488,6 +488,7 @@ def signature(detail: str) -> str:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--count", type=int, default=1000)
+    parser.add_argument("--start", type=int, default=0, help="index of the first input")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--kinds", default=",".join(KINDS), help="comma-separated subset")
     parser.add_argument("--findings", default="fuzz-findings", help="folder for failing inputs")
@@ -522,7 +523,12 @@ def main(argv: list[str] | None = None) -> int:
         reported: Counter[str] = Counter()
         bugs: dict[str, list[str]] = {}
         slow: list[tuple[float, str]] = []
-        for index in range(args.count):
+        findings.mkdir(parents=True, exist_ok=True)
+        current = findings / "current.txt"
+        for index in range(args.start, args.start + args.count):
+            # Written before each input, so a crash of the process itself (a segfault in a
+            # C extension) still names its input: --replay SEED:INDEX.
+            current.write_text(f"{args.seed}:{index}\n", encoding="utf-8")
             case = make_case(args.seed, index, harness.pristine, kinds)
             kinds_run[case.kind] += 1
             outcome = harness.run(case)
@@ -537,7 +543,7 @@ def main(argv: list[str] | None = None) -> int:
             if outcome.seconds > args.slow:
                 slow.append((outcome.seconds, f"{label} ({case.kind})"))
                 save(findings, f"slow-{label}", case, f"{outcome.seconds:.1f} s")
-            if (index + 1) % args.every == 0:
+            if (index + 1 - args.start) % args.every == 0:
                 elapsed = time.perf_counter() - started
                 print(f"{index + 1} inputs, {elapsed:.0f} s, {len(bugs)} distinct findings",
                       flush=True)  # fmt: skip

@@ -93,22 +93,33 @@ def test_a_graph_file_that_is_not_utf8_is_a_diagnostic(
 @pytest.mark.xfail(
     strict=True,
     reason="open (ROADMAP): the collision check walks every grid column a segment spans, also "
-    "far outside the map; a coordinate of 4e33 overflows the column count (docs/fuzzing.md)",
+    "far outside the map; huge coordinates overflow the column count (docs/fuzzing.md)",
 )
-def test_an_absurd_coordinate_is_not_an_internal_error(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+@pytest.mark.parametrize(
+    ("line", "typo"),
+    [
+        # fuzz 2-8867: internal error (ValueError: negative dimensions are not allowed)
+        ("VERTEX_SE2 9 3.987413 ", "VERTEX_SE2 9 3.987411e33 "),
+        # fuzz 2-21498: the process dies of a segmentation fault inside numpy.repeat
+        ("VERTEX_SE2 24 17.037343 7.605616 ", "VERTEX_SE2 24 17.037343 7.605611e36 "),
+    ],
+)
+def test_an_absurd_coordinate_is_a_diagnostic_not_a_crash(
+    line: str, typo: str, tmp_path: Path
 ) -> None:
-    # fuzz finding 2-8867: one vertex of the office pose graph at x = 3.987411e33.
     import shutil
+    import subprocess
 
     world = tmp_path / "office"
     shutil.copytree(fuzz.OFFICE, world)
     g2o = world / "posegraph.g2o"
-    text = g2o.read_text(encoding="utf-8")
-    g2o.write_text(text.replace("VERTEX_SE2 9 3.987413 ", "VERTEX_SE2 9 3.987411e33 "), "utf-8")
-    monkeypatch.chdir(world)
-    code = main(["compile", "mcs2.nav", "-o", "out.json"])
-    assert code in (0, 1) and "internal error" not in capsys.readouterr().err
+    g2o.write_text(g2o.read_text(encoding="utf-8").replace(line, typo), encoding="utf-8")
+    done = subprocess.run(  # a separate process: the second case kills its process
+        [sys.executable, "-c", "import sys; from navlang.cli import main; sys.exit(main())",
+         "compile", "mcs2.nav", "-o", "out.json"],
+        cwd=world, capture_output=True, text=True, check=False, timeout=120,
+    )  # fmt: skip
+    assert done.returncode in (0, 1) and "internal error" not in done.stderr, done.returncode
 
 
 @pytest.mark.xfail(
