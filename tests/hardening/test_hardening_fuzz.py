@@ -139,3 +139,18 @@ def test_a_corrupt_map_image_prints_only_navlang_diagnostics(
     assert main(["compile", "mcs2.nav", "-o", "out.json", "--error-format", "json"]) == 1
     err = capfd.readouterr().err  # file descriptor 2, where OpenCV writes
     assert err.lstrip().startswith("{"), err
+
+
+def test_a_map_resolution_without_a_value_is_a_diagnostic(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # fuzz finding 2-20535: `resolution:` (null) was taken as 0 and the roadmap divided by it.
+    import shutil
+
+    world = tmp_path / "office"
+    shutil.copytree(fuzz.OFFICE, world)
+    yaml = world / "map.yaml"
+    yaml.write_text(yaml.read_text(encoding="utf-8").replace("resolution: 0.05", "resolution:"))
+    monkeypatch.chdir(world)
+    assert main(["compile", "mcs2.nav", "-o", "out.json"]) == 1
+    assert "error[E321]: map YAML has no `resolution`" in capsys.readouterr().err
