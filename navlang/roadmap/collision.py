@@ -101,9 +101,17 @@ def segments_blocked(obs: Obstacles, a: FloatArray, b: FloatArray) -> BoolArray:
         return np.zeros(0, dtype=bool)
     ga = grid_coordinates(obs.occupancy, np.asarray(a, dtype=np.float64)[:, :2])
     gb = grid_coordinates(obs.occupancy, np.asarray(b, dtype=np.float64)[:, :2])
-    steep = np.abs(gb[:, 1] - ga[:, 1]) > np.abs(gb[:, 0] - ga[:, 0])
+    rows, cols = obs.shape
+    leaves, missed = _clip(ga, gb, rows, cols)
+    # The walk visits every column a segment spans: past the map's margin only unknown cells
+    # lie, so a segment's part out there decides nothing but `outside_blocked`.
     result = np.zeros(a.shape[0], dtype=bool)
-    flat = ~steep
+    if obs.outside_blocked:
+        result |= leaves
+    walk = ~missed & ~result
+    steep = np.abs(gb[:, 1] - ga[:, 1]) > np.abs(gb[:, 0] - ga[:, 0])
+    flat = ~steep & walk
+    steep &= walk
     if flat.any():
         result[flat] = _walk(_Runs(obs.blocked.T), obs.outside_blocked, ga[flat], gb[flat])
     if steep.any():
@@ -112,6 +120,38 @@ def segments_blocked(obs: Obstacles, a: FloatArray, b: FloatArray) -> BoolArray:
             _Runs(obs.blocked), obs.outside_blocked, ga[steep][:, ::-1], gb[steep][:, ::-1]
         )
     return result
+
+
+def _clip(ga: FloatArray, gb: FloatArray, rows: int, cols: int) -> tuple[BoolArray, BoolArray]:
+    """Clip grid segments in place to the map plus a one-cell margin (Liang-Barsky).
+    Returns which segments leave that box and which miss it entirely. Segments inside the
+    box keep their exact endpoints."""
+    low = np.array([-1.0, -1.0])
+    high = np.array([cols + 1.0, rows + 1.0])
+    d = gb - ga
+    t0 = np.zeros(ga.shape[0])
+    t1 = np.ones(ga.shape[0])
+    missed = np.zeros(ga.shape[0], dtype=bool)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for axis in (0, 1):
+            for p, q in (
+                (-d[:, axis], ga[:, axis] - low[axis]),
+                (d[:, axis], high[axis] - ga[:, axis]),
+            ):
+                parallel = p == 0
+                missed |= parallel & (q < 0)
+                r = q / np.where(parallel, 1.0, p)
+                t0 = np.where(~parallel & (p < 0), np.maximum(t0, r), t0)
+                t1 = np.where(~parallel & (p > 0), np.minimum(t1, r), t1)
+    missed |= t0 > t1
+    leaves = missed | (t0 > 0) | (t1 < 1)
+    start = ~missed & (t0 > 0)
+    stop = ~missed & (t1 < 1)
+    ga_new = ga + t0[:, None] * d
+    gb_new = ga + t1[:, None] * d
+    ga[start] = ga_new[start]
+    gb[stop] = gb_new[stop]
+    return leaves, missed
 
 
 def cells_touched(obs: Obstacles, a: FloatArray, b: FloatArray) -> set[tuple[int, int]]:

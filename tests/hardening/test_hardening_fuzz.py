@@ -90,11 +90,6 @@ def test_a_graph_file_that_is_not_utf8_is_a_diagnostic(
     assert not (tmp_path / "out.json").exists()
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="open (ROADMAP): the collision check walks every grid column a segment spans, also "
-    "far outside the map; huge coordinates overflow the column count (docs/fuzzing.md)",
-)
 @pytest.mark.parametrize(
     ("line", "typo"),
     [

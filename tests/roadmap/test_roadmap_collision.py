@@ -208,3 +208,17 @@ def test_no_check_without_the_flag() -> None:
         [0, 1], [(0.5, 0.5, 0), (1.5, 0.5, 0)], [], params, occupancy(grid, 0.1)
     )
     assert roadmap.edge_count == 1 and roadmap.stats["dropped_by_collision_check"] == 0
+
+
+def test_segments_reaching_far_outside_the_map_are_clipped_not_walked() -> None:
+    grid = np.zeros((10, 8), dtype=np.int8)
+    grid[:, 4] = 100  # a wall across the map at column 4
+    far = 1e7  # cells: walking every column out there would take gigabytes
+    a = np.array([[1.5, 5.5], [1.5, 5.5], [-far, -far], [-far, 5.5]])
+    b = np.array([[far, 5.5], [-far, 5.5], [-far, far], [far, 5.5]])
+    for unknown_is_obstacle, expected in ((False, [True, False, False, True]), (True, [True] * 4)):
+        obs = obstacles(occupancy(grid), RoadmapParams(unknown_is_obstacle=unknown_is_obstacle))
+        assert segments_blocked(obs, a, b).tolist() == expected
+    # Astronomical coordinates lose all precision on the way to the map, but give an answer.
+    huge = segments_blocked(obs, a * 1e25, b * 1e25)
+    assert huge.shape == (4,)
