@@ -172,34 +172,31 @@ def stage_roadmap(
     report: Report, world: BenchWorld, repeat: int, workers: int, networkx_max: float
 ) -> Roadmap:
     base = median_time(lambda: bench_roadmap.kdtree_baseline(world, workers), repeat)
+    options = bench_roadmap.KD_TREE_OPTIONS
+    same = median_time(lambda: bench_roadmap.kdtree_baseline(world, workers, **options), repeat)
     ours = median_time(lambda: bench_roadmap.navlang_build(world, workers), repeat)
     judged = world.n >= bench_roadmap.TARGET_N
     report.add(
-        Result(
-            "roadmap build vs bare kd-tree",
-            world.n,
-            ours,
-            base,
-            rule="le",
-            limit=1.5,
-            judged=judged,
-        )
-    )
+        Result("roadmap build vs bare kd-tree", world.n, ours, base, rule="le", limit=1.5,
+               judged=judged)
+    )  # fmt: skip
+    report.add(
+        Result("roadmap build vs kd-tree, navlang's options", world.n, ours, same,
+               note=", ".join(f"{k}={v}" for k, v in sorted(options.items())))
+    )  # fmt: skip
     if world.n <= networkx_max:
+        # bench_roadmap's two networkx scripts: Algorithm 1 as the paper writes it (one k-NN
+        # query per vertex, the judged baseline) and one batched query (information).
         nx_repeat = repeat if world.n <= 100_000 else 1
-        nx_time = median_time(lambda: bench_roadmap.networkx_build(world, workers), nx_repeat)
-        report.add(
-            Result(
-                "roadmap build vs naive networkx",
-                world.n,
-                ours,
-                nx_time,
-                rule="ge",
-                limit=5,
-                judged=judged,
-                note=f"networkx median of {nx_repeat}",
-            )
-        )
+        for what, build, judge in (
+            ("naive networkx (paper loop)", bench_roadmap.networkx_paper_loop, judged),
+            ("networkx, batched query", bench_roadmap.networkx_batched, False),
+        ):
+            seconds = median_time(lambda b=build: b(world, workers), nx_repeat)
+            report.add(
+                Result(f"roadmap build vs {what}", world.n, ours, seconds, rule="ge", limit=5,
+                       judged=judge, note=f"median of {nx_repeat}")
+            )  # fmt: skip
     peak, roadmap = traced_peak(lambda: bench_roadmap.navlang_build(world, workers))
     final = bench_roadmap.csr_bytes(roadmap) + bench_roadmap.tree_bytes(world)
     report.add(

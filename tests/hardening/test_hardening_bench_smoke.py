@@ -26,7 +26,8 @@ def test_smoke_run_prints_every_stage() -> None:
     for row in (
         "load g2o vs numpy.loadtxt",
         "roadmap build vs bare kd-tree",
-        "roadmap build vs naive networkx",
+        "roadmap build vs naive networkx (paper loop)",
+        "roadmap build vs networkx, batched query",
         "roadmap peak memory vs CSR + kd-tree",
         "5 searches + avoid + turn vs networkx ref",
         "5 searches + avoid + turn vs scipy 1-source",
