@@ -13,6 +13,7 @@ import numpy.typing as npt
 
 from navlang.diagnostics import Diagnostic, DiagnosticError, error
 from navlang.world.files import display_name
+from navlang.world.imagecodec import decode
 from navlang.world.model import Rig
 
 Image = npt.NDArray[np.uint8]
@@ -43,7 +44,7 @@ def read_image(path: Path) -> Image:
         raise DiagnosticError(
             [error("E603", f"cannot read image `{shown(path)}`: {exc.strerror}", file=shown(path))]
         ) from None
-    image = cv2.imdecode(data, cv2.IMREAD_COLOR) if data.size else None
+    image = decode(data, cv2.IMREAD_COLOR)
     if image is None:
         raise DiagnosticError(
             [error("E603", f"image `{shown(path)}` is corrupt or not an image", file=shown(path))]

@@ -20,6 +20,7 @@ from numpy.typing import NDArray
 from navlang.diagnostics import Diagnostic, DiagnosticError, Sink, error, suggestion_help, warning
 from navlang.source import SourceFile, Span
 from navlang.world.files import display_name, read_bytes, read_text
+from navlang.world.imagecodec import decode
 from navlang.world.imagesize import declared_size
 from navlang.world.model import OccupancyMap
 
@@ -112,7 +113,7 @@ class _YamlReader:
                 ]
             )
         for key in REQUIRED:
-            if key not in doc:
+            if doc.get(key) is None:  # `resolution:` with no value is as missing as no key
                 self.sink.add(
                     error(
                         "E321",
@@ -269,9 +270,7 @@ def _grid(
             f"{MAX_SIDE} x {MAX_SIDE} limit",
             code="E324",
         )
-    import cv2
-
-    pixels = cv2.imdecode(np.frombuffer(data, dtype=np.uint8), cv2.IMREAD_UNCHANGED)
+    pixels = decode(data)
     if pixels is None or pixels.size == 0:
         raise fail(f"map image `{shown}` cannot be decoded (corrupt or not an image)")
     if max(pixels.shape[:2]) > MAX_SIDE:

@@ -117,11 +117,6 @@ def test_an_absurd_coordinate_is_a_diagnostic_not_a_crash(
     assert done.returncode in (0, 1) and "internal error" not in done.stderr, done.returncode
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="open (WORLD): OpenCV prints its own error line to stderr on a corrupt PNM header "
-    "(docs/fuzzing.md)",
-)
 def test_a_corrupt_map_image_prints_only_navlang_diagnostics(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capfd: pytest.CaptureFixture[str]
 ) -> None:
