@@ -65,21 +65,25 @@ def obstacles(occupancy: OccupancyMap, params: RoadmapParams) -> Obstacles:
 
 
 def _inflate(blocked: BoolArray, reach: float, border_blocked: bool) -> BoolArray:
-    """Cells whose centre is within `reach` cells of a blocked cell's centre: a dilation by
-    the exact disc of offsets (di, dj) with di² + dj² <= reach². With a blocking outside,
-    the border counts as blocked."""
-    import cv2
+    """Cells whose centre is within `reach` cells of a blocked cell's centre (di² + dj² <=
+    reach²), from the exact Euclidean distance transform: linear in the map's cells whatever
+    the radius (a dilation kernel would grow with reach², and a radius typed in millimetres
+    would take minutes). With a blocking outside, the nearest outside cell is straight across
+    the nearest border."""
+    from scipy.ndimage import distance_transform_edt
 
-    radius = math.floor(reach + _EPS)
-    offsets = np.arange(-radius, radius + 1)
-    disc = (offsets[:, None] ** 2 + offsets[None, :] ** 2 <= reach * reach + _EPS).astype(np.uint8)
-    grown = cv2.dilate(
-        blocked.astype(np.uint8),
-        disc,
-        borderType=cv2.BORDER_CONSTANT,
-        borderValue=1 if border_blocked else 0,
-    )
-    inflated: BoolArray = grown.astype(bool)
+    rows, cols = blocked.shape
+    limit = reach + _EPS
+    if blocked.any():
+        inflated: BoolArray = distance_transform_edt(~blocked) <= limit
+    else:
+        inflated = np.zeros_like(blocked)
+    if border_blocked:
+        r = np.arange(rows)
+        c = np.arange(cols)
+        to_row_border = np.minimum(r + 1, rows - r)[:, None]
+        to_col_border = np.minimum(c + 1, cols - c)[None, :]
+        inflated |= np.minimum(to_row_border, to_col_border) <= limit
     return inflated
 
 

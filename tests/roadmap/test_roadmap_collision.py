@@ -222,3 +222,12 @@ def test_segments_reaching_far_outside_the_map_are_clipped_not_walked() -> None:
     # Astronomical coordinates lose all precision on the way to the map, but give an answer.
     huge = segments_blocked(obs, a * 1e25, b * 1e25)
     assert huge.shape == (4,)
+
+
+def test_a_radius_far_larger_than_the_map_blocks_everything_at_once() -> None:
+    # A robot radius typed in millimetres (300 m on a 0.05 m grid): a dilation kernel of
+    # 12001 x 12001 cells would take minutes; the distance transform does not care.
+    grid = np.zeros((400, 300))
+    grid[200, 150] = 100
+    blocked = obstacles(occupancy(grid, 0.05), RoadmapParams(robot_radius=300.0)).blocked
+    assert blocked.all()
