@@ -86,8 +86,9 @@ CODES: dict[str, CodeDoc] = {
     ),
     "E513": CodeDoc(
         "malformed motion-command graph",
-        "The graph refers to a node it does not have, or closes an `avoid` scope that is not "
-        "open. A graph produced by `navlang graph` never does this; a hand-edited one may.",
+        "The graph refers to a node it does not have, closes an `avoid` scope that is not "
+        "open, or cycles back into an `avoid` scope that is still open. A graph produced by "
+        "`navlang graph` never does this; a hand-edited one may.",
         'an edge with "target": 99 in a graph with five nodes',
     ),
     "E514": CodeDoc(

@@ -440,6 +440,19 @@ class _Run:
             self.state.pending.append(edit)
 
     def avoid_begin(self, node: Node) -> None:
+        # A cycle back into an open block would stack the same avoid once per lap, each lap's
+        # searches slower than the last; the front end never makes one.
+        if any(scope == node.id for scope, _ in self.state.scopes):
+            self.report(
+                error(
+                    "E513",
+                    "malformed motion-command graph: an `avoid` block opens again before it ends",
+                    node.span,
+                    "this block is already open",
+                ),
+                node,
+            )
+            raise _Stop
         self.state.scopes.append((node.id, self.avoid_edit(node)))
 
     def avoid_end(self, node: Node) -> None:

@@ -268,6 +268,15 @@ def test_graph_only_errors() -> None:
         _node(1, Kind.AVOID_END, ">", 2, scope=5),
     )
     assert codes(execute(MotionGraph("g.nav", 0, end, (Edge(0, 1),)), WORLD, ROADMAP)) == ["E513"]
+    # A cycle back into an open avoid block (fuzz finding: each lap stacked the avoid again).
+    reentered = (
+        _node(0, Kind.START, "start at door", 1, landmark="door"),
+        _node(1, Kind.AVOID_BEGIN, "avoid north <", 2, landmark="north", radius=0.0),
+        _node(2, Kind.GOTO, "go to exit", 3, landmark="exit"),
+    )
+    cycle = MotionGraph("g.nav", 0, reentered, (Edge(0, 1), Edge(1, 2), Edge(2, 1)))
+    result = execute(cycle, WORLD, ROADMAP)
+    assert codes(result) == ["E513"] and "opens again" in result.diagnostics[0].message
 
 
 def test_a_failed_start_does_not_cascade() -> None:
