@@ -6,7 +6,6 @@ Stages never print and never exit: they return values plus diagnostics, or raise
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from enum import StrEnum
@@ -138,6 +137,8 @@ class Sink:
 
 def did_you_mean(name: str, candidates: Iterable[str], limit: int = 3) -> list[str]:
     """Close matches among names in scope, best first, ties broken by name."""
+    import difflib  # only when a name is unknown: keep it off every start-up
+
     target = name.lower()
     scored = []
     for candidate in set(candidates):

@@ -10,12 +10,12 @@ cannot be written. `NAVLANG_CACHE_DIR` overrides the folder (an empty value turn
 from __future__ import annotations
 
 import hashlib
+import importlib.util
 import io
 import os
 import sys
 import tempfile
 from functools import cache
-from importlib.resources import files
 from pathlib import Path
 
 import lark
@@ -25,7 +25,13 @@ _MAGIC = b"navlang-parser-cache/1\n"
 
 
 def grammar_text() -> str:
-    return files("navlang.grammar").joinpath("navlang.lark").read_text(encoding="utf-8")
+    # Beside the `navlang.grammar` package's __init__ (the top-level grammar/ folder in an
+    # editable install, inside the package in a wheel). Not importlib.resources: it pulls in
+    # zipfile, a few milliseconds of every `navlang check`.
+    spec = importlib.util.find_spec("navlang.grammar")
+    if spec is None or spec.origin is None:
+        raise FileNotFoundError("the navlang.grammar package is not installed")
+    return Path(spec.origin).with_name("navlang.lark").read_text(encoding="utf-8")
 
 
 @cache
