@@ -73,11 +73,13 @@ class LoadedWorld:
 
 @dataclass
 class Outcome:
-    """The result of compiling one program: the path (None on errors) and its world."""
+    """The result of compiling one program: the path (None on errors), its world, and the
+    motion graph it ran (pictures draw the regions its avoids keep clear)."""
 
     path: CompiledPath | None
     diagnostics: list[Diagnostic]
     world: Path | None = None
+    graph: MotionGraph | None = None
 
 
 class Session:
@@ -165,7 +167,8 @@ class Session:
             return Outcome(None, [*found, *entry.diagnostics], entry.path)
         start = _start_from(self.start_from, entry.world, entry.roadmap)
         ran = execute(graph, entry.world, entry.roadmap, start_from=start, max_steps=self.max_steps)
-        return Outcome(ran.path, [*found, *entry.diagnostics, *ran.diagnostics], entry.path)
+        diagnostics = [*found, *entry.diagnostics, *ran.diagnostics]
+        return Outcome(ran.path, diagnostics, entry.path, graph)
 
 
 def run(args: argparse.Namespace) -> int:

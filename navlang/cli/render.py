@@ -120,21 +120,8 @@ def _path(session: Session, program: Path) -> tuple[Scene | None, list[Diagnosti
     if outcome.path is None or entry is None or entry.world is None or entry.roadmap is None:
         return None, outcome.diagnostics
     title = f"{program.name} in {_world_name(entry.path)}"
-    graph = _graph(session, program)
-    scene = path_scene(entry.world, entry.roadmap, outcome.path, title=title, graph=graph)
+    scene = path_scene(entry.world, entry.roadmap, outcome.path, title=title, graph=outcome.graph)
     return scene, outcome.diagnostics
-
-
-def _graph(session: Session, program: Path) -> MotionGraph | None:
-    """The program's motion graph, for the regions its `avoid`s keep clear. The compile
-    session does not hand it out, so the (already read, cheap) front end runs once more."""
-    from navlang.lang.pipeline import front_end
-
-    source = session.sources.get(program.as_posix())
-    entry = session.world_of(program)
-    if source is None or entry is None:
-        return None
-    return front_end(source, landmarks=entry.table, max_steps=session.max_steps).graph
 
 
 def _world_name(world_toml: Path) -> str:
