@@ -40,6 +40,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import nx_reference
+from timing import median_time
 from worlds import random_walk_world, spread_nodes, write_world
 
 from navlang.compile.execute import execute
@@ -76,16 +77,6 @@ def paired_times(
         a.append(median_time(ours, 1))
         b.append(median_time(other, 1))
     return statistics.median(a), statistics.median(b)
-
-
-def median_time(run: Callable[[], Any], repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        gc.collect()
-        start = time.perf_counter()
-        run()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def graph_of(text: str, name: str) -> MotionGraph:

@@ -11,17 +11,15 @@ classifying lines, checking ids, quaternions and information matrices.
 from __future__ import annotations
 
 import argparse
-import statistics
 import sys
 import tempfile
-import time
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+from timing import median_time
 from worlds import random_walk_world, write_world
 
 from navlang.world.posegraph import read_posegraph
@@ -49,15 +47,6 @@ def baseline(path: Path, vertex_columns: int, edge_columns: int) -> None:
     split = next(i for i, line in enumerate(lines) if line.startswith(b"EDGE"))
     for block, columns in ((lines[:split], vertex_columns), (lines[split:], edge_columns)):
         np.loadtxt((line.decode("ascii") for line in block), usecols=range(1, columns + 1), ndmin=2)
-
-
-def median_time(run: Callable[[], object], repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        run()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def main() -> int:

@@ -24,9 +24,7 @@ from __future__ import annotations
 
 import argparse
 import gc
-import statistics
 import sys
-import time
 import tracemalloc
 from collections.abc import Callable
 from pathlib import Path
@@ -36,6 +34,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+from timing import median_time
 from worlds import BenchWorld, random_walk_world
 
 from navlang.roadmap.build import KD_TREE_OPTIONS, build_from_arrays
@@ -46,16 +45,6 @@ K = 5
 RADIUS = 1.5
 PARAMS = RoadmapParams(k=K, radius=RADIUS)
 TARGET_N = 1_000_000
-
-
-def median_time(run: Callable[[], Any], repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        gc.collect()
-        start = time.perf_counter()
-        run()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def kdtree_baseline(world: BenchWorld, workers: int, **options: Any) -> Any:

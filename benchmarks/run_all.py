@@ -52,6 +52,7 @@ import bench_compile
 import bench_load
 import bench_roadmap
 import nx_reference
+from timing import median_time
 from worlds import BenchWorld, random_walk_world, spread_nodes, write_world
 
 from navlang.compile.execute import execute
@@ -129,10 +130,6 @@ class Report:
     def mem(self, stage: str, n: int | None, peak_bytes: float, note: str = "") -> None:
         self.memory.append((stage, n, peak_bytes / 1e6, note))
         print(f"  memory {stage} n={n}: {peak_bytes / 1e6:.1f} MB {note}", flush=True)
-
-
-def median_time(run: Callable[[], Any], repeat: int) -> float:
-    return bench_roadmap.median_time(run, repeat)
 
 
 def traced_peak(run: Callable[[], Any]) -> tuple[int, Any]:
