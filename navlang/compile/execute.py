@@ -24,7 +24,7 @@ from navlang.diagnostics import Diagnostic, Label, Severity, error, suggestion_h
 from navlang.lang.motion import Edge, Kind, MotionGraph, Node
 from navlang.roadmap.components import components
 from navlang.roadmap.model import Roadmap
-from navlang.roadmap.search import edge_entries, incident_entries, shortest_path, within
+from navlang.roadmap.search import Route, edge_entries, incident_entries, shortest_path, within
 from navlang.world.model import TurnParams, World
 
 IntArray = npt.NDArray[np.int64]
@@ -123,6 +123,9 @@ class _Run:
         self.has_errors = False
         # One report per (code, command): a loop would otherwise repeat it every iteration.
         self._reported: set[tuple[str, int]] = set()
+        # A loop repeats the same searches every lap: each distinct (source, target, blocked
+        # edges) is searched once per run.
+        self._routes: dict[tuple[int, int, bytes], Route | None] = {}
 
     # --- reporting -------------------------------------------------------------------------
 
@@ -344,8 +347,7 @@ class _Run:
             self.add_segment(node, start, start, 0.0)
             state.here = f"`{name}`"
             return
-        blocked = _blocked(edits)
-        route = shortest_path(self.roadmap, source, target, blocked)
+        route = self.route(source, target, _blocked(edits))
         if route is None:
             self.explain_no_path(node, source, target, edits)
             self.lose_track(target, name)
@@ -388,9 +390,15 @@ class _Run:
             state.current = target
             state.here = f"`{name}`"
 
+    def route(self, source: int, target: int, blocked: IntArray | None) -> Route | None:
+        key = (source, target, b"" if blocked is None else blocked.tobytes())
+        if key not in self._routes:
+            self._routes[key] = shortest_path(self.roadmap, source, target, blocked)
+        return self._routes[key]
+
     def explain_no_path(self, node: Node, source: int, target: int, edits: Sequence[_Edit]) -> None:
         name = node.landmark or ""
-        free = shortest_path(self.roadmap, source, target, None) if edits else None
+        free = self.route(source, target, None) if edits else None
         if free is None:
             labels, sizes = components(self.roadmap)
             a, b = int(labels[source]), int(labels[target])
