@@ -45,7 +45,7 @@ def test_wheel_carries_the_grammar_and_parses_from_its_install(tmp_path: Path) -
         "print(navlang.__file__)\n"
         "print(len(result.graph.nodes), [d.code for d in result.diagnostics])\n"
     )
-    env = {**os.environ, "PYTHONPATH": str(target), "NAVLANG_CACHE_DIR": ""}
+    env = {**os.environ, "PYTHONPATH": str(target)}
     out = subprocess.run(
         [sys.executable, "-c", probe],
         check=True,

@@ -5,8 +5,6 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-import tempfile
-import traceback
 from collections.abc import Iterable
 from pathlib import Path
 
@@ -114,6 +112,8 @@ def existing_path(text: str) -> Path:
 def write_atomic(path: Path, data: bytes | str) -> None:
     """Write via a temporary file in the same folder and rename, so a reader (or a crash)
     never sees a half-written file. A failed write is a usage/I-O error (exit 2)."""
+    import tempfile  # with shutil, bz2, lzma and random: a few ms `navlang check` never needs
+
     payload = data.encode("utf-8") if isinstance(data, str) else data
     directory = path.parent if str(path.parent) else Path(".")
     try:
@@ -142,6 +142,8 @@ def _umask() -> int:
 
 def internal_error(debug: bool) -> int:
     if debug:
+        import traceback
+
         traceback.print_exc()
     else:
         exc = sys.exc_info()[1]

@@ -1,27 +1,28 @@
-"""The lark LALR parser for `grammar/navlang.lark`, built once per process and cached on disk.
+"""The LALR parser for `grammar/navlang.lark`, without importing lark at run time.
 
-Building the LALR tables costs more than the rest of `navlang check`, so the built parser is
-kept in the user's cache folder. The cache file is named by a hash of the grammar text, the
-lark version and the Python version, carries a checksum of its payload, is written to a
-temporary file and renamed into place, and is simply rebuilt when it is missing, corrupt or
-cannot be written. `NAVLANG_CACHE_DIR` overrides the folder (an empty value turns caching off).
+Importing lark costs more than the rest of `navlang check`, so lark's standalone tool writes the
+parser tables and lark's LALR runtime into `navlang/lang/_lalr.py`, which is committed and
+shipped (`pytest --update-goldens` regenerates it; a test fails while it is stale). The module
+records the grammar text it was built from. When `grammar/navlang.lark` has been edited since (a
+developer's editable install), lark builds the tables of the edited grammar for the same runtime,
+so the grammar file is always what parses.
 """
 
 from __future__ import annotations
 
-import hashlib
 import importlib.util
-import io
-import os
-import sys
-import tempfile
 from functools import cache
 from pathlib import Path
+from typing import Any
 
-import lark
+from navlang.lang import _lalr
 
-_OPTIONS = {"parser": "lalr", "lexer": "basic", "maybe_placeholders": False}
-_MAGIC = b"navlang-parser-cache/1\n"
+_OPTIONS: dict[str, Any] = {"parser": "lalr", "lexer": "basic", "maybe_placeholders": False}
+_SHIFT = 0  # lark's serialised action codes: 0 shift (or goto), 1 reduce
+_HEADER = (
+    "# Generated from grammar/navlang.lark by lark's standalone tool (navlang/lang/grammar.py,\n"
+    "# `generate`); do not edit. Regenerate with `pytest --update-goldens`.\n"
+)
 
 
 def grammar_text() -> str:
@@ -35,67 +36,80 @@ def grammar_text() -> str:
 
 
 @cache
-def parser() -> lark.Lark:
+def parser() -> _lalr.Lark:
     text = grammar_text()
-    key = hashlib.sha256(
-        "\0".join(
-            (text, lark.__version__, repr(sys.version_info[:2]), repr(sorted(_OPTIONS.items())))
-        ).encode("utf-8")
-    ).hexdigest()[:32]
-    folder = cache_dir()
-    path = folder / f"grammar-{key}.bin" if folder else None
-    if path is not None:
-        loaded = _load(path)
-        if loaded is not None:
-            return loaded
-    built = lark.Lark(text, **_OPTIONS)
-    if path is not None:
-        _save(built, path)
-    return built
+    if text == _lalr.GRAMMAR:
+        return _lalr.Lark_StandAlone()
+    data, memo = _built(text).memo_serialize(_memo_types())
+    return _lalr.Lark._load_from_dict(data, memo)
 
 
-def cache_dir() -> Path | None:
-    override = os.environ.get("NAVLANG_CACHE_DIR")
-    if override is not None:
-        return Path(override) if override else None
-    if sys.platform == "win32":
-        base = os.environ.get("LOCALAPPDATA")
-        return Path(base, "navlang", "Cache") if base else None
-    if sys.platform == "darwin":
-        return Path.home() / "Library" / "Caches" / "navlang"
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base, "navlang")
+def generate(text: str) -> str:
+    """The source of `_lalr.py` for `text`, the same bytes for the same grammar and lark."""
+    from lark.tools.standalone import gen_standalone
+
+    lines: list[str] = []
+
+    def output(*parts: object) -> None:
+        lines.append(" ".join(str(_canonical(part)) for part in parts))
+
+    gen_standalone(_built(text), output=output)
+    body = "\n".join(lines).rstrip("\n")
+    return f"{_HEADER}{body}\nGRAMMAR = {text!r}\n"
 
 
-def _load(path: Path) -> lark.Lark | None:
-    try:
-        data = path.read_bytes()
-    except OSError:
-        return None
-    head = len(_MAGIC) + 65
-    digest, payload = data[len(_MAGIC) : head - 1], data[head:]
-    if not data.startswith(_MAGIC) or hashlib.sha256(payload).hexdigest().encode() != digest:
-        return None
-    try:
-        return lark.Lark.load(io.BytesIO(payload))
-    except Exception:  # a payload that passed the checksum but not lark: rebuild
-        return None
+def _canonical(part: object) -> object:
+    """The serialised parser with its LALR table renumbered (see `canonical_table`)."""
+    if not (isinstance(part, dict) and "parser" in part and "parser" in part["parser"]):
+        return part
+    frontend = part["parser"]
+    return {**part, "parser": {**frontend, "parser": canonical_table(frontend["parser"])}}
 
 
-def _save(built: lark.Lark, path: Path) -> None:
-    buffer = io.BytesIO()
-    built.save(buffer)
-    payload = buffer.getvalue()
-    data = _MAGIC + hashlib.sha256(payload).hexdigest().encode() + b"\n" + payload
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-        try:
-            with os.fdopen(fd, "wb") as handle:
-                handle.write(data)
-            os.replace(tmp, path)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
-    except OSError:
-        return  # a read-only or full cache folder only costs start-up time
+def canonical_table(table: dict[str, Any]) -> dict[str, Any]:
+    """Tokens numbered by name, states in the order a breadth-first walk from the start states
+    meets them (shifts and gotos taken in token-name order).
+
+    lark numbers both in set iteration order, which differs between runs even under one hash
+    seed; a committed file that changed on every regeneration could not be reviewed.
+    """
+    names: dict[int, str] = table["tokens"]
+    states: dict[int, dict[int, tuple[int, Any]]] = table["states"]
+    token_id = {name: i for i, name in enumerate(sorted(names.values()))}
+    order = [table["start_states"][start] for start in sorted(table["start_states"])]
+    seen = set(order)
+    for state in order:  # grows while it is walked
+        for token in sorted(states[state], key=names.__getitem__):
+            action, arg = states[state][token]
+            if action == _SHIFT and arg not in seen:
+                seen.add(arg)
+                order.append(arg)
+    order += sorted(set(states) - seen)
+    new_id = {old: new for new, old in enumerate(order)}
+
+    def renumbered(actions: dict[int, tuple[int, Any]]) -> dict[int, tuple[int, Any]]:
+        moved = {
+            token_id[names[token]]: (action, new_id[arg] if action == _SHIFT else arg)
+            for token, (action, arg) in actions.items()
+        }
+        return dict(sorted(moved.items()))
+
+    return {
+        "tokens": {i: name for name, i in token_id.items()},
+        "states": {new_id[old]: renumbered(states[old]) for old in order},
+        "start_states": {k: new_id[v] for k, v in sorted(table["start_states"].items())},
+        "end_states": {k: new_id[v] for k, v in sorted(table["end_states"].items())},
+    }
+
+
+def _built(text: str) -> Any:
+    import lark
+
+    return lark.Lark(text, **_OPTIONS)
+
+
+def _memo_types() -> list[type]:
+    from lark.grammar import Rule
+    from lark.lexer import TerminalDef
+
+    return [TerminalDef, Rule]

@@ -13,11 +13,8 @@ from __future__ import annotations
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 
-from lark import Token, Tree
-from lark.exceptions import UnexpectedInput, UnexpectedToken
-from lark.parsers.lalr_interactive_parser import InteractiveParser
-
 from navlang.diagnostics import Diagnostic, error, suggestion_help
+from navlang.lang._lalr import InteractiveParser, Token, Tree, UnexpectedInput, UnexpectedToken
 from navlang.lang.ast import (
     KEYWORDS,
     Avoid,

@@ -152,15 +152,15 @@ def test_graph_outputs(
     assert code == 1 and out == "" and not (tmp_path / "bad.json").exists() and "E101" in err
 
 
-def test_check_imports_no_numeric_or_graph_libraries(tmp_path: Path) -> None:
+def test_check_imports_no_numeric_graph_or_parser_generator_libraries(tmp_path: Path) -> None:
     program = write(tmp_path, "p.nav", GOOD)
     landmarks = write(tmp_path, "lm.yaml", LANDMARKS + "  exit:\n    keyframe: 2\n")
     script = (
         "import sys\n"
         "from navlang.cli import main\n"
         f"code = main(['check', {str(program)!r}, '--landmarks', {str(landmarks)!r}])\n"
-        "heavy = sorted(m for m in ('numpy', 'scipy', 'cv2', 'networkx') if m in sys.modules)\n"
-        "print(code, heavy)\n"
+        "heavy = ('numpy', 'scipy', 'cv2', 'networkx', 'lark')\n"
+        "print(code, sorted(m for m in heavy if m in sys.modules))\n"
     )
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     done = subprocess.run(

@@ -1,65 +1,77 @@
-"""The parser cache: keyed file in the cache folder, rebuilt when corrupt, optional."""
+"""The generated parser module: current with the grammar file, and the grammar file always wins."""
 
 from __future__ import annotations
 
 import os
+import subprocess
+import sys
 from collections.abc import Iterator
-from pathlib import Path
 
 import pytest
 
 from navlang.lang import grammar
 from navlang.lang.parser import parse
 from navlang.source import SourceFile
+from tests.conftest import ROOT, Golden
+
+GENERATE = (
+    "import sys\n"
+    "from navlang.lang.grammar import generate, grammar_text\n"
+    "sys.stdout.write(generate(grammar_text()))\n"
+)
 
 
 @pytest.fixture
-def fresh(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> Iterator[Path]:
-    monkeypatch.setenv("NAVLANG_CACHE_DIR", str(tmp_path / "cache"))
+def fresh_parser() -> Iterator[None]:
     grammar.parser.cache_clear()
-    yield tmp_path / "cache"
+    yield
     grammar.parser.cache_clear()
-
-
-def _works() -> None:
-    assert parse(SourceFile("p.nav", "start at door\ngo to loop\n")).program is not None
 
 
 def test_the_grammar_ships_as_a_package_resource() -> None:
     assert grammar.grammar_text().startswith("// navlang v1")
 
 
-def test_cache_is_written_once_and_reused(fresh: Path) -> None:
-    grammar.parser()
-    [cached] = list(fresh.iterdir())
-    assert cached.name.startswith("grammar-") and cached.suffix == ".bin"
-    stamp = cached.stat().st_mtime_ns
-    grammar.parser.cache_clear()
-    _works()
-    assert cached.stat().st_mtime_ns == stamp and list(fresh.iterdir()) == [cached]
+def test_generated_parser_is_current(golden: Golden) -> None:
+    golden.check(ROOT / "navlang" / "lang" / "_lalr.py", grammar.generate(grammar.grammar_text()))
 
 
-@pytest.mark.parametrize("damage", [b"", b"garbage", None])
-def test_corrupt_cache_is_rebuilt(fresh: Path, damage: bytes | None) -> None:
-    grammar.parser()
-    [cached] = list(fresh.iterdir())
-    data = cached.read_bytes()
-    # A truncated file, another file, or a payload that no longer matches its checksum.
-    cached.write_bytes(damage if damage is not None else data[:-50] + b"x" * 50)
-    grammar.parser.cache_clear()
-    _works()
-    assert grammar._load(cached) is not None  # rewritten, and valid again
+def test_generation_does_not_depend_on_the_hash_seed_or_the_run() -> None:
+    outputs = {
+        subprocess.run(
+            [sys.executable, "-c", GENERATE],
+            capture_output=True,
+            env={**os.environ, "PYTHONHASHSEED": seed},
+            check=True,
+        ).stdout
+        for seed in ("0", "1", "random")
+    }
+    assert len(outputs) == 1
 
 
-def test_unwritable_or_disabled_cache_still_parses(
-    fresh: Path, monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+def test_canonical_table_keeps_the_automaton() -> None:
+    # Two numberings of one automaton: start 5 -a-> 9 -b-> 5, reduce on c in 9.
+    table = {
+        "tokens": {0: "b", 1: "a", 2: "c"},
+        "states": {9: {0: (0, 5), 2: (1, "r")}, 5: {1: (0, 9)}},
+        "start_states": {"start": 5},
+        "end_states": {"start": 9},
+    }
+    assert grammar.canonical_table(table) == {
+        "tokens": {0: "a", 1: "b", 2: "c"},
+        "states": {0: {0: (0, 1)}, 1: {1: (0, 0), 2: (1, "r")}},
+        "start_states": {"start": 0},
+        "end_states": {"start": 1},
+    }
+
+
+def test_an_edited_grammar_parses_without_regenerating(
+    fresh_parser: None, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    blocker = tmp_path / "file"
-    blocker.write_text("not a folder")
-    monkeypatch.setenv("NAVLANG_CACHE_DIR", str(blocker / "cache"))
-    _works()
-    grammar.parser.cache_clear()
-    monkeypatch.setenv("NAVLANG_CACHE_DIR", "")
-    assert grammar.cache_dir() is None
-    _works()
-    assert not any(name.startswith(".grammar-") for name in os.listdir(tmp_path))
+    edited = grammar.grammar_text().replace('M: "m"', 'M: "metres"')
+    assert edited != grammar.grammar_text()
+    monkeypatch.setattr(grammar, "grammar_text", lambda: edited)
+    source = "start at door\navoid sign within 2 metres\ngo to exit\n"
+    parsed = parse(SourceFile("p.nav", source))
+    assert parsed.program is not None, parsed.diagnostics
+    assert parse(SourceFile("p.nav", "start at a\navoid b within 2 m\n")).program is None
