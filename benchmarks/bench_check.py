@@ -5,9 +5,9 @@
 - parsing a 10,000-line program in at most 1 s.
 
 Process timings are the median of interleaved runs, after one warm-up run that fills the
-parser cache and the bytecode cache (a user's second `navlang check` onwards; bytecode goes to a
-temporary PYTHONPYCACHEPREFIX, so PYTHONDONTWRITEBYTECODE in the environment does not make every
-run compile navlang from source). Usage: python benchmarks/bench_check.py [--runs N].
+bytecode cache and the landmark-name cache (a user's second `navlang check` onwards; both go to
+temporary folders, and PYTHONDONTWRITEBYTECODE in the environment would otherwise make every run
+compile navlang from source). Usage: python benchmarks/bench_check.py [--runs N].
 Exits 1 when a target is missed.
 """
 
@@ -63,6 +63,7 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
         env["PYTHONPYCACHEPREFIX"] = str(Path(tmp) / "pycache")
+        env["NAVLANG_CACHE_DIR"] = str(Path(tmp) / "cache")  # landmark names, warmed up
         small = Path(tmp) / "p100.nav"
         small.write_text(program(100), encoding="utf-8")
         commands = {

@@ -328,6 +328,7 @@ def time_process(argv: list[str], env: dict[str, str], cwd: Path) -> tuple[float
 def stage_processes(report: Report, folder: Path, runs: int, warm: bool = True) -> None:
     env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     env["PYTHONPYCACHEPREFIX"] = str(folder / "pycache")  # as bench_check: warm bytecode
+    env["NAVLANG_CACHE_DIR"] = str(folder / "cache")  # and warm landmark names
     work = folder / "office"
     shutil.copytree(OFFICE, work)
     small = folder / "p100.nav"
@@ -340,7 +341,7 @@ def stage_processes(report: Report, folder: Path, runs: int, warm: bool = True) 
         "check 100-line program": [*navlang, "check", str(small)],
         "compile office/mcs1.nav": [*navlang, "compile", "mcs1.nav", "-o", str(folder / "o")],
     }
-    for argv in commands.values() if warm else []:  # warm the bytecode and parser caches
+    for argv in commands.values() if warm else []:  # warm the bytecode and landmark-name caches
         time_process(argv, env, work)
     samples: dict[str, list[float]] = {name: [] for name in commands}
     rss: dict[str, int] = {}

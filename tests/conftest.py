@@ -3,12 +3,17 @@
 from __future__ import annotations
 
 import difflib
+import os
 from pathlib import Path
 
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 DATASETS = ROOT.parent / "shared" / "datasets"
+
+# Tests never write to the user's cache folder (nor use a roadmap cache by default); the cache
+# tests set their own folder.
+os.environ["NAVLANG_CACHE_DIR"] = ""
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:

@@ -46,7 +46,6 @@ def world_near(given: str | Path | None, near: Path) -> Path | None:
 def landmark_table(path: Path) -> LandmarkTable:
     """The names of a landmark file with where each is defined (raises DiagnosticError)."""
     from navlang.lang.names import LandmarkTable
-    from navlang.world.landmarks import read_landmark_file
+    from navlang.world.name_cache import landmark_names
 
-    found = read_landmark_file(path)
-    return LandmarkTable(found.display, dict(found.spans))
+    return LandmarkTable(*landmark_names(path))

@@ -74,7 +74,12 @@ def round_trip_yaml() -> YAML:
 def read_landmark_file(path: Path) -> LandmarkFile:
     """Parse and type-check the landmark file. Raises `DiagnosticError` with every problem."""
     display = display_name(path)
-    source = SourceFile(display, read_text(path, display))
+    return parse_landmark_file(path, display, read_text(path, display))
+
+
+def parse_landmark_file(path: Path, display: str, text: str) -> LandmarkFile:
+    """`read_landmark_file` for text already read (`display` names the file in diagnostics)."""
+    source = SourceFile(display, text)
     yaml = round_trip_yaml()
     try:
         tree = yaml.compose(source.text)
