@@ -61,6 +61,16 @@ def add_max_steps(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def add_max_waypoints(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--max-waypoints",
+        type=positive_int,
+        default=100_000,
+        metavar="N",
+        help="most waypoints a compiled path may have (default: 100000)",
+    )
+
+
 def error_format(args: argparse.Namespace) -> str:
     chosen = getattr(args, "error_format", None)
     if chosen is None and getattr(args, "format", None) in FORMATS:

@@ -13,7 +13,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from navlang.cli.common import UsageError, add_common, add_max_steps, emit, write_atomic
+from navlang.cli.common import (
+    UsageError,
+    add_common,
+    add_max_steps,
+    add_max_waypoints,
+    emit,
+    write_atomic,
+)
 from navlang.cli.worlds import add_world_option, landmark_table, world_argument, world_near
 from navlang.diagnostics import Diagnostic, DiagnosticError, error
 from navlang.report import Sources
@@ -54,6 +61,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         help="where the robot is: `start at` then searches from here",
     )
     add_max_steps(parser)
+    add_max_waypoints(parser)
     add_common(parser)
     parser.set_defaults(run=run)
 
@@ -85,10 +93,13 @@ class Outcome:
 class Session:
     """Compiles programs, loading each distinct world (and its roadmap) once."""
 
-    def __init__(self, world: str | None, start_from: str | None, max_steps: int) -> None:
+    def __init__(
+        self, world: str | None, start_from: str | None, max_steps: int, max_waypoints: int
+    ) -> None:
         self.world_override = world_argument(world) if world else None
         self.start_from = start_from
         self.max_steps = max_steps
+        self.max_waypoints = max_waypoints
         self.sources = Sources()
         self.worlds: dict[Path, LoadedWorld] = {}
 
@@ -166,7 +177,14 @@ class Session:
         if entry.world is None or entry.roadmap is None:
             return Outcome(None, [*found, *entry.diagnostics], entry.path)
         start = _start_from(self.start_from, entry.world, entry.roadmap)
-        ran = execute(graph, entry.world, entry.roadmap, start_from=start, max_steps=self.max_steps)
+        ran = execute(
+            graph,
+            entry.world,
+            entry.roadmap,
+            start_from=start,
+            max_steps=self.max_steps,
+            max_waypoints=self.max_waypoints,
+        )
         diagnostics = [*found, *entry.diagnostics, *ran.diagnostics]
         return Outcome(ran.path, diagnostics, entry.path, graph)
 
@@ -179,13 +197,11 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError("-o/--output takes exactly one program; use --out-dir for several")
     if args.output and args.out_dir:
         raise UsageError("give -o/--output or --out-dir, not both")
-    if args.max_steps < 1:
-        raise UsageError("--max-steps must be at least 1")
     targets = [
         _output(args, program, base, SUFFIXES[args.path_format]) for program, _, base in jobs
     ]
     _no_shared_outputs(jobs, targets)
-    session = Session(args.world, args.start_from, args.max_steps)
+    session = Session(args.world, args.start_from, args.max_steps, args.max_waypoints)
     diagnostics: list[Diagnostic] = []
     for (program, display, _), target in zip(jobs, targets, strict=True):
         outcome = session.compile(program, display, graph_input=bool(args.graph))

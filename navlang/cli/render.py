@@ -16,6 +16,7 @@ from navlang.cli.common import (
     UsageError,
     add_common,
     add_max_steps,
+    add_max_waypoints,
     emit,
     existing_path,
     write_atomic,
@@ -48,6 +49,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         help="draw only the roadmap and landmarks (the program may then be omitted)",
     )
     add_max_steps(parser)
+    add_max_waypoints(parser)
     add_common(parser)
     parser.set_defaults(run=run)
 
@@ -64,9 +66,7 @@ def run(args: argparse.Namespace) -> int:
     program = existing_path(args.program) if args.program is not None else None
     if program is not None and not program.is_file():
         raise UsageError(f"{args.program} is not a file")
-    if args.max_steps < 1:
-        raise UsageError("--max-steps must be at least 1")
-    session = Session(args.world, None, args.max_steps)
+    session = Session(args.world, None, args.max_steps, args.max_waypoints)
     if args.roadmap_only:
         scene, diagnostics = _roadmap(session, program)
     else:

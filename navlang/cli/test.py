@@ -15,9 +15,9 @@ from pathlib import Path
 from navlang.cli.common import (
     EXIT_INPUT,
     EXIT_OK,
-    UsageError,
     add_common,
     add_max_steps,
+    add_max_waypoints,
     write_atomic,
 )
 from navlang.cli.compile import Session, find_programs, relative
@@ -42,14 +42,13 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     parser.add_argument("--bless", action="store_true", help="rewrite the expected files")
     add_world_option(parser)
     add_max_steps(parser)
+    add_max_waypoints(parser)
     add_common(parser)
     parser.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.max_steps < 1:
-        raise UsageError("--max-steps must be at least 1")
-    session = Session(args.world, None, args.max_steps)
+    session = Session(args.world, None, args.max_steps, args.max_waypoints)
     passed = failed = blessed = 0
     for program, _, _ in find_programs(args.paths):
         expected = expected_files(program)

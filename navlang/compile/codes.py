@@ -97,6 +97,15 @@ CODES: dict[str, CodeDoc] = {
         "program's folder and then its parents. None was found; give one with `--world`.",
         "navlang compile /tmp/lost.nav   # no world.toml in /tmp or above",
     ),
+    "E515": CodeDoc(
+        "the path is longer than the waypoint budget",
+        "The path would have more waypoints than `--max-waypoints` allows (default 100000, "
+        "about 100 km at the usual 1 m spacing of keyposes). The step budget counts commands, "
+        "not their length, so a long loop of long searches can stay within it and still ask "
+        "for a path file of hundreds of megabytes; this stops it at the search that passes "
+        "the limit, with the loop iteration it was in.",
+        "start at door\nloop 49999 < go to pillar; go to exit >",
+    ),
     "W501": CodeDoc(
         "the robot is already at the landmark",
         "A `go to L` or `stop at L` runs while the robot stands on L's node: the segment "

@@ -74,7 +74,7 @@ class _State:
 
 
 class _Stop(Exception):
-    """The walk cannot go on (ambiguous transition, step budget, malformed graph)."""
+    """The walk cannot go on (ambiguous transition, step or waypoint budget, malformed graph)."""
 
 
 def execute(
@@ -84,9 +84,10 @@ def execute(
     *,
     start_from: StartFrom | None = None,
     max_steps: int = 100_000,
+    max_waypoints: int = 100_000,
 ) -> ExecResult:
     """Run Algorithm 2. The path is None when any error was found."""
-    run = _Run(graph, world, roadmap, start_from)
+    run = _Run(graph, world, roadmap, start_from, max_waypoints)
     with contextlib.suppress(_Stop):
         run.walk(max_steps)
     state = run.state
@@ -109,12 +110,18 @@ def execute(
 
 class _Run:
     def __init__(
-        self, graph: MotionGraph, world: World, roadmap: Roadmap, start_from: StartFrom | None
+        self,
+        graph: MotionGraph,
+        world: World,
+        roadmap: Roadmap,
+        start_from: StartFrom | None,
+        max_waypoints: int,
     ) -> None:
         self.graph = graph
         self.world = world
         self.roadmap = roadmap
         self.start_from = start_from
+        self.max_waypoints = max_waypoints
         self.up = _unit(world.up)
         self.turns: TurnParams = world.config.turns
         self.visits: dict[int, int] = {}
@@ -352,6 +359,20 @@ class _Run:
             self.explain_no_path(node, source, target, edits)
             self.lose_track(target, name)
             return
+        if len(state.nodes) + len(route.nodes) - 1 > self.max_waypoints:
+            self.report(
+                error(
+                    "E515",
+                    f"the path would have more than {self.max_waypoints} waypoints",
+                    node.span,
+                    "this search passes the limit",
+                    notes=(f"the path has {len(state.nodes)} waypoints before this search",),
+                    help="raise `--max-waypoints` if the mission really is this long; "
+                    "otherwise run the loop fewer times",
+                ),
+                node,
+            )
+            raise _Stop
         state.nodes.extend(route.nodes[1:])
         state.labels.extend([None] * (len(route.nodes) - 2))
         state.labels.append(name)

@@ -246,4 +246,6 @@ def whole_ids(table: TextTable, rows: Rows, columns: Sequence[int], what: str) -
                 "ids are whole numbers",
             )
         )
-    return raw.astype(np.int64)
+    # Bad ids are reported above; zeroing them keeps NaN and inf out of the cast (and numpy's
+    # warning about them out of the diagnostics on stderr).
+    return np.where(bad, 0.0, raw).astype(np.int64)

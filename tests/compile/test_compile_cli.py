@@ -71,6 +71,20 @@ def test_nothing_is_written_for_a_program_with_errors(tree: Path) -> None:
     assert not (tree / "world" / "programs" / "E501_components.path.json").exists()
 
 
+def test_max_waypoints(tree: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    program = "world/programs/tour.nav"
+    out = tree / "world" / "programs" / "tour.path.json"
+    out.unlink(missing_ok=True)
+    assert main(["compile", program, "--max-waypoints", "20"]) == 1
+    assert "error[E515]: the path would have more than 20 waypoints" in capsys.readouterr().err
+    assert not out.exists()
+    for command in (["compile", program], ["test", program], ["render", program, "-o", "x.png"]):
+        with pytest.raises(SystemExit) as caught:
+            main([*command, "--max-waypoints", "0"])
+        assert caught.value.code == 2
+    assert main(["compile", program, "--max-waypoints", "100000"]) == 0 and out.exists()
+
+
 def test_output_options(tree: Path, capsys) -> None:  # type: ignore[no-untyped-def]
     program = "world/programs/tour.nav"
     assert main(["compile", program, "-o", "elsewhere/t.json"]) == 0

@@ -248,6 +248,21 @@ def test_cycles_hit_the_step_budget() -> None:
     assert codes(execute(empty_cycle, WORLD, ROADMAP, max_steps=50)) == ["E508"]
 
 
+def test_waypoint_budget_stops_at_the_search_that_passes_it() -> None:
+    # door -> exit and back are 10 waypoints each after the first: 1 + 20 per lap.
+    program = [start("door"), loop(5, [go("exit"), go("door")])]
+    assert len(run(program, max_waypoints=101).path.waypoints) == 101
+    result = run(program, max_waypoints=100)
+    assert result.path is None and codes(result) == ["E515"]
+    found = only(result, "E515")
+    assert found.message == "the path would have more than 100 waypoints"
+    assert found.primary is not None and found.primary.message == "this search passes the limit"
+    assert found.notes == (
+        "in iteration 5 of `loop 5` at 2:1",
+        "the path has 91 waypoints before this search",
+    )
+
+
 def test_graph_only_errors() -> None:
     unknown = (_node(0, Kind.START, "start at dor", 1, landmark="dor"),)
     result = execute(MotionGraph("g.nav", 0, unknown, ()), WORLD, ROADMAP)

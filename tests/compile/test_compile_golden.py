@@ -23,7 +23,7 @@ CASES = sorted((GOLDEN / "world" / "programs").glob("*.nav"))
 
 @pytest.fixture(scope="module")
 def session() -> Session:
-    return Session(None, None, 100_000)
+    return Session(None, None, 100_000, 100_000)
 
 
 @pytest.mark.parametrize("program", CASES, ids=[p.stem for p in CASES])

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -157,6 +158,17 @@ def test_duplicate_names_both_lines(tmp_path: Path) -> None:
     [d] = caught.value.diagnostics
     assert d.primary.span.line == 3 and d.secondary[0].span.line == 1
     assert (d.primary.span.column, d.primary.span.end_column) == (12, 13)
+
+
+@pytest.mark.parametrize("bad_id", ["nan", "1e300", "-inf"])
+def test_non_finite_or_huge_ids_are_errors_without_numpy_warnings(
+    tmp_path: Path, bad_id: str
+) -> None:
+    # numpy's "invalid value encountered in cast" on stderr broke `--error-format json`.
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        found = problems(tmp_path, f"VERTEX_SE2 {bad_id} 0 0 0\nVERTEX_SE2 1 1 0 0\n")
+    assert ("E312", 1, "vertex on line 1 has an id that is not a whole number") in found
 
 
 def test_every_bad_line_reported(tmp_path: Path) -> None:
