@@ -8,7 +8,7 @@ import os
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from navlang.cli.common import UsageError, add_common, add_max_steps, emit, existing_path
+from navlang.cli.common import UsageError, add_budgets, add_common, emit, existing_path
 from navlang.cli.worlds import add_world_option, landmark_table, world_argument, world_near
 from navlang.diagnostics import Diagnostic, DiagnosticError
 from navlang.report import Sources
@@ -35,7 +35,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
 def add_program_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--landmarks", metavar="FILE", help="landmark file to resolve names in")
     add_world_option(parser)
-    add_max_steps(parser)
+    add_budgets(parser)
 
 
 def program_paths(texts: list[str]) -> list[tuple[Path, str]]:

@@ -51,24 +51,15 @@ def positive_int(text: str) -> int:
     return value
 
 
-def add_max_steps(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "--max-steps",
-        type=positive_int,
-        default=100_000,
-        metavar="N",
-        help="most commands a program may execute (default: 100000)",
-    )
-
-
-def add_max_waypoints(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "--max-waypoints",
-        type=positive_int,
-        default=100_000,
-        metavar="N",
-        help="most waypoints a compiled path may have (default: 100000)",
-    )
+def add_budgets(parser: argparse.ArgumentParser, *, waypoints: bool = False) -> None:
+    """`--max-steps`, and `--max-waypoints` on the commands that compile paths."""
+    budgets = [("--max-steps", "most commands a program may execute")]
+    if waypoints:
+        budgets.append(("--max-waypoints", "most waypoints a compiled path may have"))
+    for flag, what in budgets:
+        parser.add_argument(
+            flag, type=positive_int, default=100_000, metavar="N", help=f"{what} (default: 100000)"
+        )
 
 
 def error_format(args: argparse.Namespace) -> str:

@@ -15,9 +15,8 @@ from typing import TYPE_CHECKING
 
 from navlang.cli.common import (
     UsageError,
+    add_budgets,
     add_common,
-    add_max_steps,
-    add_max_waypoints,
     emit,
     write_atomic,
 )
@@ -60,8 +59,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         metavar="LANDMARK|node:ID",
         help="where the robot is: `start at` then searches from here",
     )
-    add_max_steps(parser)
-    add_max_waypoints(parser)
+    add_budgets(parser, waypoints=True)
     add_common(parser)
     parser.set_defaults(run=run)
 

@@ -14,9 +14,8 @@ from navlang.cli.common import (
     EXIT_INPUT,
     EXIT_OK,
     UsageError,
+    add_budgets,
     add_common,
-    add_max_steps,
-    add_max_waypoints,
     emit,
     existing_path,
     write_atomic,
@@ -48,8 +47,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         action="store_true",
         help="draw only the roadmap and landmarks (the program may then be omitted)",
     )
-    add_max_steps(parser)
-    add_max_waypoints(parser)
+    add_budgets(parser, waypoints=True)
     add_common(parser)
     parser.set_defaults(run=run)
 

@@ -15,9 +15,8 @@ from pathlib import Path
 from navlang.cli.common import (
     EXIT_INPUT,
     EXIT_OK,
+    add_budgets,
     add_common,
-    add_max_steps,
-    add_max_waypoints,
     write_atomic,
 )
 from navlang.cli.compile import Session, find_programs, relative
@@ -41,8 +40,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     )
     parser.add_argument("--bless", action="store_true", help="rewrite the expected files")
     add_world_option(parser)
-    add_max_steps(parser)
-    add_max_waypoints(parser)
+    add_budgets(parser, waypoints=True)
     add_common(parser)
     parser.set_defaults(run=run)
 
