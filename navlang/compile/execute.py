@@ -12,7 +12,6 @@ the heading until the next successful move. Any error means no path is returned.
 from __future__ import annotations
 
 import contextlib
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
@@ -20,6 +19,7 @@ import numpy as np
 import numpy.typing as npt
 
 from navlang.compile.path import CompiledPath, Segment, Waypoint
+from navlang.compile.turns import exits, heading, on_side, side, unit
 from navlang.diagnostics import Diagnostic, Label, Severity, error, suggestion_help, warning
 from navlang.lang.motion import Edge, Kind, MotionGraph, Node
 from navlang.roadmap.components import components
@@ -28,9 +28,6 @@ from navlang.roadmap.search import Route, edge_entries, incident_entries, shorte
 from navlang.world.model import TurnParams, World
 
 IntArray = npt.NDArray[np.int64]
-
-# Displacements shorter than this (metres, after projection) have no direction.
-MIN_MOVE = 1e-9
 
 
 @dataclass(frozen=True)
@@ -122,7 +119,7 @@ class _Run:
         self.roadmap = roadmap
         self.start_from = start_from
         self.max_waypoints = max_waypoints
-        self.up = _unit(world.up)
+        self.up = unit(world.up)
         self.turns: TurnParams = world.config.turns
         self.visits: dict[int, int] = {}
         self.state = _State()
@@ -554,8 +551,8 @@ class _Run:
                 node,
             )
             return
-        heading = self.heading()
-        if heading is None:
+        direction = heading(self.roadmap, self.state.nodes, self.up)
+        if direction is None:
             self.report(
                 error(
                     "E505",
@@ -568,18 +565,18 @@ class _Run:
                 node,
             )
             return
-        exits = self.exits(at, heading)
+        found = exits(self.roadmap, at, direction, self.up)
         lo, hi = self.turns.min_angle, self.turns.max_angle
         left = node.kind is Kind.LEFT
-        keep = [n for n, a in exits if a is not None and _on_side(a, lo, hi, left=left)]
+        keep = [n for n, a in found if a is not None and on_side(a, lo, hi, left=left)]
         if not keep:
-            other = [n for n, a in exits if a is not None and _on_side(a, lo, hi, left=not left)]
+            other = [n for n, a in found if a is not None and on_side(a, lo, hi, left=not left)]
             ids = self.roadmap.ids
             listed = (
                 ", ".join(
                     f"node {int(ids[n])} "
-                    + (f"at {a:.1f}° ({_side(a, lo, hi)})" if a is not None else "(same position)")
-                    for n, a in exits
+                    + (f"at {a:.1f}° ({side(a, lo, hi)})" if a is not None else "(same position)")
+                    for n, a in found
                 )
                 or "none"
             )
@@ -598,71 +595,15 @@ class _Run:
                 node,
             )
             return
-        others = np.array(sorted(n for n, _ in exits if n not in keep), dtype=np.int64)
+        others = np.array(sorted(n for n, _ in found if n not in keep), dtype=np.int64)
         if others.size:
             self.state.pending.append(_Edit(node, edge_entries(self.roadmap, at, others)))
-
-    def heading(self) -> npt.NDArray[np.float64] | None:
-        """The last non-zero (projected) displacement of the path."""
-        positions = self.roadmap.positions
-        nodes = self.state.nodes
-        for i in range(len(nodes) - 1, 0, -1):
-            move = self.project(positions[nodes[i]] - positions[nodes[i - 1]])
-            if float(np.linalg.norm(move)) > MIN_MOVE:
-                return move
-        return None
-
-    def project(self, v: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-        up = self.up
-        return v - float(np.dot(v, up)) * up
-
-    def exits(self, at: int, heading: npt.NDArray[np.float64]) -> list[tuple[int, float | None]]:
-        """Each neighbour of `at` with its turn angle in degrees (None at zero distance)."""
-        positions = self.roadmap.positions
-        out: list[tuple[int, float | None]] = []
-        for n in self.roadmap.neighbours(at).tolist():
-            out.append(
-                (int(n), turn_angle(heading, self.project(positions[n] - positions[at]), self.up))
-            )
-        return out
-
-
-def turn_angle(
-    heading: npt.NDArray[np.float64], move: npt.NDArray[np.float64], up: npt.NDArray[np.float64]
-) -> float | None:
-    """Signed angle from heading to move, counter-clockwise about up, in degrees."""
-    if float(np.linalg.norm(move)) <= MIN_MOVE:
-        return None
-    h = [float(x) for x in heading]
-    m = [float(x) for x in move]
-    u = [float(x) for x in up]
-    cross = (h[1] * m[2] - h[2] * m[1], h[2] * m[0] - h[0] * m[2], h[0] * m[1] - h[1] * m[0])
-    sin = cross[0] * u[0] + cross[1] * u[1] + cross[2] * u[2]
-    cos = h[0] * m[0] + h[1] * m[1] + h[2] * m[2]
-    return math.degrees(math.atan2(sin, cos))
-
-
-def _on_side(angle: float, lo: float, hi: float, *, left: bool) -> bool:
-    return lo <= angle <= hi if left else -hi <= angle <= -lo
-
-
-def _side(angle: float, lo: float, hi: float) -> str:
-    if _on_side(angle, lo, hi, left=True):
-        return "left"
-    if _on_side(angle, lo, hi, left=False):
-        return "right"
-    return "ahead" if abs(angle) < lo else "behind"
 
 
 def _blocked(edits: Sequence[_Edit]) -> IntArray | None:
     if not edits:
         return None
     return np.unique(np.concatenate([e.entries for e in edits]).astype(np.int64))
-
-
-def _unit(v: Sequence[float]) -> npt.NDArray[np.float64]:
-    arr = np.asarray(v, dtype=np.float64)
-    return arr / float(np.linalg.norm(arr))
 
 
 def _nodes(count: int) -> str:

@@ -24,7 +24,8 @@ from compile_fixtures import (
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
-from navlang.compile.execute import StartFrom, execute, turn_angle
+from navlang.compile.execute import StartFrom, execute
+from navlang.compile.turns import turn_angle
 from navlang.lang.pipeline import front_end
 from navlang.source import SourceFile
 from navlang.world.model import TurnParams
