@@ -48,7 +48,11 @@ class Golden:
                     tofile="actual",
                 )
             )
-            pytest.fail(f"golden mismatch for {expected_path}:\n{diff}", pytrace=False)
+            pytest.fail(
+                f"golden mismatch for {expected_path} (if the change is intended, rewrite it "
+                f"with pytest --update-goldens):\n{diff}",
+                pytrace=False,
+            )
 
 
 @pytest.fixture

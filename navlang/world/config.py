@@ -39,7 +39,6 @@ WORLD_KEYS = (
 ROADMAP_KEYS = ("k", "radius", "collision_check", "robot_radius", "unknown_is_obstacle")
 TURN_KEYS = ("min_angle", "max_angle")
 TABLES = {"world": WORLD_KEYS, "roadmap": ROADMAP_KEYS, "turns": TURN_KEYS}
-FILE_KEYS = ("posegraph", "map", "landmarks", "rig")
 
 
 @dataclass(frozen=True)
