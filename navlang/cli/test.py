@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import argparse
 import difflib
+from collections.abc import Sequence
+from dataclasses import replace
 from pathlib import Path
 
 from navlang.cli.common import (
@@ -21,8 +23,9 @@ from navlang.cli.common import (
 )
 from navlang.cli.compile import Session, find_programs, relative
 from navlang.cli.worlds import add_world_option
-from navlang.diagnostics import Sink
-from navlang.report import render, summary_line
+from navlang.diagnostics import Diagnostic, Label, Sink
+from navlang.report import Sources, render, summary_line
+from navlang.source import SourceFile
 
 PATH_SUFFIX = ".path.json"
 STDERR_SUFFIX = ".stderr"
@@ -104,9 +107,56 @@ def actual_output(session: Session, program: Path) -> tuple[Path, str]:
     sink = Sink()
     sink.extend(outcome.diagnostics)
     shown, omitted = sink.capped()
-    text = render(shown, "text", session.sources, colour=False, omitted=omitted)
+    shown, sources = _relocated(shown, program, session.sources)
+    text = render(shown, "text", sources, colour=False, omitted=omitted)
     line = summary_line(sink.error_count(), sink.warning_count())
     return expected[1], text + (f"{line}\n" if line else "")
+
+
+def _relocated(
+    diagnostics: Sequence[Diagnostic], program: Path, sources: Sources
+) -> tuple[list[Diagnostic], Sources]:
+    """The diagnostics with every other file (the world's) named relative to the program's
+    folder, in spans and in backticked names in the text, and the sources under those names."""
+    names: dict[str, str] = {program.name: program.name}
+    moved = Sources()
+
+    def name(old: str) -> str:
+        if old not in names:
+            names[old] = relative(Path(old), program.parent)
+            found = sources.get(old)
+            if found is not None:
+                moved.add(SourceFile(names[old], found.text))
+        return names[old]
+
+    def words(text: str) -> str:
+        for old, new in names.items():
+            text = text.replace(f"`{old}`", f"`{new}`")
+        return text
+
+    def label(old: Label) -> Label:
+        span = replace(old.span, file=name(old.span.file))
+        return Label(span, words(old.message))
+
+    out = []
+    for d in diagnostics:
+        primary = label(d.primary) if d.primary else None
+        secondary = tuple(label(s) for s in d.secondary)
+        file = name(d.file) if d.file else None
+        out.append(
+            replace(
+                d,
+                message=words(d.message),
+                primary=primary,
+                secondary=secondary,
+                notes=tuple(words(n) for n in d.notes),
+                help=words(d.help) if d.help else None,
+                file=file,
+            )
+        )
+    if (own := sources.get(program.name)) is not None:
+        moved.add(own)
+    return out, moved
 
 
 def _existing(expected: list[Path], target: Path) -> Path:

@@ -218,6 +218,25 @@ def test_navlang_test_passes_fails_with_a_diff_and_blesses(tree: Path, capsys) -
     assert expected.read_text() == (GOLDEN / "world" / "programs" / "tour.path.json").read_text()
 
 
+def test_navlang_test_does_not_depend_on_the_current_folder(
+    tree: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # World files are named relative to the program's folder, in spans and in messages.
+    programs = tree / "world" / "programs"
+    landmarks = tree / "world" / "landmarks.yaml"
+    landmarks.write_text(landmarks.read_text() + "  north:\n    node: 1\n")
+    (programs / "E201_unknown_landmark.stderr").write_text("stale\n")
+    assert main(["test", "world/programs/E201_unknown_landmark.nav", "--bless"]) == 0
+    blessed = (programs / "E201_unknown_landmark.stderr").read_text()
+    assert "error[E331]: landmark `north` is defined twice" in blessed
+    assert "--> ../landmarks.yaml:" in blessed and "world/landmarks.yaml" not in blessed
+    capsys.readouterr()
+    for folder in (programs, tree / "world", tree.parent):
+        monkeypatch.chdir(folder)
+        assert main(["test", str(programs / "E201_unknown_landmark.nav")]) == 0, folder
+        assert capsys.readouterr().out == "1 passed, 0 failed\n"
+
+
 def test_two_programs_never_write_the_same_file(tree: Path, capsys) -> None:  # type: ignore[no-untyped-def]
     other = tree / "other"
     other.mkdir()
