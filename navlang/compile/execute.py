@@ -84,9 +84,9 @@ def execute(
     max_waypoints: int = 100_000,
 ) -> ExecResult:
     """Run Algorithm 2. The path is None when any error was found."""
-    run = _Run(graph, world, roadmap, start_from, max_waypoints)
+    run = _Run(graph, world, roadmap, start_from, (max_steps, max_waypoints))
     with contextlib.suppress(_Stop):
-        run.walk(max_steps)
+        run.walk()
     state = run.state
     if not run.has_errors and not state.nodes:
         run.report(
@@ -112,13 +112,13 @@ class _Run:
         world: World,
         roadmap: Roadmap,
         start_from: StartFrom | None,
-        max_waypoints: int,
+        budgets: tuple[int, int],
     ) -> None:
         self.graph = graph
         self.world = world
         self.roadmap = roadmap
         self.start_from = start_from
-        self.max_waypoints = max_waypoints
+        self.max_steps, self.max_waypoints = budgets
         self.up = unit(world.up)
         self.turns: TurnParams = world.config.turns
         self.visits: dict[int, int] = {}
@@ -162,7 +162,7 @@ class _Run:
 
     # --- the walk (Algorithm 2's outer loop) -----------------------------------------------
 
-    def walk(self, max_steps: int) -> None:
+    def walk(self) -> None:
         self.check_graph()
         current = self.graph.entry
         commands = idle = 0
@@ -173,11 +173,11 @@ class _Run:
                 commands, idle = commands + 1, 0
             else:
                 idle += 1
-            if commands > max_steps or idle > max_steps:
+            if commands > self.max_steps or idle > self.max_steps:
                 self.report(
                     error(
                         "E508",
-                        f"the program runs more than {max_steps} steps",
+                        f"the program runs more than {self.max_steps} steps",
                         node.span,
                         "still running here",
                         help="a program this long needs a larger `--max-steps`; a graph "
