@@ -101,7 +101,10 @@ def execute(
         Waypoint(int(i), (float(p[0]), float(p[1]), float(p[2])), label)
         for i, p, label in zip(ids, positions, state.labels, strict=True)
     )
-    path = CompiledPath(graph.program, world.config.frame, waypoints, tuple(state.segments))
+    up = tuple(float(c) for c in run.up)
+    path = CompiledPath(
+        graph.program, world.config.frame, waypoints, tuple(state.segments), (up[0], up[1], up[2])
+    )
     return ExecResult(path, run.diagnostics)
 
 

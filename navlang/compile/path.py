@@ -36,12 +36,14 @@ class Segment:
 
 @dataclass(frozen=True)
 class CompiledPath:
-    """`program` is the display name of the source; `frame` the world's output frame."""
+    """`program` is the display name of the source; `frame` the world's output frame; `up`
+    the world's unit up vector in that frame (the axis headings turn about)."""
 
     program: str
     frame: str
     waypoints: tuple[Waypoint, ...]
     segments: tuple[Segment, ...]
+    up: tuple[float, float, float] = (0.0, 0.0, 1.0)
 
     @property
     def length(self) -> float:

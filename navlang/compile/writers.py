@@ -164,24 +164,64 @@ def write_geojson(path: CompiledPath, ctx: WriteContext) -> str:
     return "\n".join(out) + "\n"
 
 
-def yaws(waypoints: tuple[Waypoint, ...]) -> list[float]:
-    """Heading of each waypoint towards the next one (about +z); a waypoint with no later move
-    keeps the previous heading, and a path that never moves faces +x."""
-    out: list[float] = []
+Quaternion = tuple[float, float, float, float]  # (w, x, y, z)
+Vector = tuple[float, float, float]
+
+
+def headings(waypoints: tuple[Waypoint, ...], up: Vector) -> list[Vector]:
+    """Unit heading of each waypoint towards the next one, in the plane perpendicular to `up`;
+    a waypoint with no later move keeps the previous heading, and a path that never moves
+    faces the frame's +x (or +y when x is up)."""
+    out: list[Vector] = []
     for i, w in enumerate(waypoints):
-        yaw = None
+        found = None
         for nxt in waypoints[i + 1 :]:
-            dx, dy = nxt.position[0] - w.position[0], nxt.position[1] - w.position[1]
-            if math.hypot(dx, dy) > 1e-9:
-                yaw = math.atan2(dy, dx)
+            move = _flat(tuple(b - a for a, b in zip(w.position, nxt.position, strict=True)), up)
+            if move is not None:
+                found = move
                 break
-        out.append(yaw if yaw is not None else (out[-1] if out else 0.0))
+        if found is None:
+            found = out[-1] if out else _flat((1.0, 0.0, 0.0), up) or _flat((0.0, 1.0, 0.0), up)
+        assert found is not None
+        out.append(found)
     return out
 
 
-def quaternion(yaw: float) -> tuple[float, float, float, float]:
-    """(w, x, y, z) of a rotation by `yaw` about +z."""
-    return (num(math.cos(yaw / 2)), 0.0, 0.0, num(math.sin(yaw / 2)))
+def _flat(v: tuple[float, ...], up: Vector) -> Vector | None:
+    """`v` without its component along `up`, as a unit vector (None when that is zero)."""
+    along = sum(a * b for a, b in zip(v, up, strict=True))
+    x, y, z = (a - along * b for a, b in zip(v, up, strict=True))
+    norm = math.sqrt(x * x + y * y + z * z)
+    return (x / norm, y / norm, z / norm) if norm > 1e-9 else None
+
+
+def orientation(heading: Vector, up: Vector) -> Quaternion:
+    """The rotation taking the frame's x axis to `heading` and its z axis to `up` (the ROS
+    convention of x forward, z up): for up = +z a yaw about z. Rounded, with w >= 0."""
+    h, u = heading, up
+    v = (u[1] * h[2] - u[2] * h[1], u[2] * h[0] - u[0] * h[2], u[0] * h[1] - u[1] * h[0])
+    # Rotation matrix columns h, v, u: r[i][j] is row i, column j.
+    r = [[h[i], v[i], u[i]] for i in range(3)]
+    trace = r[0][0] + r[1][1] + r[2][2]
+    if trace > 0:
+        s = 2.0 * math.sqrt(trace + 1.0)
+        q = (s / 4, (r[2][1] - r[1][2]) / s, (r[0][2] - r[2][0]) / s, (r[1][0] - r[0][1]) / s)
+    elif r[0][0] >= r[1][1] and r[0][0] >= r[2][2]:
+        s = 2.0 * math.sqrt(1.0 + r[0][0] - r[1][1] - r[2][2])
+        q = ((r[2][1] - r[1][2]) / s, s / 4, (r[0][1] + r[1][0]) / s, (r[0][2] + r[2][0]) / s)
+    elif r[1][1] >= r[2][2]:
+        s = 2.0 * math.sqrt(1.0 + r[1][1] - r[0][0] - r[2][2])
+        q = ((r[0][2] - r[2][0]) / s, (r[0][1] + r[1][0]) / s, s / 4, (r[1][2] + r[2][1]) / s)
+    else:
+        s = 2.0 * math.sqrt(1.0 + r[2][2] - r[0][0] - r[1][1])
+        q = ((r[1][0] - r[0][1]) / s, (r[0][2] + r[2][0]) / s, (r[1][2] + r[2][1]) / s, s / 4)
+    if q[0] < 0:  # q and -q are the same rotation: one spelling for the diff
+        q = (-q[0], -q[1], -q[2], -q[3])
+    return (num(q[0]), num(q[1]), num(q[2]), num(q[3]))
+
+
+def orientations(path: CompiledPath) -> list[Quaternion]:
+    return [orientation(h, path.up) for h in headings(path.waypoints, path.up)]
 
 
 def write_nav2_yaml(path: CompiledPath, ctx: WriteContext) -> str:
@@ -191,13 +231,13 @@ def write_nav2_yaml(path: CompiledPath, ctx: WriteContext) -> str:
         f"# navlang path of {ctx.program} (world {ctx.world}), frame `{path.frame}`, metres",
         "waypoints:",
     ]
-    for i, (w, yaw) in enumerate(zip(path.waypoints, yaws(path.waypoints), strict=True)):
+    for i, (w, q) in enumerate(zip(path.waypoints, orientations(path), strict=True)):
         pose = ", ".join(repr(num(c)) for c in w.position)
-        orientation = ", ".join(repr(c) for c in quaternion(yaw))
+        facing = ", ".join(repr(c) for c in q)
         out += [
             f"  waypoint{i}:",
             f"    pose: [{pose}]",
-            f"    orientation: [{orientation}]",
+            f"    orientation: [{facing}]",
         ]
     if not path.waypoints:
         out[-1] = "waypoints: {}"
@@ -208,8 +248,7 @@ def write_ros_path(path: CompiledPath, ctx: WriteContext) -> str:
     """A nav_msgs/Path message as JSON (zero stamps: the path is not tied to a time)."""
     header = {"stamp": {"sec": 0, "nanosec": 0}, "frame_id": path.frame}
     poses: list[object] = []
-    for w, yaw in zip(path.waypoints, yaws(path.waypoints), strict=True):
-        qw, qx, qy, qz = quaternion(yaw)
+    for w, (qw, qx, qy, qz) in zip(path.waypoints, orientations(path), strict=True):
         poses.append(
             {
                 "header": header,

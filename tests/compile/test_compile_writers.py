@@ -14,7 +14,7 @@ from ruamel.yaml import YAML
 
 from navlang.compile.execute import execute
 from navlang.compile.path import CompiledPath, Waypoint
-from navlang.compile.writers import SUFFIXES, WRITERS, WriteContext, yaws
+from navlang.compile.writers import SUFFIXES, WRITERS, WriteContext, headings, orientation
 
 GOLDEN = Path(__file__).resolve().parents[1] / "golden" / "compile" / "formats"
 CONTEXT = WriteContext("../programs/tour.nav", "../world/world.toml")
@@ -130,11 +130,63 @@ def test_ros_path_is_a_nav_msgs_path() -> None:
     assert list(pose["pose"]["orientation"]) == ["x", "y", "z", "w"]
 
 
-def test_yaw_of_a_path_that_never_moves_and_of_the_last_waypoint() -> None:
-    still = (Waypoint(1, (0.0, 0.0, 0.0), "a"), Waypoint(2, (0.0, 0.0, 0.0), None))
-    assert yaws(still) == [0.0, 0.0]
+def test_heading_of_a_path_that_never_moves_and_of_the_last_waypoint() -> None:
+    up = (0.0, 0.0, 1.0)
+    still = (Waypoint(1, (0.0, 0.0, 0.0), "a"), Waypoint(2, (0.0, 0.0, 5.0), None))
+    assert headings(still, up) == [(1.0, 0.0, 0.0)] * 2  # a move along up is no heading
     moving = (*still, Waypoint(3, (0.0, 1.0, 0.0), "b"))
-    assert yaws(moving) == pytest.approx([math.pi / 2] * 3)
+    assert headings(moving, up) == [(0.0, 1.0, 0.0)] * 3
+    assert headings(still, (1.0, 0.0, 0.0)) == [(0.0, 0.0, 1.0)] * 2  # up x: the move counts
+    parked = (Waypoint(1, (2.0, 0.0, 0.0), "a"), Waypoint(2, (7.0, 0.0, 0.0), None))
+    assert headings(parked, (1.0, 0.0, 0.0)) == [(0.0, 1.0, 0.0)] * 2  # x is up: face +y
+
+
+def _rotate(q: tuple[float, float, float, float], v: tuple[float, ...]) -> list[float]:
+    w, x, y, z = q
+    matrix = [
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+    ]
+    return [sum(matrix[i][j] * v[j] for j in range(3)) for i in range(3)]
+
+
+@pytest.mark.parametrize(
+    "up", [(0.0, 0.0, 1.0), (0.0, 1.0, 0.0), (0.0, -1.0, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, -1.0)]
+)
+@pytest.mark.parametrize("angle", [0.0, 0.3, 1.5707963, 2.9, 3.14159265, -2.0])
+def test_orientation_points_x_along_the_heading_and_z_up(
+    up: tuple[float, float, float], angle: float
+) -> None:
+    # A heading in the plane perpendicular to up, at `angle` from some axis in that plane.
+    a = (0.0, 1.0, 0.0) if abs(up[1]) < 0.5 else (1.0, 0.0, 0.0)
+    b = (up[1] * a[2] - up[2] * a[1], up[2] * a[0] - up[0] * a[2], up[0] * a[1] - up[1] * a[0])
+    heading = tuple(math.cos(angle) * p + math.sin(angle) * q for p, q in zip(a, b, strict=True))
+    q = orientation(heading, up)  # type: ignore[arg-type]
+    assert q[0] >= 0 and math.isclose(sum(c * c for c in q), 1.0, abs_tol=1e-5)
+    assert _rotate(q, (1.0, 0.0, 0.0)) == pytest.approx(heading, abs=1e-5)
+    assert _rotate(q, (0.0, 0.0, 1.0)) == pytest.approx(up, abs=1e-5)
+
+
+def test_orientation_about_z_is_the_yaw() -> None:
+    for yaw in (0.0, 0.5, -1.0, 2.5, -3.0, math.pi):
+        q = orientation((math.cos(yaw), math.sin(yaw), 0.0), (0.0, 0.0, 1.0))
+        assert q == pytest.approx((math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)), abs=1e-6)
+
+
+def test_ros_path_in_a_y_up_world_turns_about_y() -> None:
+    path = CompiledPath(
+        "p.nav",
+        "map",
+        (Waypoint(1, (0.0, 0.0, 0.0), "a"), Waypoint(2, (0.0, 3.0, -2.0), "b")),
+        (),
+        (0.0, 1.0, 0.0),
+    )
+    data = json.loads(WRITERS["ros-path"](path, CONTEXT))
+    o = data["poses"][0]["pose"]["orientation"]
+    q = (o["w"], o["x"], o["y"], o["z"])
+    assert _rotate(q, (1.0, 0.0, 0.0)) == pytest.approx([0.0, 0.0, -1.0], abs=1e-5)
+    assert _rotate(q, (0.0, 0.0, 1.0)) == pytest.approx([0.0, 1.0, 0.0], abs=1e-5)
 
 
 def test_empty_path_writes_valid_files() -> None:
