@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 import json.decoder
 import json.scanner
+import re
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -30,12 +31,65 @@ _DECODER_MODULE: Any = json.decoder
 _SCANNER_MODULE: Any = json.scanner
 
 
+# A JSON scalar token, to give a span its length.
+_TOKEN = re.compile(r'"(?:[^"\\]|\\.)*"|-?[0-9][0-9.eE+-]*|true|false|null')
+
+
 class _Object(dict[str, Any]):
+    """A decoded object that knows where it starts, and where each key and value starts."""
+
     offset = 0
+    keys_at: dict[str, int]
+    values_at: dict[str, int]
 
 
 class _Array(list[Any]):
+    """A decoded list that knows where it starts and where each item starts."""
+
     offset = 0
+    items_at: list[int]
+
+
+def _members(text: str, start: int, end: int) -> list[tuple[int, int]]:
+    """(start of the key or item, start of the value) of each member of the object or array
+    `text[start:end]`, skipping strings and nested values."""
+    out: list[tuple[int, int]] = []
+    depth, i, expect = 0, start + 1, True
+    while i < end - 1:
+        char = text[i]
+        if char == '"':
+            if expect and depth == 0:
+                out.append((i, i))
+            expect = False
+            i += len(_token(text, i))
+            continue
+        if depth == 0 and char == ":" and out:
+            out[-1] = (out[-1][0], _skip_space(text, i + 1))
+        elif depth == 0 and char == ",":
+            expect = True
+        elif char in "{[":
+            if expect and depth == 0:
+                out.append((i, i))
+            depth, expect = depth + 1, False
+        elif char in "}]":
+            depth -= 1
+        elif expect and depth == 0 and not char.isspace():
+            out.append((i, i))
+            expect = False
+        i += 1
+    return out
+
+
+def _token(text: str, at: int) -> str:
+    """The scalar starting at `at`, or the one character there (`{`, `[`)."""
+    found = _TOKEN.match(text, at)
+    return found.group() if found else text[at : at + 1]
+
+
+def _skip_space(text: str, i: int) -> int:
+    while i < len(text) and text[i].isspace():
+        i += 1
+    return i
 
 
 def _positioned_loads(text: str) -> Any:
@@ -43,12 +97,18 @@ def _positioned_loads(text: str) -> Any:
         value, end = _DECODER_MODULE.JSONObject(s_and_end, *rest)
         out = _Object(value)
         out.offset = s_and_end[1] - 1
+        out.keys_at, out.values_at = {}, {}
+        for key, at in _members(text, out.offset, end):
+            # The last of duplicate keys wins, as in the decoded value.
+            name = json.loads(_token(text, key))
+            out.keys_at[name], out.values_at[name] = key, at
         return out, end
 
     def parse_array(s_and_end: tuple[str, int], *rest: Any) -> tuple[_Array, int]:
         value, end = _DECODER_MODULE.JSONArray(s_and_end, *rest)
         out = _Array(value)
         out.offset = s_and_end[1] - 1
+        out.items_at = [item for item, _ in _members(text, out.offset, end)]
         return out, end
 
     decoder: Any = json.JSONDecoder()
@@ -106,6 +166,22 @@ class _Reader:
             return None
         return self.source.span(offset, offset + 1)
 
+    def at(self, container: Any, member: str | int, *, key: bool = False) -> Span | None:
+        """The span of a member's value (or key) in `container`, else of the container."""
+        if self.source is None:
+            return None
+        if isinstance(container, _Object) and member in container.values_at:
+            offset = (container.keys_at if key else container.values_at)[str(member)]
+        elif (
+            isinstance(container, _Array)
+            and isinstance(member, int)
+            and member < len(container.items_at)
+        ):
+            offset = container.items_at[member]
+        else:
+            return self.where(container)
+        return self.source.span(offset, offset + len(_token(self.source.text, offset)))
+
     def problem(self, code: str, message: str, at: Any, label: str = "", **extra: Any) -> None:
         span = at if isinstance(at, Span) else self.where(at)
         if span is None:
@@ -128,8 +204,8 @@ class _Reader:
                 self.problem(
                     "E317",
                     f"unknown key `{key}` in the pose graph JSON",
-                    data,
-                    "in this object",
+                    self.at(data, key, key=True),
+                    "not a key of the pose graph",
                     help=suggestion_help(key, TOP_KEYS),
                 )
         keyposes = data.get("keyposes")
@@ -141,8 +217,8 @@ class _Reader:
             self.problem("E316", "pose graph has no keyposes", keyposes, "empty list")
         self.stop()
         ids, rotations, translations = [], [], []
-        for index, keypose in enumerate(keyposes):
-            checked = self._keypose(index, keypose)
+        for index in range(len(keyposes)):
+            checked = self._keypose(keyposes, index)
             if checked:
                 ids.append(checked[0])
                 rotations.append(checked[1])
@@ -166,14 +242,17 @@ class _Reader:
             source=self.path, ids=id_array, positions=positions, edges=edges, format="navlang-json"
         )
 
-    def _keypose(self, index: int, keypose: Any) -> tuple[int, Any, Any] | None:
+    def _keypose(self, keyposes: list[Any], index: int) -> tuple[int, Any, Any] | None:
+        keypose = keyposes[index]
         if not isinstance(keypose, dict):
-            self.problem("E317", f"keypose {index} must be an object", keypose)
+            self.problem("E317", f"keypose {index} must be an object", self.at(keyposes, index))
             return None
         ok = True
         ident: Any = keypose.get("id")
         if not _is_int(ident):
-            self.problem("E317", f"keypose {index} needs a whole-number `id`", keypose)
+            self.problem(
+                "E317", f"keypose {index} needs a whole-number `id`", self.at(keypose, "id")
+            )
             ok = False
         checks: list[tuple[str, Callable[[Any], bool], str]] = [
             ("R", _matrix3, "a 3x3 list of numbers"),
@@ -183,8 +262,9 @@ class _Reader:
             value = keypose.get(key)
             if not check(value):
                 name = f"`{ident}`" if _is_int(ident) else str(index)
-                at = value if isinstance(value, list) else keypose
-                self.problem("E317", f"`{key}` of keypose {name} must be {shape}", at)
+                self.problem(
+                    "E317", f"`{key}` of keypose {name} must be {shape}", self.at(keypose, key)
+                )
                 ok = False
             elif not np.isfinite(np.asarray(value, dtype=np.float64)).all():
                 self.problem("E312", f"`{key}` of keypose `{ident}` is not finite", value)
@@ -197,11 +277,11 @@ class _Reader:
             if ident not in first:
                 first[ident] = index
                 continue
-            before = self.where(keyposes[first[ident]])
+            before = self.at(keyposes[first[ident]], "id")
             self.problem(
                 "E313",
                 f"duplicate keypose id `{ident}`",
-                keyposes[index],
+                self.at(keyposes[index], "id"),
                 "defined again here",
                 secondary=[Label(before, "first defined here")] if before else [],
             )
@@ -213,14 +293,16 @@ class _Reader:
         pairs = []
         for index, edge in enumerate(edges):
             if not (isinstance(edge, list) and len(edge) == 2 and all(map(_is_int, edge))):
-                self.problem("E317", f"edge {index} must be a pair of keypose ids", edge)
+                self.problem(
+                    "E317", f"edge {index} must be a pair of keypose ids", self.at(edges, index)
+                )
                 continue
-            for end in edge:
+            for side, end in enumerate(edge):
                 if end not in known:
                     self.problem(
                         "E314",
                         f"edge {index} refers to keypose `{end}`, which is not in the pose graph",
-                        edge,
+                        self.at(edge, side),
                         "unknown keypose",
                     )
             pairs.append(edge)

@@ -323,6 +323,55 @@ def test_navlang_json_errors_have_lines(tmp_path: Path) -> None:
     ]
 
 
+def test_navlang_json_errors_point_at_the_key_or_value(tmp_path: Path) -> None:
+    def where(text: str) -> list[tuple[str, int, int, int, str]]:
+        with pytest.raises(DiagnosticError) as caught:
+            graph(tmp_path, text, "p.json")
+        out = []
+        for d in caught.value.diagnostics:
+            span = d.primary.span if d.primary else None
+            assert span is not None, d
+            out.append(
+                (
+                    d.code,
+                    span.line,
+                    span.column,
+                    span.end_column,
+                    text.splitlines()[span.line - 1][span.column - 1 : span.end_column - 1],
+                )
+            )
+        return out
+
+    assert where('{"keyposes": [], "edge": []}') == [
+        ("E317", 1, 18, 24, '"edge"'),
+        ("E316", 1, 14, 15, "["),
+    ]
+    eye = "[[1, 0, 0], [0, 1, 0], [0, 0, 1]]"
+    text = (
+        '{"keyposes": [\n'
+        f'  {{"id": 0, "R": {eye}, "t": 5}},\n'
+        f'  {{"id": 1.5, "R": {eye}, "t": [0, 0, 0]}},\n'
+        '  "loose"\n'
+        "]}\n"
+    )
+    assert where(text) == [
+        ("E317", 2, 58, 59, "5"),
+        ("E317", 3, 10, 13, "1.5"),
+        ("E317", 4, 3, 10, '"loose"'),
+    ]
+    text = (
+        '{"keyposes": [\n'
+        f'  {{"id": 0, "R": {eye}, "t": [0, 0, 0]}},\n'
+        f'  {{"t": [0, 0, 0], "R": {eye}, "id": 0}}\n'
+        '], "edges": [[0, 3], 4]}\n'
+    )
+    assert where(text) == [
+        ("E313", 3, 66, 67, "0"),
+        ("E314", 4, 18, 19, "3"),
+        ("E317", 4, 22, 23, "4"),
+    ]
+
+
 # --- detection ---
 
 
