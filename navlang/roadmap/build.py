@@ -21,6 +21,7 @@ from navlang.diagnostics import DiagnosticError, error
 from navlang.roadmap.blocks import for_blocks
 from navlang.roadmap.knn import index_dtype, nearest
 from navlang.roadmap.model import ADDED, POSE_GRAPH, Roadmap
+from navlang.world.ids import increasing, rows_of
 from navlang.world.model import OccupancyMap, RoadmapParams, World
 
 # Pose-graph entries are summed with this weight when duplicates merge: an added entry
@@ -155,7 +156,7 @@ def _validated(
     elif not np.isfinite(points).all():
         bad = int(node_ids[np.flatnonzero(~np.isfinite(points).all(axis=1))[0]])
         problems.append(f"node `{bad}` has a position that is not finite")
-    if not _increasing(node_ids):
+    if not increasing(node_ids):
         unique, counts = np.unique(node_ids, return_counts=True)
         if (counts > 1).any():
             problems.append(f"vertex id `{int(unique[counts > 1][0])}` appears more than once")
@@ -166,27 +167,11 @@ def _validated(
     return node_ids, points, pairs
 
 
-def _increasing(values: npt.NDArray[np.int64]) -> bool:
-    return bool((values[1:] > values[:-1]).all())
-
-
 def _index_pairs(
     node_ids: npt.NDArray[np.int64], pairs: npt.NDArray[np.int64], source: str | None
 ) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64]]:
     """Vertex-id pairs → index pairs (min, max)."""
-    n = node_ids.shape[0]
-    if n and node_ids[0] == 0 and node_ids[-1] == n - 1 and _increasing(node_ids):
-        # Ids 0..n-1 in order, the common case: an id is its index.
-        known = (pairs >= 0) & (pairs < n)
-        if known.all():
-            return np.minimum(pairs[:, 0], pairs[:, 1]), np.maximum(pairs[:, 0], pairs[:, 1])
-    # Files usually list vertices by increasing id: then no sort is needed.
-    order = None if _increasing(node_ids) else np.argsort(node_ids, kind="stable")
-    sorted_ids = node_ids if order is None else node_ids[order]
-    where = np.searchsorted(sorted_ids, pairs)
-    inside = where < sorted_ids.shape[0]
-    known = np.zeros(pairs.shape, dtype=bool)
-    known[inside] = sorted_ids[where[inside]] == pairs[inside]
+    index, known = rows_of(node_ids, pairs)
     if not known.all():
         bad = int(pairs[~known][0])
         raise DiagnosticError(
@@ -198,7 +183,6 @@ def _index_pairs(
                 )
             ]
         )
-    index = where if order is None else order[where]
     return np.minimum(index[:, 0], index[:, 1]), np.maximum(index[:, 0], index[:, 1])
 
 

@@ -26,13 +26,20 @@ from navlang.roadmap.model import Roadmap
 from navlang.world.model import World
 
 FORMAT = "navlang.roadmap-cache/1"
-# The modules whose code decides the roadmap's arrays.
-_CODE = ("blocks.py", "build.py", "collision.py", "knn.py", "model.py")
+# The modules whose code decides the roadmap's arrays, relative to the navlang package.
+_CODE = (
+    "roadmap/blocks.py",
+    "roadmap/build.py",
+    "roadmap/collision.py",
+    "roadmap/knn.py",
+    "roadmap/model.py",
+    "world/ids.py",
+)
 _ARRAYS = ("indptr", "indices", "weights", "kinds")
 
 
 def _code_digest() -> bytes:
-    folder = Path(__file__).resolve().parent
+    folder = Path(__file__).resolve().parent.parent
     digest = hashlib.sha256()
     for name in _CODE:
         digest.update(name.encode())

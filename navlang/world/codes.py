@@ -106,6 +106,16 @@ CODES: dict[str, CodeDoc] = {
         "along a breadth-first tree; each further part of the graph starts again at the origin.",
         "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 5 6 1 0 0 1 0 0 1 0 1",
     ),
+    "W313": CodeDoc(
+        "a pose-graph vertex is far from all its neighbours",
+        "Every pose-graph edge of the vertex is over 1000 times the graph's median edge "
+        "length. Real pose graphs stay within a few hundred times (the public datasets reach "
+        "350x); a vertex this far off is almost always a mistyped coordinate, and every path "
+        "through it is that long. The note lists the vertices and how far each one's nearest "
+        "neighbour is. A single long edge between otherwise ordinary vertices (a loop closure) "
+        "is not reported.",
+        "VERTEX_SE2 20 14100000.967651 3.1 0.0   # 14.967651 with digits slipped in",
+    ),
     # --- occupancy maps: E320-E329, W320 ---
     "E320": CodeDoc(
         "map YAML is not valid",

@@ -17,8 +17,10 @@ import numpy as np
 
 from navlang.diagnostics import Diagnostic, DiagnosticError, Sink, error
 from navlang.world.config import load_config, value_span
+from navlang.world.files import display_name
 from navlang.world.landmarks import LandmarkEntry, LandmarkFile, read_landmark_file
 from navlang.world.model import Landmark, OccupancyMap, PoseGraph, Rig, World, WorldConfig
+from navlang.world.plausible import far_vertices
 
 UP_VECTORS = {
     "z": (0.0, 0.0, 1.0),
@@ -88,6 +90,9 @@ def _load(config: WorldConfig) -> World:
     sink.raise_if_errors()
     assert posegraph is not None
     warnings.extend(posegraph.warnings)
+    far = far_vertices(posegraph, display_name(config.posegraph))
+    if far is not None:
+        warnings.append(far)
     if grid_map is not None:
         warnings.extend(grid_map.warnings)
     framed = dataclasses.replace(
