@@ -31,51 +31,47 @@ _DECODER_MODULE: Any = json.decoder
 _SCANNER_MODULE: Any = json.scanner
 
 
-# A JSON scalar token, to give a span its length.
+# A JSON scalar token, to give a span its length; and the characters that give JSON its shape.
 _TOKEN = re.compile(r'"(?:[^"\\]|\\.)*"|-?[0-9][0-9.eE+-]*|true|false|null')
+_STRUCTURE = re.compile(r'["{}\[\],:]')
 
 
 class _Object(dict[str, Any]):
-    """A decoded object that knows where it starts, and where each key and value starts."""
-
     offset = 0
-    keys_at: dict[str, int]
-    values_at: dict[str, int]
 
 
 class _Array(list[Any]):
-    """A decoded list that knows where it starts and where each item starts."""
-
     offset = 0
-    items_at: list[int]
 
 
-def _members(text: str, start: int, end: int) -> list[tuple[int, int]]:
+def _members(text: str, start: int) -> list[tuple[int, int]]:
     """(start of the key or item, start of the value) of each member of the object or array
-    `text[start:end]`, skipping strings and nested values."""
+    whose `{` or `[` is at `start`. Strings are skipped whole; only the characters that give
+    JSON its shape are looked at one by one."""
     out: list[tuple[int, int]] = []
-    depth, i, expect = 0, start + 1, True
-    while i < end - 1:
+    depth = 0
+    i = start
+    while (found := _STRUCTURE.search(text, i)) is not None:
+        i = found.start()
         char = text[i]
         if char == '"':
-            if expect and depth == 0:
-                out.append((i, i))
-            expect = False
             i += len(_token(text, i))
             continue
-        if depth == 0 and char == ":" and out:
-            out[-1] = (out[-1][0], _skip_space(text, i + 1))
-        elif depth == 0 and char == ",":
-            expect = True
-        elif char in "{[":
-            if expect and depth == 0:
-                out.append((i, i))
-            depth, expect = depth + 1, False
+        if char in "{[":
+            depth += 1
+            if depth == 1:
+                first = _skip_space(text, i + 1)
+                if text[first : first + 1] not in ("}", "]"):
+                    out.append((first, first))
         elif char in "}]":
             depth -= 1
-        elif expect and depth == 0 and not char.isspace():
-            out.append((i, i))
-            expect = False
+            if depth == 0:
+                break
+        elif depth == 1 and char == ",":
+            begin = _skip_space(text, i + 1)
+            out.append((begin, begin))
+        elif depth == 1 and char == ":":
+            out[-1] = (out[-1][0], _skip_space(text, i + 1))
         i += 1
     return out
 
@@ -97,18 +93,12 @@ def _positioned_loads(text: str) -> Any:
         value, end = _DECODER_MODULE.JSONObject(s_and_end, *rest)
         out = _Object(value)
         out.offset = s_and_end[1] - 1
-        out.keys_at, out.values_at = {}, {}
-        for key, at in _members(text, out.offset, end):
-            # The last of duplicate keys wins, as in the decoded value.
-            name = json.loads(_token(text, key))
-            out.keys_at[name], out.values_at[name] = key, at
         return out, end
 
     def parse_array(s_and_end: tuple[str, int], *rest: Any) -> tuple[_Array, int]:
         value, end = _DECODER_MODULE.JSONArray(s_and_end, *rest)
         out = _Array(value)
         out.offset = s_and_end[1] - 1
-        out.items_at = [item for item, _ in _members(text, out.offset, end)]
         return out, end
 
     decoder: Any = json.JSONDecoder()
@@ -159,6 +149,7 @@ class _Reader:
         self.display = display
         self.source = source
         self.problems: list[Diagnostic] = []
+        self.members: dict[int, list[tuple[int, int]]] = {}
 
     def where(self, value: Any) -> Span | None:
         offset = getattr(value, "offset", None)
@@ -168,19 +159,23 @@ class _Reader:
 
     def at(self, container: Any, member: str | int, *, key: bool = False) -> Span | None:
         """The span of a member's value (or key) in `container`, else of the container."""
-        if self.source is None:
-            return None
-        if isinstance(container, _Object) and member in container.values_at:
-            offset = (container.keys_at if key else container.values_at)[str(member)]
-        elif (
-            isinstance(container, _Array)
-            and isinstance(member, int)
-            and member < len(container.items_at)
-        ):
-            offset = container.items_at[member]
-        else:
+        if self.source is None or not isinstance(container, _Object | _Array):
             return self.where(container)
-        return self.source.span(offset, offset + len(_token(self.source.text, offset)))
+        text = self.source.text
+        if container.offset not in self.members:  # a list with many bad items is read once
+            self.members[container.offset] = _members(text, container.offset)
+        members = self.members[container.offset]
+        offset = None
+        if isinstance(container, _Array) and isinstance(member, int) and member < len(members):
+            offset = members[member][0]
+        elif isinstance(container, _Object):
+            # The last of duplicate keys wins, as in the decoded value.
+            found = {json.loads(_token(text, k)): (k, v) for k, v in members}
+            if member in found:
+                offset = found[str(member)][0 if key else 1]
+        if offset is None:
+            return self.where(container)
+        return self.source.span(offset, offset + len(_token(text, offset)))
 
     def problem(self, code: str, message: str, at: Any, label: str = "", **extra: Any) -> None:
         span = at if isinstance(at, Span) else self.where(at)

@@ -8,7 +8,7 @@ from typing import Any
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from navlang.world.posejson import _Array, _Object, _positioned_loads, _token
+from navlang.world.posejson import _Array, _members, _Object, _positioned_loads, _token
 
 SCALARS = (
     st.none()
@@ -24,13 +24,14 @@ VALUES = st.recursive(
 
 def _check(value: Any, text: str) -> None:
     if isinstance(value, _Object):
-        assert set(value.keys_at) == set(value) == set(value.values_at)
-        for key, item in value.items():
-            assert json.loads(_token(text, value.keys_at[key])) == key
-            _check_at(item, text, value.values_at[key])
+        members = _members(text, value.offset)
+        assert [json.loads(_token(text, key)) for key, _ in members] == list(value)
+        for (_, at), item in zip(members, value.values(), strict=True):
+            _check_at(item, text, at)
     elif isinstance(value, _Array):
-        assert len(value.items_at) == len(value)
-        for at, item in zip(value.items_at, value, strict=True):
+        members = _members(text, value.offset)
+        assert len(members) == len(value)
+        for (at, _), item in zip(members, value, strict=True):
             _check_at(item, text, at)
 
 
