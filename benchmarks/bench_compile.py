@@ -49,7 +49,8 @@ from navlang.lang.pipeline import front_end
 from navlang.roadmap.build import build_from_arrays, build_roadmap
 from navlang.roadmap.model import Roadmap
 from navlang.source import SourceFile
-from navlang.world.model import Landmark, PoseGraph, RoadmapParams, World, WorldConfig
+from navlang.world.model import Landmark, PoseGraph, World
+from navlang.world.settings import RoadmapParams, WorldConfig
 
 FULL_SIZE = 1_000_000
 PARAMS = RoadmapParams(k=5, radius=1.5, collision_check=False)

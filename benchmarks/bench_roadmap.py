@@ -39,7 +39,7 @@ from worlds import BenchWorld, random_walk_world
 
 from navlang.roadmap.build import KD_TREE_OPTIONS, build_from_arrays
 from navlang.roadmap.model import Roadmap
-from navlang.world.model import RoadmapParams
+from navlang.world.settings import RoadmapParams
 
 K = 5
 RADIUS = 1.5

@@ -30,7 +30,8 @@ if TYPE_CHECKING:
     from navlang.lang.motion import MotionGraph
     from navlang.lang.names import LandmarkTable
     from navlang.roadmap.model import Roadmap
-    from navlang.world.model import World, WorldConfig
+    from navlang.world.model import World
+    from navlang.world.settings import WorldConfig
 
 FORMATS = ("json", "csv", "geojson", "nav2-yaml", "ros-path")
 

@@ -16,7 +16,7 @@ from navlang.report import Sources
 
 if TYPE_CHECKING:
     from navlang.pano.keyframe import Keyframe
-    from navlang.world.model import WorldConfig
+    from navlang.world.settings import WorldConfig
 
 LIST_KEYS = ("name", "label", "keyframe", "camera", "bbox", "node", "component")
 

@@ -9,7 +9,7 @@ from pathlib import Path
 from navlang.cli.common import EXIT_OK, UsageError, add_common, emit, write_atomic
 from navlang.cli.worlds import add_world_option, world_near
 from navlang.diagnostics import DiagnosticError
-from navlang.world.model import WorldConfig
+from navlang.world.settings import WorldConfig
 
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg")
 # Beyond these the tables and temporaries need gigabytes.

@@ -25,7 +25,8 @@ from navlang.lang.motion import Edge, Kind, MotionGraph, Node
 from navlang.roadmap.components import components
 from navlang.roadmap.model import Roadmap
 from navlang.roadmap.search import Route, edge_entries, incident_entries, shortest_path, within
-from navlang.world.model import TurnParams, World
+from navlang.world.model import World
+from navlang.world.settings import TurnParams
 
 IntArray = npt.NDArray[np.int64]
 

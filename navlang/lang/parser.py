@@ -10,7 +10,9 @@ by `max_depth` (its own diagnostic).
 
 from __future__ import annotations
 
+import gc
 from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 from navlang.diagnostics import Diagnostic, error, suggestion_help
@@ -56,12 +58,27 @@ class Parsed:
 
 
 def parse(source: SourceFile, *, max_depth: int = 200) -> Parsed:
-    parser = lark_parser()
+    with without_gc():
+        parser = lark_parser()
+        try:
+            tree = parser.parse(source.text)
+        except UnexpectedInput:
+            return Parsed(None, tuple(_Recovery(source, max_depth).run()))
+        return _Builder(source, max_depth).build(tree)
+
+
+@contextmanager
+def without_gc() -> Iterator[None]:
+    """The cyclic garbage collector paused. Parsing allocates several objects per token
+    (tokens, trees, spans, nodes), none of them in cycles, and the collector's passes over the
+    growing heap took half the time of parsing a large program."""
+    enabled = gc.isenabled()
+    gc.disable()
     try:
-        tree = parser.parse(source.text)
-    except UnexpectedInput:
-        return Parsed(None, tuple(_Recovery(source, max_depth).run()))
-    return _Builder(source, max_depth).build(tree)
+        yield
+    finally:
+        if enabled:
+            gc.enable()
 
 
 def normalise_number(text: str) -> str:

@@ -10,7 +10,7 @@ from navlang.lang.checks import check_structure
 from navlang.lang.lower import lower, unused_edits
 from navlang.lang.motion import MotionGraph
 from navlang.lang.names import LandmarkTable, resolve
-from navlang.lang.parser import parse
+from navlang.lang.parser import parse, without_gc
 from navlang.lang.reader import MAX_BYTES, too_large
 from navlang.source import SourceFile
 
@@ -33,6 +33,17 @@ def front_end(
     max_steps: int = 100_000,
     max_depth: int = 200,
     max_bytes: int = MAX_BYTES,
+) -> FrontEnd:
+    with without_gc():
+        return _front_end(source, landmarks, max_steps, max_depth, max_bytes)
+
+
+def _front_end(
+    source: SourceFile,
+    landmarks: LandmarkTable | None,
+    max_steps: int,
+    max_depth: int,
+    max_bytes: int,
 ) -> FrontEnd:
     sink = Sink(limit=10**9)
     if too_big(source.text, max_bytes):

@@ -14,8 +14,9 @@ from navlang.pano import images as img
 from navlang.pano import maps as tables
 from navlang.pano.stitch import sample
 from navlang.pano.view import resize_panorama, sample_panorama
-from navlang.world.model import Rig, WorldConfig
+from navlang.world.model import Rig
 from navlang.world.rig import load_rig
+from navlang.world.settings import WorldConfig
 
 Image = npt.NDArray[Any]
 

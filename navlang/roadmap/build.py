@@ -22,7 +22,8 @@ from navlang.roadmap.blocks import for_blocks
 from navlang.roadmap.knn import index_dtype, nearest
 from navlang.roadmap.model import ADDED, POSE_GRAPH, Roadmap
 from navlang.world.ids import increasing, rows_of
-from navlang.world.model import OccupancyMap, RoadmapParams, World
+from navlang.world.model import OccupancyMap, World
+from navlang.world.settings import RoadmapParams
 
 # Pose-graph entries are summed with this weight when duplicates merge: an added entry
 # appears at most twice (from both ends' queries), so any sum >= it marks a pose-graph edge.

@@ -26,7 +26,8 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from navlang.world.model import OccupancyMap, RoadmapParams
+from navlang.world.model import OccupancyMap
+from navlang.world.settings import RoadmapParams
 
 _EPS = 1e-9
 _OCCUPIED = 100

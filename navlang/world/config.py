@@ -18,7 +18,7 @@ from typing import Any
 from navlang.diagnostics import Diagnostic, DiagnosticError, Sink, error, suggestion_help
 from navlang.source import SourceFile, Span
 from navlang.world.files import display_name, read_text
-from navlang.world.model import RoadmapParams, TurnParams, WorldConfig
+from navlang.world.settings import RoadmapParams, TurnParams, WorldConfig
 
 POSEGRAPH_FORMATS = ("auto", "g2o", "tum", "kitti", "navlang-json")
 UP_AXES = ("z", "-z", "y", "-y", "x", "-x")

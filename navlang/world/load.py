@@ -19,8 +19,9 @@ from navlang.diagnostics import Diagnostic, DiagnosticError, Sink, error
 from navlang.world.config import load_config, value_span
 from navlang.world.files import display_name
 from navlang.world.landmarks import LandmarkEntry, LandmarkFile, read_landmark_file
-from navlang.world.model import Landmark, OccupancyMap, PoseGraph, Rig, World, WorldConfig
+from navlang.world.model import Landmark, OccupancyMap, PoseGraph, Rig, World
 from navlang.world.plausible import far_vertices
+from navlang.world.settings import WorldConfig
 
 UP_VECTORS = {
     "z": (0.0, 0.0, 1.0),

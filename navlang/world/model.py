@@ -11,49 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from navlang.diagnostics import Diagnostic
-
-
-@dataclass(frozen=True)
-class RoadmapParams:
-    k: int = 5
-    radius: float = 1.5
-    collision_check: bool = True
-    robot_radius: float = 0.0
-    unknown_is_obstacle: bool = False
-
-
-@dataclass(frozen=True)
-class TurnParams:
-    min_angle: float = 30.0
-    max_angle: float = 150.0
-
-
-@dataclass(frozen=True)
-class WorldConfig:
-    """`world.toml`, with every path resolved against the file's folder."""
-
-    path: Path
-    posegraph: Path
-    posegraph_format: str = "auto"
-    map: Path | None = None
-    landmarks: Path | None = None
-    rig: Path | None = None
-    keyframes: Path | None = None
-    keyframes_are_panoramas: bool = False
-    up: str = "z"
-    map_from_world: tuple[tuple[float, ...], ...] = (
-        (1.0, 0.0, 0.0, 0.0),
-        (0.0, 1.0, 0.0, 0.0),
-        (0.0, 0.0, 1.0, 0.0),
-        (0.0, 0.0, 0.0, 1.0),
-    )
-    frame: str = "map"
-    roadmap: RoadmapParams = field(default_factory=RoadmapParams)
-    turns: TurnParams = field(default_factory=TurnParams)
-
-    @property
-    def folder(self) -> Path:
-        return self.path.parent
+from navlang.world.settings import WorldConfig
 
 
 @dataclass(frozen=True)

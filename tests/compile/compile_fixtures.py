@@ -12,7 +12,8 @@ import numpy as np
 from navlang.lang.motion import Condition, Edge, Kind, MotionGraph, Node, Op
 from navlang.roadmap.model import Roadmap
 from navlang.source import Span
-from navlang.world.model import Landmark, PoseGraph, TurnParams, World, WorldConfig
+from navlang.world.model import Landmark, PoseGraph, World
+from navlang.world.settings import TurnParams, WorldConfig
 
 PROGRAM = "prog.nav"
 

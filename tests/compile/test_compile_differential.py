@@ -28,7 +28,7 @@ from navlang.compile.execute import StartFrom, execute
 from navlang.compile.turns import turn_angle
 from navlang.lang.pipeline import front_end
 from navlang.source import SourceFile
-from navlang.world.model import TurnParams
+from navlang.world.settings import TurnParams
 
 NAMES = ("a", "b", "c", "d")
 name = st.sampled_from(NAMES)

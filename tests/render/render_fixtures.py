@@ -10,8 +10,9 @@ import numpy as np
 from navlang.compile.path import CompiledPath, Segment, Waypoint
 from navlang.roadmap.build import build_from_arrays
 from navlang.roadmap.model import Roadmap
-from navlang.world.model import Landmark, OccupancyMap, PoseGraph, RoadmapParams, World, WorldConfig
+from navlang.world.model import Landmark, OccupancyMap, PoseGraph, World
 from navlang.world.occupancy import world_to_cell
+from navlang.world.settings import RoadmapParams, WorldConfig
 
 RESOLUTION = 0.1
 YAW = 0.3

@@ -21,7 +21,8 @@ from navlang.render.scene import Line, Scene, Text
 from navlang.render.svg import number, render_svg
 from navlang.roadmap.build import build_from_arrays
 from navlang.source import Span
-from navlang.world.model import OccupancyMap, PoseGraph, RoadmapParams
+from navlang.world.model import OccupancyMap, PoseGraph
+from navlang.world.settings import RoadmapParams
 
 
 def _scene(**kwargs: object) -> Scene:

@@ -13,7 +13,7 @@ from navlang.diagnostics import DiagnosticError
 from navlang.roadmap.build import build_from_arrays
 from navlang.roadmap.knn import nearest
 from navlang.roadmap.model import Roadmap
-from navlang.world.model import RoadmapParams
+from navlang.world.settings import RoadmapParams
 
 
 def compare(ids, positions, edges, k, radius) -> Roadmap:

@@ -17,7 +17,8 @@ from navlang.roadmap.collision import (
     obstacles,
     segments_blocked,
 )
-from navlang.world.model import OccupancyMap, RoadmapParams
+from navlang.world.model import OccupancyMap
+from navlang.world.settings import RoadmapParams
 
 
 def occupancy(grid: np.ndarray, resolution: float = 1.0, origin=(0.0, 0.0, 0.0)) -> OccupancyMap:

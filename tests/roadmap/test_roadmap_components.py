@@ -6,7 +6,7 @@ import numpy as np
 
 from navlang.roadmap.build import build_from_arrays
 from navlang.roadmap.components import components
-from navlang.world.model import RoadmapParams
+from navlang.world.settings import RoadmapParams
 
 
 def test_numbered_by_smallest_id() -> None:

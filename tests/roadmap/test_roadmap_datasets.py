@@ -7,7 +7,7 @@ import pytest
 from roadmap_reference import check_csr, edge_set, read_g2o, reference_roadmap, roadmap_edges
 
 from navlang.roadmap.build import build_from_arrays
-from navlang.world.model import RoadmapParams
+from navlang.world.settings import RoadmapParams
 
 # Every graph with vertex lines and up to a few thousand of them (the reference is quadratic);
 # CSAIL has no vertex lines (positions come from the world loader's chaining).

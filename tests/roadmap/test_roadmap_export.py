@@ -11,7 +11,7 @@ from navlang.diagnostics import DiagnosticError
 from navlang.roadmap.build import build_from_arrays
 from navlang.roadmap.export import DOT_MAX_NODES, dot, nav2_geojson, too_big_for_dot
 from navlang.roadmap.report import report_warnings
-from navlang.world.model import RoadmapParams
+from navlang.world.settings import RoadmapParams
 
 
 def small(ids):

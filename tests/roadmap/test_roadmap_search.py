@@ -16,7 +16,7 @@ from navlang.roadmap.search import (
     shortest_path,
     within,
 )
-from navlang.world.model import RoadmapParams
+from navlang.world.settings import RoadmapParams
 
 
 def random_roadmap(seed: int, n: int, spread: float = 4.0) -> Roadmap:
