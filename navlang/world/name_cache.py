@@ -31,8 +31,7 @@ def landmark_names(path: Path) -> tuple[str, dict[str, Span]]:
     """(display name, name -> span of the name) in file order; raises `DiagnosticError`."""
     display = display_name(path)
     text = read_text(path, display)
-    entry = _entry_path(path)
-    key = {"format": FORMAT, "file": str(path.resolve()), "code": _code_digest(), "text": text}
+    entry, key = _entry(path, text)
     cached = _load(entry, key, display) if entry else None
     if cached is not None:
         return display, cached
@@ -57,12 +56,20 @@ def cache_dir() -> Path | None:
     return Path(base, "navlang")
 
 
-def _entry_path(path: Path) -> Path | None:
+def _entry(path: Path, text: str) -> tuple[Path | None, dict[str, str]]:
+    """Where the names of `path` are kept, and what the entry must repeat to be used. No place
+    when caching is off or the reader's code cannot be read (an install without sources)."""
     folder = cache_dir()
     if folder is None:
-        return None
+        return None, {}
+    try:
+        code = _code_digest()
+    except OSError:
+        return None, {}
+    resolved = str(path.resolve())
     # A name per file, not a proof: the entry repeats the file's full path and text.
-    return folder / f"landmarks-{zlib.crc32(str(path.resolve()).encode()):08x}.json"
+    entry = folder / f"landmarks-{zlib.crc32(resolved.encode()):08x}.json"
+    return entry, {"format": FORMAT, "file": resolved, "code": code, "text": text}
 
 
 def _code_digest() -> str:

@@ -92,6 +92,17 @@ def test_edited_reader_code_is_not_trusted(
     assert calls == [landmark_file]
 
 
+def test_without_the_readers_source_nothing_is_cached(
+    cache: Path, landmark_file: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    def unreadable() -> str:
+        raise FileNotFoundError("landmarks.py")
+
+    monkeypatch.setattr(name_cache, "_code_digest", unreadable)
+    assert "door" in landmark_names(landmark_file)[1]
+    assert not cache.exists()
+
+
 def test_a_file_with_problems_is_never_cached(cache: Path, landmark_file: Path) -> None:
     landmark_file.write_text(GOOD + "  door:\n    keyframe: 1\n", encoding="utf-8")
     for _ in range(2):
