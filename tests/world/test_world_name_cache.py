@@ -133,16 +133,8 @@ def test_a_damaged_entry_is_read_around_and_rewritten(
         assert damage != entry.read_text(encoding="utf-8")
     entry.write_bytes(damage.encode("utf-8", "surrogateescape"))
     assert landmark_names(landmark_file) == expected
-    assert name_cache._load(entry, _key(landmark_file), expected[0]) == expected[1]
-
-
-def _key(path: Path) -> dict[str, str]:
-    return {
-        "format": name_cache.FORMAT,
-        "file": str(path.resolve()),
-        "code": name_cache._code_digest(),
-        "text": path.read_text(encoding="utf-8"),
-    }
+    key = name_cache._entry(landmark_file, landmark_file.read_text(encoding="utf-8"))[1]
+    assert name_cache._load(entry, key, expected[0]) == expected[1]
 
 
 def test_an_unwritable_or_disabled_cache_still_reads(
