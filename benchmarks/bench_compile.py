@@ -227,8 +227,21 @@ def short_program(bench: Any) -> tuple[str, dict[str, int]]:
     return text, marks
 
 
-def one_call(tmp: Path, bench: Any, count: int, seed: int) -> tuple[str, bool]:
+def timed_compile(programs: Path, out: Path) -> float:
+    """Seconds of one in-process `navlang compile PROGRAMS --out-dir OUT` (which must succeed)."""
     from navlang.cli import main as cli_main
+
+    gc.collect()
+    t0 = time.perf_counter()
+    with contextlib.redirect_stdout(io.StringIO()):
+        code = cli_main(["compile", str(programs), "--out-dir", str(out)])
+    elapsed = time.perf_counter() - t0
+    if code != 0:
+        raise SystemExit(f"navlang compile failed with exit code {code}")
+    return elapsed
+
+
+def one_call(tmp: Path, bench: Any, count: int, seed: int) -> tuple[str, bool]:
     from navlang.world.config import load_config
     from navlang.world.load import load_world
 
@@ -255,13 +268,7 @@ def one_call(tmp: Path, bench: Any, count: int, seed: int) -> tuple[str, bool]:
         execute(g, loaded, roadmap)
         total_search += time.perf_counter() - t0
 
-    gc.collect()
-    t0 = time.perf_counter()
-    with contextlib.redirect_stdout(io.StringIO()):
-        code = cli_main(["compile", str(programs), "--out-dir", str(tmp / "out")])
-    call = time.perf_counter() - t0
-    if code != 0:
-        raise SystemExit(f"navlang compile failed with exit code {code}")
+    call = timed_compile(programs, tmp / "out")
     baseline = load + total_search
     ratio = call / baseline
     ok = ratio <= 1.2

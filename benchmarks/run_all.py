@@ -27,9 +27,7 @@ is judged (PASS/FAIL) at that size only; at other sizes the same comparison is p
 from __future__ import annotations
 
 import argparse
-import contextlib
 import gc
-import io
 import os
 import platform
 import shutil
@@ -409,7 +407,6 @@ def stage_processes(report: Report, folder: Path, runs: int, warm: bool = True) 
 def stage_batch(
     report: Report, folder: Path, bench: BenchWorld, count: int, repeat: int, seed: int
 ) -> None:
-    from navlang.cli import main as cli_main
     from navlang.world.config import load_config
     from navlang.world.load import load_world
 
@@ -442,14 +439,7 @@ def stage_batch(
         programs.mkdir()
         for i, text in enumerate(texts):
             (programs / f"p{i:03d}.nav").write_text(text, encoding="utf-8")
-        gc.collect()
-        t0 = time.perf_counter()
-        with contextlib.redirect_stdout(io.StringIO()):
-            code = cli_main(["compile", str(programs), "--out-dir", str(copy / "out")])
-        elapsed = time.perf_counter() - t0
-        if code != 0:
-            raise SystemExit(f"navlang compile failed with exit code {code}")
-        return elapsed
+        return bench_compile.timed_compile(programs, copy / "out")
 
     loads, searches, calls = [], [], []
     for r in range(repeat):
