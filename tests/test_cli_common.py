@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from navlang.cli.common import UsageError, write_atomic
+from navlang.files import WriteError, write_atomic
 
 
 def test_written_file_has_the_mode_a_plain_open_gives(tmp_path: Path) -> None:
@@ -24,6 +24,6 @@ def test_written_file_has_the_mode_a_plain_open_gives(tmp_path: Path) -> None:
 def test_a_failed_write_is_a_usage_error_and_leaves_no_temporary(tmp_path: Path) -> None:
     blocker = tmp_path / "file"
     blocker.write_text("x")
-    with pytest.raises(UsageError, match="cannot write"):
+    with pytest.raises(WriteError, match="cannot write"):
         write_atomic(blocker / "inside.json", "{}")
     assert [p.name for p in tmp_path.iterdir()] == ["file"]

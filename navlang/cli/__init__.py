@@ -12,6 +12,7 @@ import sys
 from collections.abc import Sequence
 
 from navlang.cli.common import EXIT_USAGE, UsageError, internal_error
+from navlang.files import WriteError
 
 # One module per subcommand, in the order `navlang --help` lists them.
 COMMANDS = (
@@ -48,7 +49,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser(command).parse_args(argv)
     try:
         code: int = args.run(args)
-    except UsageError as exc:
+    except (UsageError, WriteError) as exc:
         print(f"navlang: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
     except KeyboardInterrupt:

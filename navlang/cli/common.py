@@ -1,9 +1,8 @@
-"""Shared command-line plumbing: common options, diagnostic output, exit codes, atomic writes."""
+"""Shared command-line plumbing: common options, diagnostic output, exit codes."""
 
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from collections.abc import Iterable
 from pathlib import Path
@@ -108,37 +107,6 @@ def existing_path(text: str) -> Path:
     if not path.exists():
         raise UsageError(f"no such file or folder: {text}")
     return path
-
-
-def write_atomic(path: Path, data: bytes | str) -> None:
-    """Write via a temporary file in the same folder and rename, so a reader (or a crash)
-    never sees a half-written file. A failed write is a usage/I-O error (exit 2)."""
-    import tempfile  # with shutil, bz2, lzma and random: a few ms `navlang check` never needs
-
-    payload = data.encode("utf-8") if isinstance(data, str) else data
-    directory = path.parent if str(path.parent) else Path(".")
-    try:
-        directory.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=directory)
-        try:
-            # mkstemp makes the file private; give it the mode a plain open() would have.
-            os.fchmod(fd, 0o666 & ~_umask())
-            with os.fdopen(fd, "wb") as handle:
-                handle.write(payload)
-                handle.flush()
-                os.fsync(handle.fileno())
-            os.replace(tmp, path)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
-    except OSError as exc:
-        raise UsageError(f"cannot write {path}: {exc.strerror or exc}") from exc
-
-
-def _umask() -> int:
-    current = os.umask(0)
-    os.umask(current)
-    return current
 
 
 def internal_error(debug: bool) -> int:

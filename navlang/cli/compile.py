@@ -18,10 +18,10 @@ from navlang.cli.common import (
     add_budgets,
     add_common,
     emit,
-    write_atomic,
 )
 from navlang.cli.worlds import add_world_option, landmark_table, world_argument, world_near
 from navlang.diagnostics import Diagnostic, DiagnosticError, error
+from navlang.files import write_atomic
 from navlang.report import Sources
 
 if TYPE_CHECKING:

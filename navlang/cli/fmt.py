@@ -7,8 +7,9 @@ import difflib
 import sys
 
 from navlang.cli.check import program_paths, read_program
-from navlang.cli.common import EXIT_INPUT, add_common, emit, write_atomic
+from navlang.cli.common import EXIT_INPUT, add_common, emit
 from navlang.diagnostics import Diagnostic, DiagnosticError, error
+from navlang.files import write_atomic
 from navlang.report import Sources
 
 

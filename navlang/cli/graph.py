@@ -9,10 +9,11 @@ import sys
 from pathlib import Path
 
 from navlang.cli.check import Landmarks, add_program_options, read_program
-from navlang.cli.common import EXIT_OK, add_common, emit, existing_path, write_atomic
+from navlang.cli.common import EXIT_OK, add_common, emit, existing_path
 from navlang.cli.render import SUFFIXES as PICTURES
 from navlang.cli.render import write_graph_picture
 from navlang.diagnostics import DiagnosticError
+from navlang.files import write_atomic
 from navlang.report import Sources
 
 FORMATS = ("json", "dot")

@@ -8,10 +8,11 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from navlang.cli.common import EXIT_OK, UsageError, add_common, emit, write_atomic
+from navlang.cli.common import EXIT_OK, UsageError, add_common, emit
 from navlang.cli.pano import output_path, panorama_width, world_config
 from navlang.cli.worlds import add_world_option
 from navlang.diagnostics import Diagnostic, DiagnosticError, error, suggestion_help
+from navlang.files import write_atomic
 from navlang.report import Sources
 
 if TYPE_CHECKING:

@@ -6,9 +6,10 @@ import argparse
 import math
 from pathlib import Path
 
-from navlang.cli.common import EXIT_OK, UsageError, add_common, emit, write_atomic
+from navlang.cli.common import EXIT_OK, UsageError, add_common, emit
 from navlang.cli.worlds import add_world_option, world_near
 from navlang.diagnostics import DiagnosticError
+from navlang.files import write_atomic
 from navlang.world.settings import WorldConfig
 
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg")

@@ -18,10 +18,10 @@ from navlang.cli.common import (
     add_common,
     emit,
     existing_path,
-    write_atomic,
 )
 from navlang.cli.worlds import add_world_option
 from navlang.diagnostics import Diagnostic, Severity
+from navlang.files import write_atomic
 
 if TYPE_CHECKING:
     from navlang.cli.compile import Session

@@ -21,10 +21,10 @@ from navlang.cli.common import (
     UsageError,
     add_common,
     emit,
-    write_atomic,
 )
 from navlang.cli.worlds import add_world_option, world_near
 from navlang.diagnostics import Diagnostic, DiagnosticError, error
+from navlang.files import WriteError, write_atomic
 
 if TYPE_CHECKING:
     from navlang.roadmap.model import Roadmap
@@ -136,7 +136,7 @@ def roadmap_for(world: World, cache: Path | None, progress: Progress | None = No
         if progress is not None:
             progress.close()
     if entry is not None:
-        with contextlib.suppress(UsageError):  # a cache that cannot be written is no cache
+        with contextlib.suppress(WriteError):  # a cache that cannot be written is no cache
             write_atomic(entry, encode(roadmap, key))
     return roadmap
 

@@ -19,11 +19,11 @@ from navlang.cli.common import (
     EXIT_OK,
     add_budgets,
     add_common,
-    write_atomic,
 )
 from navlang.cli.compile import Session, find_programs, relative
 from navlang.cli.worlds import add_world_option
 from navlang.diagnostics import Diagnostic, Label, Sink
+from navlang.files import write_atomic
 from navlang.report import Sources, render, summary_line
 from navlang.source import SourceFile
 

@@ -8,7 +8,8 @@ import sys
 from pathlib import Path
 from typing import Any, Literal
 
-from navlang.cli.common import EXIT_OK, UsageError, add_common, write_atomic
+from navlang.cli.common import EXIT_OK, UsageError, add_common
+from navlang.files import write_atomic
 
 KINDS = ("office", "garage")
 
