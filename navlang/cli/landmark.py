@@ -5,17 +5,17 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from navlang.cli.common import EXIT_OK, UsageError, add_common, emit
 from navlang.cli.pano import output_path, panorama_width, world_config
 from navlang.cli.worlds import add_world_option
-from navlang.diagnostics import Diagnostic, DiagnosticError, error, suggestion_help
+from navlang.diagnostics import DiagnosticError, error, suggestion_help
 from navlang.files import write_atomic
 from navlang.report import Sources
 
 if TYPE_CHECKING:
+    from navlang.pano.declare import Located
     from navlang.pano.keyframe import Keyframe
     from navlang.world.settings import WorldConfig
 
@@ -81,27 +81,10 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     show.set_defaults(run=run_show)
 
 
-def _landmark_file(config: WorldConfig) -> Path:
-    if config.landmarks is None:
-        raise DiagnosticError(
-            [
-                error(
-                    "E605",
-                    "the world has no landmark file",
-                    file=config.path.as_posix(),
-                    help='add `landmarks = "landmarks.yaml"` to `world.toml`',
-                )
-            ]
-        )
-    path: Path = config.landmarks
-    return path
-
-
-def _locate(
-    args: argparse.Namespace, keyframe: Keyframe
-) -> tuple[dict[str, Any], Any, list[Diagnostic]]:
+def _locate(args: argparse.Namespace, keyframe: Keyframe) -> Located:
     """The entry fields, the crop and any warnings for the box on the command line."""
     from navlang.pano import boxes
+    from navlang.pano.declare import locate_pano_box
 
     if args.pano_box is not None:
         box = boxes.PanoBox(*args.pano_box)
@@ -110,87 +93,59 @@ def _locate(
             raise UsageError(f"--pano-box {','.join(f'{x:g}' for x in args.pano_box)} {problem}")
         if args.camera is not None:
             raise UsageError("--camera goes with --box; --pano-box finds the camera itself")
+        return locate_pano_box(keyframe, box)
     if keyframe.panorama is not None:
-        if args.pano_box is None:
-            raise UsageError("this world's keyframes are panoramas: give the box with --pano-box")
-        height, width = keyframe.panorama.shape[:2]
-        bbox = boxes.panorama_pixel_box(box, width, height)
-        entry = {"keyframe": keyframe.id, "camera": None, "bbox": list(bbox)}
-        return entry, boxes.crop(keyframe.panorama, bbox, wrap=True), []
+        raise UsageError("this world's keyframes are panoramas: give the box with --pano-box")
     rig = keyframe.rig
     assert rig is not None  # a keyframe holds either a panorama or the rig's images
-    if args.pano_box is not None:
-        found, warnings = boxes.map_box(rig, box)
-        index, bbox = found.camera, found.bbox
-    else:
-        index = args.camera
-        if index is None:
-            raise UsageError("--box needs --camera (the camera index in the rig)")
-        if not 0 <= index < len(rig.cameras):
-            names = ", ".join(f"{i} `{c.name}`" for i, c in enumerate(rig.cameras))
-            raise UsageError(f"--camera {index} is not a camera of the rig ({names})")
-        camera = rig.cameras[index]
-        x, y, w, h = args.box
-        if w <= 0 or h <= 0:
-            raise UsageError("--box needs a positive width and height")
-        if x >= camera.width or y >= camera.height or x + w <= 0 or y + h <= 0:
-            raise UsageError(
-                f"--box {x},{y},{w},{h} lies outside camera `{camera.name}`'s "
-                f"{camera.width}×{camera.height} image"
-            )
-        bbox, warnings = boxes.clip_camera_box(camera, x, y, w, h)
+    index = args.camera
+    if index is None:
+        raise UsageError("--box needs --camera (the camera index in the rig)")
+    if not 0 <= index < len(rig.cameras):
+        names = ", ".join(f"{i} `{c.name}`" for i, c in enumerate(rig.cameras))
+        raise UsageError(f"--camera {index} is not a camera of the rig ({names})")
+    camera = rig.cameras[index]
+    x, y, w, h = args.box
+    if w <= 0 or h <= 0:
+        raise UsageError("--box needs a positive width and height")
+    if x >= camera.width or y >= camera.height or x + w <= 0 or y + h <= 0:
+        raise UsageError(
+            f"--box {x},{y},{w},{h} lies outside camera `{camera.name}`'s "
+            f"{camera.width}×{camera.height} image"
+        )
+    bbox, warnings = boxes.clip_camera_box(camera, x, y, w, h)
     entry = {"keyframe": keyframe.id, "camera": index, "bbox": list(bbox)}
     return entry, boxes.crop(keyframe.images[index], bbox), warnings
 
 
 def run_add(args: argparse.Namespace) -> int:
-    from navlang.pano.images import encode
-    from navlang.pano.keyframe import open_keyframe
-    from navlang.pano.thumbnail import thumbnail_name
+    from navlang.pano.declare import declare, name_problem
     from navlang.world.files import display_name
-    from navlang.world.landmark_edit import set_landmark
-    from navlang.world.load import load_world
 
     name: str = args.name
-    if not name.strip() or any(ord(c) < 32 for c in name):
-        raise UsageError("a landmark name must be non-empty and on one line")
+    problem = name_problem(name)
+    if problem:
+        raise UsageError(problem)
     try:
-        config = world_config(args)
-        path = _landmark_file(config)
-        # Check the world as `navlang check` would, so an edit never builds on a broken
-        # landmark file, and the new landmark's keyframe is a node of the pose graph.
-        world = load_world(config)
-        if not bool((world.posegraph.ids == args.keyframe).any()):
-            raise DiagnosticError(
-                [
-                    error(
-                        "E617",
-                        f"keyframe {args.keyframe} is not a vertex of the pose graph",
-                        file=display_name(config.posegraph),
-                        help="a keyframe is the id of the keypose whose images it holds",
-                    )
-                ]
-            )
-        text = path.read_text(encoding="utf-8").removeprefix("\ufeff") if path.exists() else ""
-        keyframe = open_keyframe(config, args.keyframe)
-        entry, thumbnail, warnings = _locate(args, keyframe)
-        relative = f"thumbnails/{thumbnail_name(name)}"
-        entry["thumbnail"] = relative
-        if args.label is not None:
-            entry["label"] = args.label
-        new_text = set_landmark(text, display_name(path), name, entry, replace=args.replace)
+        declaration = declare(
+            world_config(args),
+            name,
+            args.keyframe,
+            lambda keyframe: _locate(args, keyframe),
+            label=args.label,
+            replace=args.replace,
+        )
     except DiagnosticError as exc:
         return emit(args, exc.diagnostics)
-    thumbnail_path = path.parent / relative
-    write_atomic(thumbnail_path, encode(thumbnail, thumbnail_path))
-    write_atomic(path, new_text)
+    declaration.write()
+    entry = declaration.entry
     camera = "" if entry["camera"] is None else f", camera {entry['camera']}"
     bbox = ", ".join(str(v) for v in entry["bbox"])
     print(
         f"{name}: keyframe {entry['keyframe']}{camera}, bbox [{bbox}], "
-        f"thumbnail {display_name(thumbnail_path)}"
+        f"thumbnail {display_name(declaration.thumbnail)}"
     )
-    return emit(args, warnings, summary=False)
+    return emit(args, declaration.warnings, summary=False)
 
 
 def _rows(config: WorldConfig) -> list[dict[str, Any]]:
@@ -248,13 +203,14 @@ def run_list(args: argparse.Namespace) -> int:
 
 def run_show(args: argparse.Namespace) -> int:
     from navlang.pano import show
+    from navlang.pano.declare import landmark_file
     from navlang.pano.images import encode
     from navlang.pano.keyframe import open_keyframe
     from navlang.world.landmarks import read_landmark_file
 
     try:
         config = world_config(args)
-        marks = read_landmark_file(_landmark_file(config))
+        marks = read_landmark_file(landmark_file(config))
         mark = marks.entries.get(args.name)
         if mark is None:
             raise DiagnosticError(
