@@ -20,7 +20,7 @@ from navlang.cli.common import (
     emit,
 )
 from navlang.cli.worlds import add_world_option, landmark_table, world_argument, world_near
-from navlang.diagnostics import Diagnostic, DiagnosticError, error
+from navlang.diagnostics import Diagnostic, DiagnosticError, Severity, error
 from navlang.files import write_atomic
 from navlang.report import Sources
 
@@ -134,8 +134,12 @@ class Session:
         except DiagnosticError as exc:
             entry.diagnostics.extend(exc.diagnostics)
 
-    def compile(self, program: Path, display: str, *, graph_input: bool = False) -> Outcome:
+    def compile(
+        self, program: Path, display: str, *, graph_input: bool = False, path_format: str = "json"
+    ) -> Outcome:
+        """`path_format` is the file format the path is for: a 2-D one needs the map plane."""
         from navlang.compile.execute import execute
+        from navlang.compile.formats import format_diagnostics
         from navlang.lang.graph_json import load_graph
         from navlang.lang.pipeline import front_end
         from navlang.lang.reader import decode, read_source
@@ -184,7 +188,10 @@ class Session:
             max_steps=self.max_steps,
             max_waypoints=self.max_waypoints,
         )
-        diagnostics = [*found, *entry.diagnostics, *ran.diagnostics]
+        needs = format_diagnostics(entry.world, path_format)
+        diagnostics = [*found, *entry.diagnostics, *ran.diagnostics, *needs]
+        if any(d.severity is Severity.ERROR for d in needs):
+            return Outcome(None, diagnostics, entry.path, graph)
         return Outcome(ran.path, diagnostics, entry.path, graph)
 
 
@@ -203,7 +210,9 @@ def run(args: argparse.Namespace) -> int:
     session = Session(args.world, args.start_from, args.max_steps, args.max_waypoints)
     diagnostics: list[Diagnostic] = []
     for (program, display, _), target in zip(jobs, targets, strict=True):
-        outcome = session.compile(program, display, graph_input=bool(args.graph))
+        outcome = session.compile(
+            program, display, graph_input=bool(args.graph), path_format=args.path_format
+        )
         diagnostics.extend(outcome.diagnostics)
         if outcome.path is None or outcome.world is None:
             continue

@@ -99,7 +99,7 @@ def run(args: argparse.Namespace) -> int:
     diagnostics.extend(report_warnings(report, _display(landmarks) if landmarks else None))
     if export is not None:
         try:
-            text = _export_text(roadmap, world.config.frame, export)
+            text = _export_text(roadmap, world, export)
         except DiagnosticError as exc:
             return max(emit(args, [*diagnostics, *exc.diagnostics]), EXIT_INPUT)
         write_atomic(export, text)
@@ -149,11 +149,13 @@ def _display(path: Path) -> str:
         return path.as_posix()
 
 
-def _export_text(roadmap: Any, frame: str, export: Path) -> str:
+def _export_text(roadmap: Any, world: World, export: Path) -> str:
     from navlang.roadmap.export import DOT_MAX_NODES, dot, nav2_geojson, too_big_for_dot
+    from navlang.world.plane import require_map_plane
 
     if export.suffix.lower() == ".geojson":
-        return nav2_geojson(roadmap, frame)
+        require_map_plane(world, "the route graph export (`--export FILE.geojson`)")
+        return nav2_geojson(roadmap, world.config.frame)
     if too_big_for_dot(roadmap):
         raise UsageError(
             f"the roadmap has {roadmap.node_count} nodes; DOT export is for up to "

@@ -106,6 +106,15 @@ CODES: dict[str, CodeDoc] = {
         "the limit, with the loop iteration it was in.",
         "start at door\nloop 49999 < go to pillar; go to exit >",
     ),
+    "W520": CodeDoc(
+        "the waypoints file is not in the `map` frame",
+        "The RViz Nav2 panel reads every pose of a waypoints file (`--format nav2-yaml`) in "
+        "the `map` frame, whatever the file says. The world's `frame` is another one, so the "
+        "robot would drive the path shifted by the transform between the two. The file is "
+        'still written (its header comment names the frame); set `frame = "map"` with a '
+        "`map_from_world` into the map frame to make the warning go away.",
+        '[world]\nframe = "odom"',
+    ),
     "W501": CodeDoc(
         "the robot is already at the landmark",
         "A `go to L` or `stop at L` runs while the robot stands on L's node: the segment "

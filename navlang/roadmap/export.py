@@ -68,7 +68,10 @@ def nav2_geojson(roadmap: Roadmap, frame: str) -> str:
         for name, point in zip(names, points, strict=True)
     ]
     kinds = [json.dumps(EDGE_KINDS[k]) for k in range(len(EDGE_KINDS))]
-    costs = _numbers(roadmap.weights)
+    # The route server scores an edge by the planar distance between its end nodes; a cost
+    # from the 3-D weight would disagree with the drawn length wherever heights differ.
+    xy = roadmap.positions[:, :2]
+    costs = _numbers(np.hypot(*(xy[roadmap.indices] - xy[roadmap.rows]).T))
     features += [
         f'{{"type": "Feature", "geometry": {{"type": "LineString", "coordinates": '
         f'[{points[a]}, {points[b]}]}}, "properties": {{"id": {edge}, "startid": {names[a]}, '

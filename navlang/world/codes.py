@@ -201,7 +201,10 @@ CODES: dict[str, CodeDoc] = {
         "invalid `map_from_world`",
         "`map_from_world` must be a 4x4 matrix with last row 0 0 0 1; with a map present it "
         "must be rigid (a rotation and a translation) and take the `up` axis to +z, so the "
-        "pose graph lies in the map's plane.",
+        "pose graph lies in the map's plane. The 2-D outputs (the route export, `geojson`, "
+        "`nav2-yaml`, `ros-path`) need the same map plane in every world, map or not: when the "
+        "frame's up is not +z they are refused, and the help gives the `map_from_world` line "
+        'for that `up` (for `up = "-y"`, `[[1,0,0,0],[0,0,1,0],[0,-1,0,0],[0,0,0,1]]`).',
         'up = "-y"   # with a map and the identity map_from_world',
     ),
 }

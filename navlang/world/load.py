@@ -16,10 +16,11 @@ from typing import Any
 import numpy as np
 
 from navlang.diagnostics import Diagnostic, DiagnosticError, Sink, error
-from navlang.world.config import load_config, value_span
+from navlang.world.config import load_config
 from navlang.world.files import display_name
 from navlang.world.landmarks import LandmarkEntry, LandmarkFile, read_landmark_file
 from navlang.world.model import Landmark, OccupancyMap, PoseGraph, Rig, World
+from navlang.world.plane import frame_problem, map_from_world_line
 from navlang.world.plausible import far_vertices
 from navlang.world.settings import WorldConfig
 
@@ -147,15 +148,9 @@ def _frame(
     rotation, translation = matrix[:3, :3], matrix[:3, 3]
     up_world = np.array(UP_VECTORS[config.up])
     up = rotation @ up_world
-    where = value_span(config.path, "world", "map_from_world") or value_span(
-        config.path, "world", "up"
-    )
 
     def problem(message: str, help: str) -> None:
-        if where is None:
-            sink.add(error("E340", message, help=help, file=config.path.as_posix()))
-        else:
-            sink.add(error("E340", message, where, help=help))
+        sink.add(frame_problem(config, message, help))
 
     if abs(np.linalg.det(rotation)) < 1e-12 or np.linalg.norm(up) < 1e-12:
         problem("`map_from_world` is singular", "give an invertible 4x4 transform")
@@ -175,8 +170,8 @@ def _frame(
             problem(
                 f"`map_from_world` takes the up axis `{config.up}` to ({shown}), not to +z, "
                 "so the pose graph does not lie in the map's plane",
-                'rotate the up axis onto +z, e.g. for `up = "-y"` use '
-                "[[1,0,0,0],[0,0,1,0],[0,-1,0,0],[0,0,0,1]]",
+                f'rotate the up axis onto +z: for `up = "{config.up}"` use '
+                f"`{map_from_world_line(config.up)}`",
             )
     return rotation, translation, (float(up[0]), float(up[1]), float(up[2]))
 
@@ -197,8 +192,8 @@ def _landmarks(
             _check_view(entry, rig, sink)
         if node is None:
             continue
-        out[name] = Landmark(
-            name=name,
+        out[name] = Landmark(  # keyed by the normal form, spelled as in the file
+            name=entry.name,
             node=node,
             line=entry.line,
             keyframe=entry.keyframe,
