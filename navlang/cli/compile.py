@@ -22,6 +22,7 @@ from navlang.cli.common import (
 from navlang.cli.worlds import add_world_option, landmark_table, world_argument, world_near
 from navlang.diagnostics import Diagnostic, DiagnosticError, Severity, error
 from navlang.files import write_atomic
+from navlang.names import normal_name
 from navlang.report import Sources
 
 if TYPE_CHECKING:
@@ -304,7 +305,7 @@ def _start_from(text: str | None, world: World, roadmap: Roadmap) -> StartFrom |
         if not roadmap.has_node(node):
             raise UsageError(f"--from {text}: the roadmap has no node {node}")
         return StartFrom(roadmap.index(node), f"node {node}")
-    landmark = world.landmarks.get(text)
+    landmark = world.landmarks.get(normal_name(text))
     if landmark is None:
         hint = suggestion_help(text, world.landmarks)
         raise UsageError(

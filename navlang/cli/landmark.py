@@ -12,6 +12,7 @@ from navlang.cli.pano import output_path, panorama_width, world_config
 from navlang.cli.worlds import add_world_option
 from navlang.diagnostics import DiagnosticError, error, suggestion_help
 from navlang.files import write_atomic
+from navlang.names import normal_name
 from navlang.report import Sources
 
 if TYPE_CHECKING:
@@ -157,10 +158,10 @@ def _rows(config: WorldConfig) -> list[dict[str, Any]]:
     roadmap = build_roadmap(world)
     labels, _ = components(roadmap)
     rows = []
-    for name, mark in world.landmarks.items():
+    for mark in world.landmarks.values():
         rows.append(
             {
-                "name": name,
+                "name": mark.name,
                 "label": mark.label,
                 "keyframe": mark.keyframe,
                 "camera": mark.camera,
@@ -211,7 +212,7 @@ def run_show(args: argparse.Namespace) -> int:
     try:
         config = world_config(args)
         marks = read_landmark_file(landmark_file(config))
-        mark = marks.entries.get(args.name)
+        mark = marks.entries.get(normal_name(args.name))
         if mark is None:
             raise DiagnosticError(
                 [

@@ -22,6 +22,7 @@ from navlang.compile.path import CompiledPath, Segment, Waypoint
 from navlang.compile.turns import exits, heading, on_side, side, unit
 from navlang.diagnostics import Diagnostic, Label, Severity, error, suggestion_help, warning
 from navlang.lang.motion import Edge, Kind, MotionGraph, Node
+from navlang.names import normal_name
 from navlang.roadmap.components import components
 from navlang.roadmap.model import Roadmap
 from navlang.roadmap.search import Route, edge_entries, incident_entries, shortest_path, within
@@ -275,7 +276,7 @@ class _Run:
     def landmark(self, node: Node) -> int | None:
         """Roadmap index of the command's landmark (reports E510 when there is none)."""
         name = node.landmark or ""
-        entry = self.world.landmarks.get(name)
+        entry = self.world.landmarks.get(normal_name(name))
         if entry is not None and self.roadmap.has_node(entry.node):
             return self.roadmap.index(entry.node)
         if entry is None:
@@ -289,10 +290,15 @@ class _Run:
         self.report(error("E510", message, node.span, label, help=hint), node)
         return None
 
+    def spelling(self, name: str) -> str:
+        """The name as the landmark file spells it (outputs write that), else as typed."""
+        entry = self.world.landmarks.get(normal_name(name))
+        return entry.name if entry is not None else name
+
     def search_command(self, node: Node) -> None:
         state = self.state
         target = self.landmark(node)
-        name = node.landmark or ""
+        name = self.spelling(node.landmark or "")
         if node.kind is Kind.START and state.current is None:
             state.started = True
         if state.current is None and node.kind is Kind.START and self.start_from is None:

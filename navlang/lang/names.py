@@ -6,12 +6,14 @@ from dataclasses import dataclass
 
 from navlang.diagnostics import Diagnostic, Label, did_you_mean, error, suggestion_help
 from navlang.lang.ast import Program, names
+from navlang.names import normal_name
 from navlang.source import Span
 
 
 @dataclass(frozen=True)
 class LandmarkTable:
-    """The landmarks in scope: name -> span of its entry in the landmark file `file`."""
+    """The landmarks in scope: name -> span of its entry in the landmark file `file`, keyed by
+    the name's normal form (`navlang.names.normal_name`)."""
 
     file: str
     spans: dict[str, Span]
@@ -21,7 +23,7 @@ def resolve(program: Program, table: LandmarkTable) -> list[Diagnostic]:
     """An E201 for every use of a name the table does not define."""
     out: list[Diagnostic] = []
     for name in names(program.statements):
-        if name.text in table.spans:
+        if normal_name(name.text) in table.spans:
             continue
         close = did_you_mean(name.text, table.spans)
         if close:

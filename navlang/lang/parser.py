@@ -11,6 +11,7 @@ by `max_depth` (its own diagnostic).
 from __future__ import annotations
 
 import gc
+import unicodedata
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -383,13 +384,16 @@ class _Recovery:
         if token.type == "BAD_CHARACTER":
             char = str(token)[0]
             word = _word_around(self.source.text, span.start)
+            # A combining accent (`e` + U+0301) shows on the letter before it, not alone.
+            mark = unicodedata.combining(char) != 0
+            shown = f"U+{ord(char):04X} (a combining mark)" if mark else f"`{char}`"
             return error(
                 "E004",
-                f"unexpected character `{char}`",
+                f"unexpected character {shown}",
                 self.source.span(span.start, span.start + 1),
                 "not part of any word of the language",
                 help=f'write a name with other characters in double quotes: `"{word}"`'
-                if char.isalpha()
+                if char.isalpha() or mark
                 else None,
             )
         found = _describe(token)

@@ -12,6 +12,7 @@ import numpy.typing as npt
 
 from navlang.compile.path import CompiledPath, Segment
 from navlang.lang.motion import Kind, MotionGraph, Node
+from navlang.names import normal_name
 from navlang.render import layout, palette
 from navlang.render.lanes import Lanes
 from navlang.render.layout import Row, Swatch
@@ -256,7 +257,7 @@ def _arrowhead(points: list[Point], colour: RGB) -> Polygon | None:
 
 def _landmark_points(world: World, roadmap: Roadmap, nodes: Array) -> list[tuple[str, Point]]:
     return [
-        (name, _pt(nodes[roadmap.index(world.landmarks[name].node)]))
+        (world.landmarks[name].name, _pt(nodes[roadmap.index(world.landmarks[name].node)]))
         for name in sorted(world.landmarks)
         if roadmap.has_node(world.landmarks[name].node)
     ]
@@ -272,9 +273,9 @@ def _avoided(
     found: dict[tuple[str, float], list[tuple[Key, str]]] = {}
     for node in graph.nodes:
         if node.kind in (Kind.AVOID, Kind.AVOID_BEGIN) and node.landmark is not None:
-            landmark = world.landmarks.get(node.landmark)
+            landmark = world.landmarks.get(normal_name(node.landmark))
             if landmark is not None and roadmap.has_node(landmark.node):
-                key = (node.landmark, node.radius or 0.0)
+                key = (normal_name(node.landmark), node.radius or 0.0)
                 where = (node.span.line, node.span.column)
                 found.setdefault(key, []).append((where, _avoid_text(node, graph)))
     return [

@@ -30,8 +30,8 @@ def roadmap_report(roadmap: Roadmap, world: World, display: str) -> dict[str, An
     params = world.config.roadmap
     stats = roadmap.stats
     landmarks = {
-        name: {"node": lm.node, "component": int(labels[roadmap.index(lm.node)])}
-        for name, lm in world.landmarks.items()
+        lm.name: {"node": lm.node, "component": int(labels[roadmap.index(lm.node)])}
+        for lm in world.landmarks.values()
     }
     return {
         "world": display,

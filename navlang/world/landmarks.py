@@ -18,6 +18,7 @@ from ruamel.yaml.error import MarkedYAMLError, YAMLError
 from ruamel.yaml.nodes import MappingNode, Node, SequenceNode
 
 from navlang.diagnostics import DiagnosticError, Label, Sink, error, suggestion_help
+from navlang.names import normal_name
 from navlang.source import SourceFile, Span
 from navlang.world.files import display_name, read_text
 
@@ -50,8 +51,9 @@ class LandmarkEntry:
 
 @dataclass(frozen=True)
 class LandmarkFile:
-    """`entries` and `spans` are in file order; `document` is the ruamel round-trip data for
-    in-place edits (None for an empty file)."""
+    """`entries` and `spans` are in file order, keyed by the names' normal form
+    (`navlang.names.normal_name`; each entry's `name` is spelled as in the file); `document` is
+    the ruamel round-trip data for in-place edits (None for an empty file)."""
 
     path: Path
     display: str
@@ -133,13 +135,26 @@ def _duplicates(node: Node, source: SourceFile, path: tuple[str, ...], sink: Sin
     if not isinstance(node, MappingNode):
         return
     first: dict[str, Node] = {}
+    names = path == ("landmarks",)
     for key, value in node.value:
         name = _key_text(key)
         here = _mark_span(source, key.start_mark.line, key.start_mark.column, len(name))
-        if name in first:
-            before = first[name]
-            there = _mark_span(source, before.start_mark.line, before.start_mark.column, len(name))
-            if path == ("landmarks",):
+        # Landmark names are equal when their normal forms are (`cafe\u0301` is `café`).
+        seen = normal_name(name) if names else name
+        if seen in first:
+            before = first[seen]
+            earlier = _key_text(before)
+            there = _mark_span(
+                source, before.start_mark.line, before.start_mark.column, len(earlier)
+            )
+            notes = []
+            if names and earlier != name:
+                notes.append(
+                    "the two spellings differ only in how their accents are encoded (one "
+                    "character or a letter and a combining mark); names are compared after "
+                    "Unicode NFC normalisation"
+                )
+            if names:
                 message = f"landmark `{name}` is defined twice"
             elif path:
                 message = f"key `{name}` appears twice in `{'.'.join(path)}`"
@@ -152,11 +167,12 @@ def _duplicates(node: Node, source: SourceFile, path: tuple[str, ...], sink: Sin
                     here,
                     "defined again here",
                     secondary=[Label(there, f"first defined here, on line {there.line}")],
+                    notes=notes,
                     help="rename or remove one of them",
                 )
             )
         else:
-            first[name] = key
+            first[seen] = key
         _duplicates(value, source, (*path, name), sink)
 
 
@@ -238,7 +254,7 @@ class _Reader:
                 for name in table:
                     entry = self._entry(table, name)
                     if entry is not None:
-                        entries[entry.name] = entry
+                        entries[normal_name(entry.name)] = entry
         self.sink.raise_if_errors()
         return entries
 

@@ -23,8 +23,8 @@ from navlang.source import Span
 from navlang.world.files import display_name, read_text
 
 FORMAT = "navlang.landmark-names/1"
-# The modules whose code decides the names and spans of a clean read.
-_CODE = ("landmarks.py", "files.py")
+# The modules whose code decides the names and spans of a clean read (paths from this folder).
+_CODE = ("landmarks.py", "files.py", "../names.py")
 
 
 def landmark_names(path: Path) -> tuple[str, dict[str, Span]]:

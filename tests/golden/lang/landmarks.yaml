@@ -10,3 +10,5 @@ landmarks:
     keyframe: 9
   loading bay:
     keyframe: 12
+  "café":
+    keyframe: 14
