@@ -7,9 +7,12 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from navlang.diagnostics import Diagnostic, Label, Severity
+from navlang.files import ReadError, read_regular
 from navlang.source import SourceFile
 
 FORMATS = ("text", "json", "github", "sarif")
+# The program size limit (navlang.lang.reader): no snippet comes from a larger file.
+SNIPPET_LIMIT = 4 * 2**20
 
 _COLOURS = {
     Severity.ERROR: "\x1b[1;31m",
@@ -30,14 +33,20 @@ class Sources:
     def add(self, source: SourceFile) -> None:
         self._files[source.name] = source
 
+    def withhold(self, name: str) -> None:
+        """Show no snippets of `name` (a file that is not the one the diagnostics are about)."""
+        self._files[name] = None
+
     def get(self, name: str) -> SourceFile | None:
         if name not in self._files:
             try:
-                text = Path(name).read_text(encoding="utf-8", errors="replace")
-            except (OSError, ValueError):
+                # Only a regular file under the program size limit: a name in a diagnostic
+                # may come from a graph JSON, and a FIFO or device there must not hang us.
+                data = read_regular(Path(name), SNIPPET_LIMIT)
+            except (ReadError, ValueError):
                 self._files[name] = None
             else:
-                self._files[name] = SourceFile(name, text)
+                self._files[name] = SourceFile(name, data.decode("utf-8", "replace"))
         return self._files[name]
 
 

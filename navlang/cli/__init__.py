@@ -12,7 +12,7 @@ import sys
 from collections.abc import Sequence
 
 from navlang.cli.common import EXIT_USAGE, UsageError, internal_error
-from navlang.files import WriteError
+from navlang.files import GuardedStream, WriteError
 
 # One module per subcommand, in the order `navlang --help` lists them.
 COMMANDS = (
@@ -47,8 +47,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     command = argv[0] if argv and argv[0] in COMMANDS else None
     args = build_parser(command).parse_args(argv)
+    stdout = sys.stdout
+    sys.stdout = GuardedStream(stdout)  # type: ignore[assignment]
     try:
         code: int = args.run(args)
+        sys.stdout.flush()
     except (UsageError, WriteError) as exc:
         print(f"navlang: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
@@ -57,6 +60,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_USAGE
     except Exception:
         return internal_error(getattr(args, "debug", False))
+    finally:
+        sys.stdout = stdout
     return code
 
 

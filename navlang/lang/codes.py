@@ -69,6 +69,14 @@ CODES: dict[str, CodeDoc] = {
         "Split very long programs, or generate loops instead of repeating statements.",
         "(a 5 MB .nav file)\n",
     ),
+    "E060": CodeDoc(
+        "input path is not a regular file",
+        "A program is read only from a regular file (a symlink to one is fine). A folder, a "
+        "FIFO, a device or a symlink loop is refused before anything is read, so a program path "
+        "typed wrongly cannot hang the command or read without end. The message says what the "
+        "path is.",
+        "mkfifo pipe.nav && navlang check pipe.nav\n",
+    ),
     "E021": CodeDoc(
         "blocks nested too deeply",
         "Blocks (`loop N < ... >`, `avoid L < ... >`) may nest at most 200 levels deep. The "
@@ -86,20 +94,21 @@ CODES: dict[str, CodeDoc] = {
     ),
     "E040": CodeDoc(
         "motion-command graph file is not valid JSON",
-        "A `navlang.graph/1` file could not be read as JSON; the diagnostic shows where the JSON "
-        "syntax breaks.",
-        '{"format": "navlang.graph/1",\n',
+        "A `navlang.graph/2` (or `/1`) file could not be read as JSON; the diagnostic shows "
+        "where the JSON syntax breaks.",
+        '{"format": "navlang.graph/2",\n',
     ),
     "E041": CodeDoc(
         "invalid motion-command graph",
-        "A `navlang.graph/1` file is JSON but does not describe a valid graph: a field is "
-        "missing or has the wrong type, a kind or operator is unknown, or an edge, condition or "
-        "loop list names a node that does not exist. The message names the field.",
-        '{"format": "navlang.graph/1", "program": "a.nav", "entry": 3, "nodes": [], "edges": []}\n',
+        "A `navlang.graph/2` (or `/1`) file is JSON but does not describe a valid graph: a "
+        "field is missing or has the wrong type, a kind or operator is unknown, or an edge, "
+        "condition or loop list names a node that does not exist. The message names the field.",
+        '{"format": "navlang.graph/2", "program": "a.nav", "entry": 3, "nodes": [], "edges": []}\n',
     ),
     "E042": CodeDoc(
         "unsupported motion-command graph format",
-        "The file's `format` field is not `navlang.graph/1`, the only version this navlang reads.",
+        "The file's `format` field is neither `navlang.graph/2` nor `navlang.graph/1`, the "
+        "versions this navlang reads.",
         '{"format": "navlang.graph/9", ...}\n',
     ),
     "E050": CodeDoc(
@@ -159,7 +168,8 @@ CODES: dict[str, CodeDoc] = {
     "W101": CodeDoc(
         "edit with no later move",
         "`avoid L`, `left at L` and `right at L` change the next move; when no move (`go to`, "
-        "`stop at`) can run after the edit, it has no effect.",
+        "`stop at`, `visit`) can run after the edit, it has no effect. `wait` and `do` are not "
+        "moves: an edit before them still applies to the move after them.",
         "start at door\ngo to pillar\nright at pillar\n",
     ),
     "W102": CodeDoc(
@@ -178,5 +188,42 @@ CODES: dict[str, CodeDoc] = {
         "suggests up to three defined names that are close; a secondary label points at the "
         "landmark file. Check the spelling, or add the landmark to the file.",
         "start at door\ngo to pilar   (the landmark file defines `pillar`)\n",
+    ),
+    "E120": CodeDoc(
+        "negative duration",
+        "The duration of `wait D` or `budget D` is a number of seconds (`s`) or minutes "
+        "(`min`) and cannot be negative.",
+        "start at door\nwait -5 s\n",
+    ),
+    "E121": CodeDoc(
+        "second `budget`",
+        "A program has at most one time budget: it bounds the estimated duration of the whole "
+        "program.",
+        "budget 5 min\nstart at door\nbudget 10 min\n",
+    ),
+    "E122": CodeDoc(
+        "`budget` inside a block",
+        "A budget is about the whole program, so it stands at the top level (before `start at` "
+        "or anywhere after it), never inside `loop` or `avoid` blocks.",
+        "start at door\nloop 2 < budget 1 min; go to pillar >\n",
+    ),
+    "E123": CodeDoc(
+        "landmark listed twice in `visit`",
+        "`visit a, b, c` goes to every listed landmark once, in the best order; a name listed "
+        "twice is almost certainly a mistake. A secondary label shows the first listing.",
+        "start at door\nvisit pillar, sign, pillar\n",
+    ),
+    "E124": CodeDoc(
+        "too many landmarks in `visit`",
+        "The best order of a `visit` is found exactly (Held-Karp), whose work grows as 2^n; "
+        "at most 12 landmarks are allowed. Split a longer list into several `visit` statements.",
+        "start at door\nvisit a, b, c, d, e, f, g, h, i, j, k, l, m\n",
+    ),
+    "E210": CodeDoc(
+        "unknown action",
+        "`do ACTION` names an action that `world.toml` does not declare under `[actions.NAME]`. "
+        "The help suggests up to three declared names that are close; a secondary label points "
+        "at the world file. Names are compared after Unicode NFC normalisation.",
+        "start at door\ndo foto   (world.toml declares `[actions.photo]`)\n",
     ),
 }

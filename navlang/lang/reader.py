@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from navlang.diagnostics import Diagnostic, DiagnosticError, error
+from navlang.files import ReadError, read_regular
 from navlang.source import SourceFile
 
 MAX_BYTES = 4 * 2**20
@@ -12,13 +13,27 @@ MAX_BYTES = 4 * 2**20
 
 def read_source(path: Path, display: str, max_bytes: int = MAX_BYTES) -> SourceFile:
     """The file's text as a `SourceFile` named `display` (the path as the user gave it).
-    Raises `DiagnosticError` for a file over `max_bytes`, invalid UTF-8 or NUL bytes, and
-    `OSError` when the file cannot be read at all."""
-    with path.open("rb") as handle:
-        data = handle.read(max_bytes + 1)
-    if len(data) > max_bytes:
-        raise DiagnosticError([too_large(display, max_bytes)])
+    Raises `DiagnosticError` for a file over `max_bytes`, one that is not a regular file (a
+    folder, FIFO, device: E060), invalid UTF-8 or NUL bytes; `FileNotFoundError` when nothing
+    is there and `OSError` when the system refuses to read it."""
+    try:
+        data = read_regular(path, max_bytes)
+    except ReadError as exc:
+        if exc.kind == "size":
+            raise DiagnosticError([too_large(display, max_bytes)]) from None
+        if exc.kind == "type":
+            raise DiagnosticError([not_a_file(display, exc.reason)]) from None
+        raise (FileNotFoundError if exc.missing else OSError)(exc.reason) from None
     return decode(data, display)
+
+
+def not_a_file(display: str, reason: str) -> Diagnostic:
+    return error(
+        "E060",
+        f"`{display}` {reason}",
+        file=display,
+        help="give the path of a .nav file",
+    )
 
 
 def too_large(display: str, max_bytes: int) -> Diagnostic:

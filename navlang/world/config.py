@@ -16,9 +16,12 @@ from pathlib import Path
 from typing import Any
 
 from navlang.diagnostics import Diagnostic, DiagnosticError, Sink, error, suggestion_help
+from navlang.files import what_is
+from navlang.names import normal_name
 from navlang.source import SourceFile, Span
-from navlang.world.files import display_name, read_text
-from navlang.world.settings import RoadmapParams, TurnParams, WorldConfig
+from navlang.textlimits import MAX_DEPTH, MAX_DIGITS, long_number, too_deep
+from navlang.world.files import CONFIG_LIMIT, display_name, read_text
+from navlang.world.settings import ActionSpec, RoadmapParams, RobotParams, TurnParams, WorldConfig
 
 POSEGRAPH_FORMATS = ("auto", "g2o", "tum", "kitti", "navlang-json")
 UP_AXES = ("z", "-z", "y", "-y", "x", "-x")
@@ -38,7 +41,16 @@ WORLD_KEYS = (
 )
 ROADMAP_KEYS = ("k", "radius", "collision_check", "robot_radius", "unknown_is_obstacle")
 TURN_KEYS = ("min_angle", "max_angle")
-TABLES = {"world": WORLD_KEYS, "roadmap": ROADMAP_KEYS, "turns": TURN_KEYS}
+ROBOT_KEYS = ("speed", "turn_rate")
+ACTION_KEYS = ("duration", "rmf_category", "description")
+# `[actions]` holds one table per action, named by the user: its keys are checked per action.
+TABLES = {
+    "world": WORLD_KEYS,
+    "roadmap": ROADMAP_KEYS,
+    "turns": TURN_KEYS,
+    "robot": ROBOT_KEYS,
+    "actions": (),
+}
 
 
 @dataclass(frozen=True)
@@ -128,17 +140,22 @@ def _bracket_balance(text: str) -> int:
 _TOML_POSITION = re.compile(r"\(at line (\d+), column (\d+)\)")
 
 
-def load_config(path: Path) -> WorldConfig:
+def load_config(path: Path, *, new_landmark_file: bool = False) -> WorldConfig:
     """Read and check `world.toml`; paths inside are joined to its folder. Raises
-    `DiagnosticError` with every problem found."""
+    `DiagnosticError` with every problem found. With `new_landmark_file` a landmark file that
+    does not exist yet is no problem (`navlang landmark add` creates it)."""
     display = display_name(path)
-    text = read_text(path, display)
+    text = read_text(path, display, CONFIG_LIMIT)
     source = SourceFile(display, text)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise DiagnosticError([_syntax_error(source, exc)]) from None
+    except (RecursionError, ValueError) as exc:
+        # tomllib nests a Python call per `[` or `{`, and int() refuses over 4300 digits.
+        raise DiagnosticError([_beyond_limits(source, exc)]) from None
     checker = _Checker(path, source, _Locator(source), data)
+    checker.may_be_missing = {"landmarks"} if new_landmark_file else set()
     return checker.config()
 
 
@@ -157,6 +174,19 @@ def _syntax_error(source: SourceFile, exc: tomllib.TOMLDecodeError) -> Diagnosti
     )
 
 
+def _beyond_limits(source: SourceFile, exc: Exception) -> Diagnostic:
+    if isinstance(exc, RecursionError):
+        offset, message = too_deep(source.text), "`world.toml` nests arrays or tables too deeply"
+        label = f"more than {MAX_DEPTH} levels"
+    else:
+        offset, message = long_number(source.text), "`world.toml` has a number too long to read"
+        label = f"more than {MAX_DIGITS} digits"
+    help = "no setting of a world needs this; is the file damaged?"
+    if offset is None:
+        return error("E301", message, file=source.name, help=help)
+    return error("E301", message, source.span(offset, offset + 1), label, help=help)
+
+
 class _Checker:
     def __init__(
         self, path: Path, source: SourceFile, where: _Locator, data: dict[str, Any]
@@ -166,6 +196,7 @@ class _Checker:
         self.where = where
         self.data = data
         self.sink = Sink()
+        self.may_be_missing: set[str] = set()
 
     # --- diagnostics ---
 
@@ -201,6 +232,8 @@ class _Checker:
             if not isinstance(value, dict):
                 self._problem("E303", f"`{name}` must be a table", (name,), "expected `[...]`")
                 continue
+            if name == "actions":
+                continue  # `_actions` checks each action's table
             for key in sorted(value):
                 if key not in TABLES[name]:
                     self._problem(
@@ -213,29 +246,25 @@ class _Checker:
                     )
 
     def _get(self, table: str, key: str, default: Any, check: Callable[[Any], str | None]) -> Any:
-        section = self.data.get(table)
-        if not isinstance(section, dict) or key not in section:
-            return default
-        value = section[key]
-        problem = check(value)
-        if problem:
-            self._problem("E303", f"`{table}.{key}` {problem}", (table, key), _found(value))
-            return default
-        return value
+        return self._get_in((table,), key, default, check)
 
     def _file(self, key: str, *, folder: bool = False) -> Path | None:
         name = self._get("world", key, None, _text)
         if name is None:
             return None
         joined = self.path.parent / name
-        exists = joined.is_dir() if folder else joined.is_file()
-        if not exists:
+        found = what_is(joined)
+        wanted = "a folder" if folder else "a regular file"
+        if found is None and key in self.may_be_missing:
+            return joined
+        if found != wanted:
             what = "folder" if folder else "file"
             self._problem(
                 "E305",
-                f"{what} `{name}` named by `world.{key}` does not exist",
+                f"{what} `{name}` named by `world.{key}` "
+                + ("does not exist" if found is None else f"is {found}, not {wanted}"),
                 ("world", key),
-                f"no such {what}",
+                f"no such {what}" if found is None else f"not {wanted}",
                 help=f"paths are relative to the folder of `{self.source.name}`",
             )
         return joined
@@ -284,13 +313,101 @@ class _Checker:
             ),
         )
         turns = self._turns()
+        robot_defaults = RobotParams()
+        robot = RobotParams(
+            speed=float(self._get("robot", "speed", robot_defaults.speed, _positive_number)),
+            turn_rate=float(
+                self._get("robot", "turn_rate", robot_defaults.turn_rate, _positive_number)
+            ),
+        )
+        actions = self._actions()
         self.sink.raise_if_errors()
         assert posegraph is not None
         if options["map_from_world"] is None:
             del options["map_from_world"]
         return WorldConfig(
-            path=self.path, posegraph=posegraph, roadmap=roadmap, turns=turns, **options
+            path=self.path,
+            posegraph=posegraph,
+            roadmap=roadmap,
+            turns=turns,
+            robot=robot,
+            actions=actions,
+            **options,
         )
+
+    def _actions(self) -> tuple[ActionSpec, ...]:
+        """`[actions.NAME]` tables in the file's order, names NFC-normalised."""
+        section = self.data.get("actions")
+        if not isinstance(section, dict):
+            return ()
+        found: dict[str, ActionSpec] = {}
+        for name, table in section.items():
+            path = ("actions", name)
+            if not isinstance(table, dict):
+                self._problem(
+                    "E303",
+                    f"action `{name}` must be a table",
+                    path,
+                    _found(table),
+                    help=f"write `[actions.{name}]` with `duration = SECONDS` under it",
+                )
+                continue
+            for key in sorted(table):
+                if key not in ACTION_KEYS:
+                    self._problem(
+                        "E302",
+                        f"unknown key `{key}` in `[actions.{name}]`",
+                        (*path, key),
+                        "not a key of an action",
+                        on_value=False,
+                        help=suggestion_help(key, ACTION_KEYS),
+                    )
+            key = normal_name(name)
+            if "duration" not in table:
+                self._problem(
+                    "E360",
+                    f"action `{name}` has no `duration`",
+                    path,
+                    "declared here",
+                    on_value=False,
+                    help=f"add `duration = SECONDS` under `[actions.{name}]`",
+                )
+                continue
+            if key in found:
+                self._problem(
+                    "E361",
+                    f"action `{name}` is declared twice (the names differ only in how their "
+                    "letters are encoded)",
+                    path,
+                    "declared again here",
+                    on_value=False,
+                    help="keep one of the two declarations",
+                )
+                continue
+            duration = self._get_in(path, "duration", 0.0, _non_negative)
+            category = self._get_in(path, "rmf_category", None, _text)
+            description = self._get_in(path, "description", None, _text)
+            found[key] = ActionSpec(
+                key, float(duration), category, description, self.where.key(path)
+            )
+        return tuple(found.values())
+
+    def _get_in(
+        self, path: tuple[str, ...], key: str, default: Any, check: Callable[[Any], str | None]
+    ) -> Any:
+        """`_get` for a key of a nested table (`actions.photo.duration`)."""
+        section: Any = self.data
+        for part in path:
+            section = section.get(part) if isinstance(section, dict) else None
+        if not isinstance(section, dict) or key not in section:
+            return default
+        value = section[key]
+        problem = check(value)
+        if problem:
+            dotted = ".".join((*path, key))
+            self._problem("E303", f"`{dotted}` {problem}", (*path, key), _found(value))
+            return default
+        return value
 
     def _turns(self) -> TurnParams:
         defaults = TurnParams()

@@ -1,10 +1,22 @@
-"""Reading world files: the name shown in diagnostics, and text or bytes with E300 on failure."""
+"""Reading world files: the name shown in diagnostics, and text or bytes with E300 on failure.
+
+Every world file is read through `navlang.files.read_regular`: a folder, FIFO, device or symlink
+loop is named for what it is, and no file is read past its kind's limit (docs/cli.md, Limits).
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
 
 from navlang.diagnostics import DiagnosticError, error
+from navlang.files import ReadError, read_regular
+
+# Far above any real file of the kind (the largest public pose graph navlang reads is a few MB);
+# low enough that a mistaken path to a disk image is refused before it fills memory.
+TEXT_LIMIT = 64 * 2**20
+POSEGRAPH_LIMIT = 2**30
+IMAGE_LIMIT = 256 * 2**20
+CONFIG_LIMIT = 2**20
 
 
 def display_name(path: Path) -> str:
@@ -13,26 +25,18 @@ def display_name(path: Path) -> str:
     return path.as_posix()
 
 
-def read_bytes(path: Path, display: str | None = None) -> bytes:
+def read_bytes(path: Path, display: str | None = None, limit: int = TEXT_LIMIT) -> bytes:
     shown = display or display_name(path)
-    if path.is_dir():
-        raise DiagnosticError([error("E300", f"`{shown}` is a folder, not a file", file=shown)])
     try:
-        return path.read_bytes()
-    except FileNotFoundError:
-        raise DiagnosticError(
-            [error("E300", f"file `{shown}` does not exist", file=shown)]
-        ) from None
-    except OSError as exc:
-        reason = (exc.strerror or str(exc)).lower()
-        raise DiagnosticError(
-            [error("E300", f"cannot read `{shown}`: {reason}", file=shown)]
-        ) from None
+        return read_regular(path, limit)
+    except ReadError as exc:
+        message = f"file `{shown}` {exc.reason}" if exc.missing else f"`{shown}` {exc.reason}"
+        raise DiagnosticError([error("E300", message, file=shown)]) from None
 
 
-def read_text(path: Path, display: str | None = None) -> str:
+def read_text(path: Path, display: str | None = None, limit: int = TEXT_LIMIT) -> str:
     shown = display or display_name(path)
-    data = read_bytes(path, shown)
+    data = read_bytes(path, shown, limit)
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:

@@ -12,15 +12,15 @@ from ruamel.yaml.comments import CommentedMap, CommentedSeq
 from ruamel.yaml.error import MarkedYAMLError
 from ruamel.yaml.tokens import CommentToken
 
-from navlang.diagnostics import DiagnosticError, error
+from navlang.diagnostics import DiagnosticError, error, suggestion_help
 from navlang.source import Span
+from navlang.world.yaml_bounds import bounded_yaml
 
 Value = int | float | str | list[int] | list[float] | None
 
 
 def _yaml() -> YAML:
-    yaml = YAML(typ="rt")
-    yaml.preserve_quotes = True
+    yaml = bounded_yaml()
     yaml.width = 4096
     return yaml
 
@@ -147,3 +147,76 @@ def _fresh(entry: Mapping[str, Value], table: CommentedMap) -> CommentedMap:
     if isinstance(last, CommentedMap) and last.fa.flow_style():
         node.fa.set_flow_style()
     return node
+
+
+def rename_landmark(text: str, display: str, old: str, new: str) -> str:
+    """The landmark file text with entry `old` renamed `new` where it stands (its keys and the
+    comments around it kept). E615 when `old` is not there, E613 when `new` already is."""
+    yaml, data, table = _table(text, display)
+    _require(table, text, display, old)
+    if new in table:
+        line = int(table.lc.key(new)[0]) + 1
+        raise DiagnosticError(
+            [
+                error(
+                    "E613",
+                    f"landmark `{new}` already exists",
+                    _line_span(display, text, line),
+                    "defined here",
+                    help="pick another name, or delete that landmark first",
+                )
+            ]
+        )
+    position = list(table).index(old)
+    entry = table.pop(old)
+    table.insert(position, new, entry)
+    return _dump(yaml, data, table)
+
+
+def remove_landmark(text: str, display: str, name: str) -> str:
+    """The landmark file text without entry `name` (the comments of other entries kept); its
+    thumbnail file stays. E615 when `name` is not there."""
+    yaml, data, table = _table(text, display)
+    _require(table, text, display, name)
+    table.pop(name)
+    return _dump(yaml, data, table)
+
+
+def _table(text: str, display: str) -> tuple[YAML, CommentedMap, CommentedMap]:
+    yaml = _yaml()
+    try:
+        data = yaml.load(text)
+    except MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        raise _cannot(
+            display,
+            text,
+            f"the landmark file is not valid YAML: {exc.problem or exc.context or 'invalid'}",
+            mark.line + 1 if mark else None,
+        ) from None
+    table = data.get("landmarks") if isinstance(data, CommentedMap) else None
+    if not isinstance(table, CommentedMap):
+        raise _cannot(display, text, "the landmark file must map `landmarks:` to entries", 1)
+    return yaml, data, table
+
+
+def _require(table: CommentedMap, text: str, display: str, name: str) -> None:
+    if name not in table:
+        raise DiagnosticError(
+            [
+                error(
+                    "E615",
+                    f"no landmark `{name}` in the landmark file",
+                    file=display,
+                    help=suggestion_help(name, [str(k) for k in table]),
+                )
+            ]
+        )
+
+
+def _dump(yaml: YAML, data: CommentedMap, table: CommentedMap) -> str:
+    indent = max(1, int(table.lc.key(next(iter(table)))[1])) if len(table) else 2
+    yaml.indent(mapping=indent, sequence=indent + 2, offset=indent)
+    out = io.StringIO()
+    yaml.dump(data, out)
+    return out.getvalue()

@@ -20,7 +20,9 @@ from ruamel.yaml.nodes import MappingNode, Node, SequenceNode
 from navlang.diagnostics import DiagnosticError, Label, Sink, error, suggestion_help
 from navlang.names import normal_name
 from navlang.source import SourceFile, Span
+from navlang.textlimits import quoted
 from navlang.world.files import display_name, read_text
+from navlang.world.yaml_bounds import bounded_yaml
 
 ENTRY_KEYS = ("keyframe", "node", "label", "camera", "bbox", "thumbnail")
 TOP_KEYS = ("landmarks",)
@@ -68,9 +70,7 @@ class LandmarkFile:
 
 def round_trip_yaml() -> YAML:
     """The YAML reader/writer for landmark files: round trip, quotes kept as written."""
-    yaml = YAML(typ="rt")
-    yaml.preserve_quotes = True
-    return yaml
+    return bounded_yaml()
 
 
 def read_landmark_file(path: Path) -> LandmarkFile:
@@ -329,7 +329,7 @@ def _kind(value: Any) -> str:
     if isinstance(value, bool):
         return "a boolean"
     if isinstance(value, int):
-        return f"`{value}`"
+        return f"`{quoted(value)}`"
     if isinstance(value, float):
         return f"`{value:g}`"
     if isinstance(value, str):

@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 
 from navlang.diagnostics import Diagnostic, DiagnosticError, Sink, error, suggestion_help, warning
 from navlang.source import SourceFile, Span
+from navlang.textlimits import quoted
 from navlang.world.files import display_name, read_bytes, read_text
 from navlang.world.imagecodec import decode
 from navlang.world.imagesize import declared_size
@@ -233,7 +234,7 @@ def _kind(value: Any) -> str:
     if _is_number(value):
         return f"`{value:g}`"
     if isinstance(value, str):
-        return f"`{value}`"
+        return f"`{quoted(value)}`"
     if isinstance(value, list):
         return f"a list of {len(value)}"
     if value is None:

@@ -12,14 +12,15 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from ruamel.yaml import YAML
 from ruamel.yaml.comments import CommentedMap, CommentedSeq
 from ruamel.yaml.error import MarkedYAMLError
 
 from navlang.diagnostics import Diagnostic, DiagnosticError, error, suggestion_help
 from navlang.source import Span
+from navlang.textlimits import quoted
 from navlang.world.files import display_name
 from navlang.world.model import Camera, Rig
+from navlang.world.yaml_bounds import bounded_yaml
 
 CAMERA_KEYS = ("name", "width", "height", "K", "dist", "R", "t")
 TOP_KEYS = ("cameras", "sphere_radius")
@@ -142,7 +143,7 @@ def _camera(check: _Checker, node: Any, where: tuple[int, int], index: int) -> C
         value = node[key]
         if not isinstance(value, int) or isinstance(value, bool) or value <= 0:
             check.fail(
-                f"`{key}` of camera `{name}` must be a positive integer, not `{value}`",
+                f"`{key}` of camera `{name}` must be a positive integer, not `{quoted(value)}`",
                 _value_position(node, key),
             )
         sizes.append(value)
@@ -186,7 +187,7 @@ def parse_rig(text: str, display: str, source: Path) -> Rig:
     """Parse rig YAML text; raises DiagnosticError listing every problem with its line."""
     check = _Checker(display, text)
     try:
-        data = YAML(typ="rt").load(text)
+        data = bounded_yaml(preserve_quotes=False).load(text)
     except MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         position = (mark.line, mark.column) if mark else (0, 0)
@@ -225,7 +226,7 @@ def parse_rig(text: str, display: str, source: Path) -> Rig:
         value = data["sphere_radius"]
         if not _is_number(value) or not math.isfinite(value) or value <= 0:
             check.fail(
-                f"`sphere_radius` must be a positive number of metres, not `{value}`",
+                f"`sphere_radius` must be a positive number of metres, not `{quoted(value)}`",
                 _value_position(data, "sphere_radius"),
             )
         else:
