@@ -9,7 +9,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -19,20 +19,19 @@ from navlang.cli.common import (
     add_common,
     emit,
 )
-from navlang.cli.worlds import add_world_option, landmark_table, world_argument, world_near
+from navlang.cli.worlds import add_world_option, world_argument, world_near
 from navlang.diagnostics import Diagnostic, DiagnosticError, Severity, error
 from navlang.files import write_atomic
 from navlang.names import normal_name
 from navlang.report import Sources
+from navlang.workspace.worlds import WorldState, load_parts, read_world
 
 if TYPE_CHECKING:
     from navlang.compile.execute import StartFrom
     from navlang.compile.path import CompiledPath
     from navlang.lang.motion import MotionGraph
-    from navlang.lang.names import LandmarkTable
     from navlang.roadmap.model import Roadmap
     from navlang.world.model import World
-    from navlang.world.settings import WorldConfig
 
 FORMATS = ("json", "csv", "geojson", "nav2-yaml", "ros-path")
 
@@ -66,17 +65,8 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     parser.set_defaults(run=run)
 
 
-@dataclass
-class LoadedWorld:
-    """One world.toml and what was built from it (None where loading failed)."""
-
-    path: Path
-    config: WorldConfig | None = None
-    table: LandmarkTable | None = None
-    world: World | None = None
-    roadmap: Roadmap | None = None
-    diagnostics: list[Diagnostic] = field(default_factory=list)
-    loaded: bool = False
+# What `world_of` returns; the loading itself is shared with the workspace engine.
+LoadedWorld = WorldState
 
 
 @dataclass
@@ -104,36 +94,17 @@ class Session:
         self.worlds: dict[Path, LoadedWorld] = {}
 
     def world_of(self, near: Path) -> LoadedWorld | None:
-        from navlang.world.config import load_config
-
         path = self.world_override or world_near(None, near)
         if path is None:
             return None
         key = path.resolve()
         if key not in self.worlds:
-            entry = self.worlds[key] = LoadedWorld(path)
-            try:
-                entry.config = load_config(path)
-                if entry.config.landmarks is not None:
-                    entry.table = landmark_table(entry.config.landmarks)
-            except DiagnosticError as exc:
-                entry.diagnostics.extend(exc.diagnostics)
+            self.worlds[key] = read_world(path)
         return self.worlds[key]
 
     def load(self, entry: LoadedWorld) -> None:
         """Pose graph, map and roadmap: only once a program of this world needs them."""
-        if entry.loaded or entry.config is None:
-            return
-        from navlang.roadmap.build import build_roadmap
-        from navlang.world.load import load_world
-
-        entry.loaded = True
-        try:
-            entry.world = load_world(entry.config)
-            entry.diagnostics.extend(entry.world.warnings)
-            entry.roadmap = build_roadmap(entry.world)
-        except DiagnosticError as exc:
-            entry.diagnostics.extend(exc.diagnostics)
+        load_parts(entry)
 
     def compile(
         self, program: Path, display: str, *, graph_input: bool = False, path_format: str = "json"

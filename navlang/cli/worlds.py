@@ -8,13 +8,12 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 from navlang.cli.common import UsageError, existing_path
+from navlang.workspace.worlds import landmark_table
 from navlang.world.discover import FILENAME, find_world
 
-if TYPE_CHECKING:
-    from navlang.lang.names import LandmarkTable
+__all__ = ["add_world_option", "landmark_table", "world_argument", "world_near"]
 
 
 def add_world_option(parser: argparse.ArgumentParser, *, over_programs: bool = True) -> None:
@@ -41,11 +40,3 @@ def world_near(given: str | Path | None, near: Path) -> Path | None:
     if given is not None:
         return world_argument(given)
     return find_world(near)
-
-
-def landmark_table(path: Path) -> LandmarkTable:
-    """The names of a landmark file with where each is defined (raises DiagnosticError)."""
-    from navlang.lang.names import LandmarkTable
-    from navlang.world.name_cache import landmark_names
-
-    return LandmarkTable(*landmark_names(path))

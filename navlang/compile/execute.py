@@ -12,7 +12,7 @@ the heading until the next successful move. Any error means no path is returned.
 from __future__ import annotations
 
 import contextlib
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -84,9 +84,12 @@ def execute(
     start_from: StartFrom | None = None,
     max_steps: int = 100_000,
     max_waypoints: int = 100_000,
+    checkpoint: Callable[[], None] | None = None,
 ) -> ExecResult:
-    """Run Algorithm 2. The path is None when any error was found."""
+    """Run Algorithm 2. The path is None when any error was found. `checkpoint` is called
+    before every command; an interactive caller raises from it to abandon a stale run."""
     run = _Run(graph, world, roadmap, start_from, (max_steps, max_waypoints))
+    run.checkpoint = checkpoint
     with contextlib.suppress(_Stop):
         run.walk()
     state = run.state
@@ -135,6 +138,7 @@ class _Run:
         # A loop repeats the same searches every lap: each distinct (source, target, blocked
         # edges) is searched once per run.
         self._routes: dict[tuple[int, int, bytes], Route | None] = {}
+        self.checkpoint: Callable[[], None] | None = None
 
     # --- reporting -------------------------------------------------------------------------
 
@@ -172,6 +176,8 @@ class _Run:
         current = self.graph.entry
         commands = idle = 0
         while current is not None:
+            if self.checkpoint is not None:
+                self.checkpoint()
             node = self.graph.node(current)
             self.visits[current] = self.visits.get(current, 0) + 1
             if node.kind.is_search or node.kind.is_edit:

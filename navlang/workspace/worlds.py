@@ -1,0 +1,114 @@
+"""One world as the compile commands and the interactive faces hold it: `world.toml` read, the
+landmark names of its landmark file, and (only once a program of the world is compiled) the
+loaded world and its roadmap. The CLI's `Session` and the workspace engine both load worlds here,
+so a world means the same thing to `navlang compile` and to the editor."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from navlang.diagnostics import Diagnostic, DiagnosticError
+
+if TYPE_CHECKING:
+    from navlang.lang.names import LandmarkTable
+    from navlang.roadmap.model import Roadmap
+    from navlang.world.model import World
+    from navlang.world.settings import WorldConfig
+
+# (resolved path, size, mtime in ns) of each file a world was read from; None for a missing file.
+Stamp = tuple[tuple[str, int, int] | tuple[str, None, None], ...]
+
+
+@dataclass
+class WorldState:
+    """`path` is the `world.toml`. `config` and `table` are None when they could not be read
+    (the reasons are in `diagnostics`); `world` and `roadmap` stay None until `load_parts`
+    and after it when loading failed. `stamp` tells whether the files changed since."""
+
+    path: Path
+    config: WorldConfig | None = None
+    table: LandmarkTable | None = None
+    world: World | None = None
+    roadmap: Roadmap | None = None
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+    loaded: bool = False
+    stamp: Stamp = ()
+
+    @property
+    def landmark_file(self) -> Path | None:
+        return self.config.landmarks if self.config is not None else None
+
+    @property
+    def folder(self) -> Path:
+        return self.path.parent
+
+    def files(self) -> list[Path]:
+        """`world.toml` and every file it names (folders such as `keyframes` excluded)."""
+        return world_files(self.path, self.config)
+
+    def is_current(self) -> bool:
+        return self.stamp == stamp(self.files())
+
+
+def world_files(path: Path, config: WorldConfig | None) -> list[Path]:
+    found = [path]
+    if config is not None:
+        for item in dataclasses.fields(config):
+            value = getattr(config, item.name)
+            if isinstance(value, Path) and item.name not in ("path", "keyframes"):
+                found.append(value)
+    return found
+
+
+def stamp(paths: list[Path]) -> Stamp:
+    out: list[tuple[str, int, int] | tuple[str, None, None]] = []
+    for path in paths:
+        try:
+            info = path.stat()
+        except OSError:
+            out.append((str(path), None, None))
+        else:
+            out.append((str(path), info.st_size, info.st_mtime_ns))
+    return tuple(out)
+
+
+def read_world(path: Path) -> WorldState:
+    """`world.toml` and the landmark names; never raises for a bad world (see `diagnostics`)."""
+    from navlang.world.config import load_config
+
+    state = WorldState(path)
+    try:
+        state.config = load_config(path)
+        if state.config.landmarks is not None:
+            state.table = landmark_table(state.config.landmarks)
+    except DiagnosticError as exc:
+        state.diagnostics.extend(exc.diagnostics)
+    state.stamp = stamp(state.files())
+    return state
+
+
+def load_parts(state: WorldState) -> None:
+    """Pose graph, map and roadmap, once: only when a program of this world is compiled."""
+    if state.loaded or state.config is None:
+        return
+    from navlang.roadmap.build import build_roadmap
+    from navlang.world.load import load_world
+
+    state.loaded = True
+    try:
+        state.world = load_world(state.config)
+        state.diagnostics.extend(state.world.warnings)
+        state.roadmap = build_roadmap(state.world)
+    except DiagnosticError as exc:
+        state.diagnostics.extend(exc.diagnostics)
+
+
+def landmark_table(path: Path) -> LandmarkTable:
+    """The names of a landmark file with where each is defined (raises DiagnosticError)."""
+    from navlang.lang.names import LandmarkTable
+    from navlang.world.name_cache import landmark_names
+
+    return LandmarkTable(*landmark_names(path))
