@@ -26,6 +26,7 @@ COMMANDS = (
     "landmark",
     "world",
     "render",
+    "studio",
 )
 
 

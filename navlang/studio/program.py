@@ -1,0 +1,132 @@
+"""A program's analysis as the page shows it: diagnostics with their quick fixes, the path in
+the picture plane coloured per command (as `navlang render` colours it), the statement table
+and the motion-command graph. The analysis itself is the workspace engine's."""
+
+from __future__ import annotations
+
+import re
+from typing import Any
+
+from navlang.compile.path import CompiledPath
+from navlang.diagnostics import Diagnostic
+from navlang.lang.motion import MotionGraph
+from navlang.render.picture import command_colours, commands
+from navlang.report import diagnostic_json
+from navlang.studio.mapdata import colour, plane_of
+from navlang.workspace.engine import Analysis
+
+SUGGESTED = re.compile(r"`([^`]+)`")
+
+
+def fixes(diagnostic: Diagnostic) -> list[dict[str, Any]]:
+    """Quick fixes: each did-you-mean name of the help, replacing the primary span."""
+    if diagnostic.primary is None or not (diagnostic.help or "").startswith("did you mean"):
+        return []
+    span = diagnostic.primary.span
+    where = {
+        "line": span.line,
+        "column": span.column,
+        "end_line": span.end_line,
+        "end_column": span.end_column,
+    }
+    return [
+        {"title": f"change to `{name}`", "text": name, "range": where}
+        for name in SUGGESTED.findall(diagnostic.help or "")
+    ]
+
+
+def _quoted(name: str) -> str:
+    from navlang.lang.ast import quote
+
+    return quote(name)
+
+
+def diagnostics_payload(diagnostics: tuple[Diagnostic, ...], program: str) -> list[dict[str, Any]]:
+    """Every diagnostic, those of the program itself marked `here` (others are about the
+    world's files); fixes replace the name with its spelling in a program."""
+    out = []
+    for d in diagnostics:
+        item = diagnostic_json(d)
+        item["here"] = d.path == program
+        item["fixes"] = [dict(f, text=_quoted(f["text"])) for f in fixes(d)] if item["here"] else []
+        out.append(item)
+    return out
+
+
+def path_payload(analysis: Analysis, compiled: CompiledPath) -> dict[str, Any]:
+    world = analysis.world.world if analysis.world is not None else None
+    assert world is not None  # a compiled path needs a loaded world
+    plane = plane_of(world)
+    points = plane.project([w.position for w in compiled.waypoints]).round(3).tolist()
+    colours = command_colours(analysis.graph, compiled)
+    listed = commands(compiled, colours)
+    segments = []
+    for s in compiled.segments:
+        rgb = colours.get((s.line, s.column))
+        segments.append(
+            {
+                "command": s.command,
+                "line": s.line,
+                "column": s.column,
+                "iterations": list(s.iterations),
+                "landmark": s.landmark,
+                "start": s.start,
+                "end": s.end,
+                "from": compiled.waypoints[s.start].node,
+                "to": compiled.waypoints[s.end].node,
+                "length": round(s.length, 3),
+                "colour": colour(rgb) if rgb else None,
+            }
+        )
+    return {
+        "points": points,
+        "nodes": [w.node for w in compiled.waypoints],
+        "segments": segments,
+        "legend": [
+            {"text": c.legend_text(), "colour": colour(c.colour), "moves": c.moves} for c in listed
+        ],
+        "length": round(compiled.length, 3),
+        "summary": compiled.summary(),
+    }
+
+
+def graph_payload(graph: MotionGraph) -> dict[str, Any]:
+    """The paper's M: commands in program order and the edges with their visit-count
+    conditions and resets."""
+    return {
+        "entry": graph.entry,
+        "nodes": [
+            {
+                "id": n.id,
+                "kind": n.kind.value,
+                "text": n.text,
+                "line": n.span.line,
+                "column": n.span.column,
+                "loops": list(n.loops),
+            }
+            for n in graph.nodes
+        ],
+        "edges": [
+            {
+                "source": e.source,
+                "target": e.target,
+                "condition": None
+                if e.condition is None
+                else [e.condition.node, e.condition.op.value, e.condition.value],
+                "resets": list(e.resets),
+            }
+            for e in graph.edges
+        ],
+    }
+
+
+def analysis_payload(analysis: Analysis) -> dict[str, Any]:
+    program = str(analysis.path)
+    return {
+        "version": analysis.version,
+        "superseded": analysis.superseded,
+        "diagnostics": diagnostics_payload(analysis.diagnostics, program),
+        "errors": sum(1 for d in analysis.diagnostics if d.severity.value == "error"),
+        "path": None if analysis.compiled is None else path_payload(analysis, analysis.compiled),
+        "graph": None if analysis.graph is None else graph_payload(analysis.graph),
+    }

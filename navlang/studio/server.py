@@ -1,0 +1,34 @@
+"""Making a studio server: the engine, the routes and the HTTP server, with a fresh token."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from navlang.studio.app import Studio
+from navlang.studio.http import StudioServer
+from navlang.studio.security import new_token
+from navlang.workspace.engine import BUDGET, Workspace
+
+
+def make_server(
+    world: Path,
+    program: str | None = None,
+    *,
+    host: str = "127.0.0.1",
+    port: int = 0,
+    max_steps: int = BUDGET,
+    max_waypoints: int = BUDGET,
+) -> StudioServer:
+    """A bound server (not yet serving) for the `world.toml` `world`; `program` is relative
+    to the world's folder. Port 0 picks a free port."""
+    token = new_token()
+    engine = Workspace(world, max_steps=max_steps, max_waypoints=max_waypoints)
+    studio = Studio(world, program, engine, token)
+    server = StudioServer(host, port, token, studio)
+    return server
+
+
+def url(server: StudioServer) -> str:
+    host = server.bound_host
+    shown = f"[{host}]" if ":" in host else host
+    return f"http://{shown}:{server.bound_port}/?token={server.token}"
