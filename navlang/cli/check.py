@@ -5,12 +5,14 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from navlang.cli.checked import checked_lines, shown_path
 from navlang.cli.common import UsageError, add_budgets, add_common, emit, existing_path
 from navlang.cli.worlds import add_world_option, landmark_table, world_argument, world_near
-from navlang.diagnostics import Diagnostic, DiagnosticError
+from navlang.diagnostics import Diagnostic, DiagnosticError, Sink
 from navlang.report import Sources
 
 if TYPE_CHECKING:
@@ -108,6 +110,13 @@ class Landmarks:
             return None
 
 
+def _against(args: argparse.Namespace, program: Path) -> str | None:
+    if args.landmarks:
+        return shown_path(Path(args.landmarks))
+    world = world_near(args.world, program)
+    return shown_path(world) if world is not None else None
+
+
 def run(args: argparse.Namespace) -> int:
     from navlang.lang.pipeline import front_end
 
@@ -115,7 +124,10 @@ def run(args: argparse.Namespace) -> int:
     landmarks = Landmarks(args)
     sources = Sources()
     diagnostics: list[Diagnostic] = []
+    against: list[str | None] = []  # what each program's names were checked in
     for path, display in programs:
+        table = landmarks.table(path)
+        against.append(_against(args, path) if table is not None else None)
         try:
             source = read_program(path, display)
         except DiagnosticError as exc:
@@ -124,4 +136,9 @@ def run(args: argparse.Namespace) -> int:
         sources.add(source)
         result = front_end(source, landmarks=landmarks.table(path), max_steps=args.max_steps)
         diagnostics += result.diagnostics
-    return emit(args, landmarks.diagnostics + diagnostics, sources)
+    code = emit(args, landmarks.diagnostics + diagnostics, sources, summary=False)
+    every = Sink()
+    every.extend(landmarks.diagnostics + diagnostics)
+    for line in checked_lines(against, every.error_count(), every.warning_count()):
+        print(line, file=sys.stderr)
+    return code

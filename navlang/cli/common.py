@@ -6,6 +6,7 @@ import argparse
 import sys
 from collections.abc import Iterable
 from pathlib import Path
+from typing import TextIO
 
 from navlang.diagnostics import Diagnostic, Severity, Sink
 from navlang.report import FORMATS, Sources, render, summary_line, use_colour
@@ -32,7 +33,7 @@ def add_common(parser: argparse.ArgumentParser, *, diagnostic_format: bool = Fal
     if diagnostic_format:
         parser.add_argument(
             "--format",
-            dest="format",
+            dest="diagnostic_format",
             choices=FORMATS,
             default=None,
             help="diagnostic format (same as --error-format)",
@@ -62,10 +63,39 @@ def add_budgets(parser: argparse.ArgumentParser, *, waypoints: bool = False) -> 
 
 
 def error_format(args: argparse.Namespace) -> str:
-    chosen = getattr(args, "error_format", None)
-    if chosen is None and getattr(args, "format", None) in FORMATS:
-        chosen = args.format
+    """`--error-format`, else the `--format` of a command whose output is diagnostics; a
+    command's own `--format` (graph, landmark list) never picks the diagnostic format."""
+    chosen = getattr(args, "error_format", None) or getattr(args, "diagnostic_format", None)
     return chosen or "text"
+
+
+def machine_diagnostics(args: argparse.Namespace) -> bool:
+    """True when the diagnostics are a document (json, github, sarif): it then holds stdout
+    alone (DECISIONS Round 2), so a CI step can redirect it to a file."""
+    return error_format(args) != "text"
+
+
+def human_stream(args: argparse.Namespace) -> TextIO:
+    """Where the run's lines for people go (`wrote ...`, summaries, reports): stdout, or
+    stderr when the diagnostics document holds stdout."""
+    return sys.stderr if machine_diagnostics(args) else sys.stdout
+
+
+def say(args: argparse.Namespace, line: str) -> None:
+    """Print one line for people on `human_stream`."""
+    stream = human_stream(args)
+    stream.write(line + "\n")
+    stream.flush()
+
+
+def claim_stdout(args: argparse.Namespace, what: str, fix: str) -> None:
+    """Called before a command writes `what` (its main output) to stdout: a usage error when
+    the diagnostics document needs stdout, since a reader could not tell the two apart."""
+    if machine_diagnostics(args):
+        raise UsageError(
+            f"--error-format {error_format(args)} writes the diagnostics to stdout, so {what} "
+            f"cannot go there too; {fix}"
+        )
 
 
 def emit(
@@ -75,11 +105,13 @@ def emit(
     *,
     summary: bool = True,
 ) -> int:
-    """Print diagnostics to stderr in the chosen format; return the exit code they imply."""
+    """Print diagnostics in the chosen format, text on stderr and documents on stdout (then
+    holding only that document); return the exit code they imply. Called once per run, so
+    stdout holds one document."""
     sink = diagnostics if isinstance(diagnostics, Sink) else _sink(diagnostics)
     shown, omitted = sink.capped()
     fmt = error_format(args)
-    stream = sys.stderr
+    stream = sys.stdout if fmt != "text" else sys.stderr
     if shown or fmt != "text":
         colour = fmt == "text" and use_colour(stream.isatty())
         text = render(shown, fmt, sources, colour=colour, omitted=omitted)
@@ -89,6 +121,7 @@ def emit(
         line = summary_line(sink.error_count(), sink.warning_count())
         if line:
             stream.write(f"{line}\n")
+    stream.flush()
     return EXIT_INPUT if sink.has_errors else EXIT_OK
 
 

@@ -17,7 +17,9 @@ from navlang.cli.common import (
     UsageError,
     add_budgets,
     add_common,
+    claim_stdout,
     emit,
+    say,
 )
 from navlang.cli.worlds import add_world_option, world_argument, world_near
 from navlang.diagnostics import Diagnostic, DiagnosticError, Severity, error
@@ -175,6 +177,8 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError("-o/--output takes exactly one program; use --out-dir for several")
     if args.output and args.out_dir:
         raise UsageError("give -o/--output or --out-dir, not both")
+    if args.output == "-":
+        claim_stdout(args, "the path file", "write it to a file with -o FILE")
     targets = [
         _output(args, program, base, SUFFIXES[args.path_format]) for program, _, base in jobs
     ]
@@ -195,7 +199,7 @@ def run(args: argparse.Namespace) -> int:
             sys.stdout.write(text)
             continue
         write_atomic(target, text)
-        print(f"wrote {target.as_posix()}: {outcome.path.summary()}", flush=True)
+        say(args, f"wrote {target.as_posix()}: {outcome.path.summary()}")
     return emit(args, diagnostics, session.sources)
 
 

@@ -7,7 +7,7 @@ import difflib
 import sys
 
 from navlang.cli.check import program_paths, read_program
-from navlang.cli.common import EXIT_INPUT, add_common, emit
+from navlang.cli.common import EXIT_INPUT, add_common, claim_stdout, emit
 from navlang.diagnostics import Diagnostic, DiagnosticError, error
 from navlang.files import write_atomic
 from navlang.report import Sources
@@ -35,6 +35,8 @@ def run(args: argparse.Namespace) -> int:
     from navlang.lang.formatter import format_program
     from navlang.lang.pipeline import front_end
 
+    if args.diff:
+        claim_stdout(args, "the diff", "use --check for diagnostics alone")
     sources = Sources()
     diagnostics: list[Diagnostic] = []
     changed = 0

@@ -9,7 +9,7 @@ import sys
 from pathlib import Path
 
 from navlang.cli.check import Landmarks, add_program_options, read_program
-from navlang.cli.common import EXIT_OK, add_common, emit, existing_path
+from navlang.cli.common import EXIT_OK, add_common, claim_stdout, emit, existing_path
 from navlang.cli.render import SUFFIXES as PICTURES
 from navlang.cli.render import write_graph_picture
 from navlang.diagnostics import DiagnosticError
@@ -46,6 +46,8 @@ def run(args: argparse.Namespace) -> int:
     from navlang.lang.pipeline import front_end
 
     path = existing_path(args.program)
+    if not args.output:
+        claim_stdout(args, "the graph", "write it to a file with -o FILE")
     landmarks = Landmarks(args)
     sources = Sources()
     try:
@@ -58,7 +60,7 @@ def run(args: argparse.Namespace) -> int:
     if result.graph is None or code != EXIT_OK:
         return code
     if args.output and Path(args.output).suffix.lower() in PICTURES:
-        return write_graph_picture(result.graph, path.name, Path(args.output))
+        return write_graph_picture(result.graph, path.name, Path(args.output), args)
     fmt = args.format or _SUFFIXES.get(Path(args.output or "").suffix.lower(), "json")
     graph = result.graph
     if args.output:

@@ -7,7 +7,7 @@ import json
 import sys
 from typing import TYPE_CHECKING, Any
 
-from navlang.cli.common import EXIT_OK, UsageError, add_common, emit
+from navlang.cli.common import EXIT_OK, UsageError, add_common, claim_stdout, emit, say
 from navlang.cli.pano import output_path, panorama_width, world_config
 from navlang.cli.worlds import add_world_option
 from navlang.diagnostics import DiagnosticError, error, suggestion_help
@@ -142,9 +142,10 @@ def run_add(args: argparse.Namespace) -> int:
     entry = declaration.entry
     camera = "" if entry["camera"] is None else f", camera {entry['camera']}"
     bbox = ", ".join(str(v) for v in entry["bbox"])
-    print(
+    say(
+        args,
         f"{name}: keyframe {entry['keyframe']}{camera}, bbox [{bbox}], "
-        f"thumbnail {display_name(declaration.thumbnail)}"
+        f"thumbnail {display_name(declaration.thumbnail)}",
     )
     return emit(args, declaration.warnings, summary=False)
 
@@ -186,6 +187,7 @@ def _cell(value: Any) -> str:
 
 
 def run_list(args: argparse.Namespace) -> int:
+    claim_stdout(args, "the landmark list", "use --error-format text")
     try:
         rows = _rows(world_config(args))
     except DiagnosticError as exc:

@@ -18,6 +18,7 @@ from navlang.cli.common import (
     add_common,
     emit,
     existing_path,
+    say,
 )
 from navlang.cli.worlds import add_world_option
 from navlang.diagnostics import Diagnostic, Severity
@@ -72,11 +73,11 @@ def run(args: argparse.Namespace) -> int:
         scene, diagnostics = _path(session, program)
     if scene is None or any(d.severity is Severity.ERROR for d in diagnostics):
         return max(emit(args, diagnostics, session.sources), EXIT_INPUT)
-    write_picture(scene, output)
+    write_picture(scene, output, args)
     return emit(args, diagnostics, session.sources)
 
 
-def write_picture(scene: Scene, output: Path) -> None:
+def write_picture(scene: Scene, output: Path, args: argparse.Namespace) -> None:
     """Draw `scene` in the format of `output`'s suffix (one of SUFFIXES) and write it."""
     if output.suffix.lower() == ".png":
         from navlang.render.png import render_png
@@ -86,14 +87,16 @@ def write_picture(scene: Scene, output: Path) -> None:
         from navlang.render.svg import render_svg
 
         write_atomic(output, render_svg(scene))
-    print(f"wrote {output.as_posix()}", flush=True)
+    say(args, f"wrote {output.as_posix()}")
 
 
-def write_graph_picture(graph: MotionGraph, title: str, output: Path) -> int:
+def write_graph_picture(
+    graph: MotionGraph, title: str, output: Path, args: argparse.Namespace
+) -> int:
     """`navlang graph -o FILE.png|FILE.svg`: the motion-command graph (paper Fig. 7)."""
     from navlang.render.graph_picture import graph_scene
 
-    write_picture(graph_scene(graph, title=title), output)
+    write_picture(graph_scene(graph, title=title), output, args)
     return EXIT_OK
 
 

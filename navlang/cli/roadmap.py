@@ -20,7 +20,9 @@ from navlang.cli.common import (
     EXIT_INPUT,
     UsageError,
     add_common,
+    claim_stdout,
     emit,
+    human_stream,
 )
 from navlang.cli.worlds import add_world_option, world_near
 from navlang.diagnostics import Diagnostic, DiagnosticError, error
@@ -69,6 +71,8 @@ def register(subparsers: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     export = Path(args.export) if args.export else None
+    if args.report_format == "json":
+        claim_stdout(args, "the JSON report", "use --format text, whose report then goes to stderr")
     if export is not None and export.suffix.lower() not in EXPORT_SUFFIXES:
         raise UsageError(f"--export writes .geojson or .dot files, not `{export.name}`")
     world_file = world_near(args.world, Path.cwd())
@@ -103,13 +107,15 @@ def run(args: argparse.Namespace) -> int:
         except DiagnosticError as exc:
             return max(emit(args, [*diagnostics, *exc.diagnostics]), EXIT_INPUT)
         write_atomic(export, text)
+    # The text report is for people: on stderr when the diagnostics document holds stdout.
+    out = sys.stdout if args.report_format == "json" else human_stream(args)
     if args.report_format == "json":
-        sys.stdout.write(json.dumps(report, indent=2) + "\n")
+        out.write(json.dumps(report, indent=2) + "\n")
     else:
-        sys.stdout.write(report_text(report))
+        out.write(report_text(report))
         if export is not None:
-            sys.stdout.write(f"wrote {export.as_posix()}\n")
-    sys.stdout.flush()
+            out.write(f"wrote {export.as_posix()}\n")
+    out.flush()
     return emit(args, diagnostics)
 
 

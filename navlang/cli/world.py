@@ -4,11 +4,10 @@ write a complete sample world folder (see `navlang.samples`)."""
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 from typing import Any, Literal
 
-from navlang.cli.common import EXIT_OK, UsageError, add_common
+from navlang.cli.common import EXIT_OK, UsageError, add_common, say
 from navlang.files import write_atomic
 
 KINDS = ("office", "garage")
@@ -59,5 +58,5 @@ def run_generate(args: argparse.Namespace) -> int:
         raise UsageError(str(exc)) from None
     for relative, data in files.items():
         write_atomic(args.directory / relative, data)
-    print(f"wrote {len(files)} files of the {args.kind} world to {args.directory}", file=sys.stdout)
+    say(args, f"wrote {len(files)} files of the {args.kind} world to {args.directory}")
     return EXIT_OK

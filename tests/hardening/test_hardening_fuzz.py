@@ -127,8 +127,10 @@ def test_a_corrupt_map_image_prints_only_navlang_diagnostics(
     (world / "map.pgm").write_bytes(b"P5\n2 -\n255\n" + bytes(4))
     monkeypatch.chdir(world)
     assert main(["compile", "mcs2.nav", "-o", "out.json", "--error-format", "json"]) == 1
-    err = capfd.readouterr().err  # file descriptor 2, where OpenCV writes
-    assert err.lstrip().startswith("{"), err
+    # File descriptors 1 and 2 (OpenCV writes to 2): the JSON document alone on stdout, and
+    # nothing of OpenCV's on stderr.
+    captured = capfd.readouterr()
+    assert captured.out.lstrip().startswith("{") and captured.err == "", captured.err
 
 
 def test_a_map_resolution_without_a_value_is_a_diagnostic(

@@ -40,9 +40,10 @@ def test_check_exit_codes(tmp_path: Path, capsys: pytest.CaptureFixture[str]) ->
     good = write(tmp_path, "good.nav", GOOD)
     warn = write(tmp_path, "warn.nav", "start at door\nloop 1 < go to a >\n")
     bad = write(tmp_path, "bad.nav", "start at door\ngo to\n")
-    assert run(["check", str(good)], capsys) == (0, "", "")
+    code, out, err = run(["check", str(good)], capsys)
+    assert (code, out) == (0, "") and err.startswith("1 program checked: no problems\nnote: ")
     code, _, err = run(["check", str(warn)], capsys)
-    assert code == 0 and "warning[W102]" in err and err.endswith("1 warning\n")
+    assert code == 0 and "warning[W102]" in err and "\n1 program checked: 1 warning\n" in err
     code, _, err = run(["check", str(bad)], capsys)
     assert code == 1 and "error[E001]" in err
     code, _, err = run(["check", str(tmp_path / "nope.nav")], capsys)
@@ -67,13 +68,15 @@ def test_check_folders_and_paths_as_given(
 
 def test_check_machine_formats(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     bad = write(tmp_path, "bad.nav", "start at door\ngo to, x\n")
-    code, _, err = run(["check", "--format", "json", str(bad)], capsys)
-    payload = json.loads(err)
+    # The document alone on stdout (so `> out.sarif` works), the summary on stderr.
+    code, out, err = run(["check", "--format", "json", str(bad)], capsys)
+    payload = json.loads(out)
     assert code == 1 and payload["diagnostics"][0]["code"] == "E004"
-    code, _, err = run(["check", "--error-format", "sarif", str(bad)], capsys)
-    assert json.loads(err)["version"] == "2.1.0"
-    code, _, err = run(["check", "--format", "github", str(bad)], capsys)
-    assert err.startswith(f"::error file={bad},line=2,col=6,")
+    assert err.startswith("1 program checked: 1 error\n")
+    code, out, err = run(["check", "--error-format", "sarif", str(bad)], capsys)
+    assert json.loads(out)["version"] == "2.1.0" and "{" not in err
+    code, out, err = run(["check", "--format", "github", str(bad)], capsys)
+    assert out.startswith(f"::error file={bad},line=2,col=6,") and "::" not in err
 
 
 def test_check_max_steps(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -186,12 +189,13 @@ def test_shipped_programs_check_clean_and_are_formatted(
     shown = program.relative_to(ROOT).as_posix()
     expected = program.with_suffix(".stderr")
     code, _, err = run(["check", shown], capsys)
+    world = f"{program.parent.relative_to(ROOT).as_posix()}/world.toml"
     if expected.exists() and _front_end_codes(expected.read_text(encoding="utf-8")):
         # A deliberately broken example whose mistake `check` finds.
-        assert err == expected.read_text(encoding="utf-8")
+        assert err.startswith(expected.read_text(encoding="utf-8"))
         return
     # Clean, or broken only in ways a later stage finds (world, path): `check` passes.
-    assert (code, err) == (0, ""), err
+    assert (code, err) == (0, f"1 program checked against {world}: no problems\n"), err
     assert run(["fmt", "--check", shown], capsys) == (0, "", "")
 
 

@@ -1,0 +1,108 @@
+"""Where each command's output goes (DECISIONS Round 2): with a machine-readable diagnostic
+format, stdout holds exactly one diagnostics document, so `navlang ... > out.sarif` works,
+and every line for people (`wrote ...`, reports, summaries) is on stderr."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from navlang.cli import main
+
+ROOT = Path(__file__).resolve().parent.parent
+OFFICE = ROOT / "programs" / "office"
+
+
+def _commands(out: Path) -> dict[str, list[str]]:
+    office = OFFICE.as_posix()
+    return {
+        "check": ["check", f"{office}/mcs1.nav"],
+        "compile": ["compile", f"{office}/mcs1.nav", "-o", str(out / "p.json")],
+        "compile-broken": ["compile", f"{office}/broken.nav", "-o", str(out / "b.json")],
+        "roadmap": ["roadmap", "--world", office, "--export", str(out / "r.geojson")],
+        "render": ["render", f"{office}/mcs1.nav", "-o", str(out / "p.svg")],
+        "graph": ["graph", f"{office}/mcs1.nav", "--format", "json", "-o", str(out / "g.json")],
+        "fmt": ["fmt", "--check", f"{office}/mcs1.nav"],
+    }
+
+
+@pytest.mark.parametrize("command", sorted(_commands(Path())))
+@pytest.mark.parametrize("fmt", ["json", "sarif", "github"])
+def test_stdout_holds_only_the_diagnostics_document(
+    command: str, fmt: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    code = main([*_commands(tmp_path)[command], "--error-format", fmt])
+    out, err = capsys.readouterr()
+    assert code == (1 if command == "compile-broken" else 0), err
+    if fmt == "github":
+        assert all(line.startswith("::") for line in out.splitlines()), out
+        assert ("E503" in out) == (command == "compile-broken")
+    else:
+        document = json.loads(out)  # one document and nothing else
+        assert ("E503" in out) == (command == "compile-broken")
+        assert document["version" if fmt == "sarif" else "format"]
+    if command in ("compile", "roadmap", "render"):
+        assert "wrote " in err
+    if command == "roadmap":
+        assert "pose-graph edges" in err  # the text report is for people
+
+
+def test_graph_format_json_is_the_graph_not_a_diagnostics_document(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # `graph --format` is its output format; only --error-format picks the diagnostics.
+    target = tmp_path / "g.json"
+    assert (
+        main(["graph", f"{OFFICE.as_posix()}/mcs1.nav", "--format", "json", "-o", str(target)]) == 0
+    )
+    assert capsys.readouterr() == ("", "")
+    assert json.loads(target.read_text(encoding="utf-8"))["format"].startswith("navlang.graph/")
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["graph", "programs/office/mcs1.nav"],
+        ["compile", "programs/office/mcs1.nav", "-o", "-"],
+        ["roadmap", "--world", "programs/office", "--format", "json"],
+        ["fmt", "--diff", "programs/office/mcs1.nav"],
+    ],
+    ids=lambda argv: " ".join(argv[:2]),
+)
+def test_a_main_output_on_stdout_and_a_document_there_is_a_usage_error(
+    argv: list[str], capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(ROOT)
+    assert main([*argv, "--error-format", "json"]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and "writes the diagnostics to stdout" in err
+    assert main(argv) == 0  # without it, the output goes to stdout as before
+    assert capsys.readouterr().out or argv[0] == "fmt"  # (a formatted file has no diff)
+
+
+def test_check_says_what_it_checked(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(ROOT)
+    assert main(["check", "programs/office"]) == 0
+    out, err = capsys.readouterr()
+    count = len(list((ROOT / "programs" / "office").glob("*.nav")))
+    assert (out, err) == (
+        "",
+        f"{count} programs checked against programs/office/world.toml: no problems\n",
+    )
+    assert main(["check", "programs"]) == 0
+    assert capsys.readouterr().err.endswith(" checked against 2 worlds: no problems\n")
+
+    lone = tmp_path / "lone.nav"
+    lone.write_text("start at a\ngo to b\n", encoding="utf-8")
+    assert main(["check", str(lone)]) == 0
+    first, note = capsys.readouterr().err.splitlines()
+    assert first == "1 program checked: no problems"
+    assert "landmark names were not checked" in note and "--world PATH" in note
+    assert main(["check", str(lone), "--world", "programs/office"]) == 1  # a and b are unknown
+    assert capsys.readouterr().err.endswith(
+        "1 program checked against programs/office/world.toml: 2 errors\n"
+    )
