@@ -26,6 +26,7 @@ COMMANDS = (
     "landmark",
     "world",
     "render",
+    "lsp",
     "studio",
 )
 
@@ -49,7 +50,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     command = argv[0] if argv and argv[0] in COMMANDS else None
     args = build_parser(command).parse_args(argv)
     stdout = sys.stdout
-    sys.stdout = GuardedStream(stdout)  # type: ignore[assignment]
+    sys.stdout = GuardedStream(stdout)
     try:
         code: int = args.run(args)
         sys.stdout.flush()

@@ -4,6 +4,7 @@ write a complete sample world folder (see `navlang.samples`)."""
 from __future__ import annotations
 
 import argparse
+import os
 from pathlib import Path
 from typing import Any, Literal
 
@@ -31,6 +32,11 @@ def register(subparsers: Any) -> None:
         help="render more keyframes than those landmarks use (always rendered): `all`, or "
         "comma-separated keypose ids",
     )
+    generate.add_argument(
+        "--force",
+        action="store_true",
+        help="overwrite files in DIR whose contents differ from the sample's (they are lost)",
+    )
     add_common(generate)
     generate.set_defaults(run=run_generate)
 
@@ -56,7 +62,34 @@ def run_generate(args: argparse.Namespace) -> int:
         files = generate(args.kind, args.seed, keyframes)
     except ValueError as exc:
         raise UsageError(str(exc)) from None
+    if not args.force:
+        _refuse_edited(args.directory, files)
     for relative, data in files.items():
         write_atomic(args.directory / relative, data)
     say(args, f"wrote {len(files)} files of the {args.kind} world to {args.directory}")
     return EXIT_OK
+
+
+def _refuse_edited(directory: Path, files: dict[str, bytes]) -> None:
+    """A usage error, before anything is written, when the world would overwrite a file the
+    user has (an edited landmark file, say); files already equal to the sample's are fine."""
+    from navlang.files import ReadError, read_regular
+
+    changed = []
+    for relative, data in files.items():
+        path = directory / relative
+        if not os.path.lexists(path):
+            continue
+        try:
+            same = read_regular(path, len(data)) == data
+        except ReadError:
+            same = False
+        if not same:
+            changed.append(relative)
+    if changed:
+        more = f" and {len(changed) - 5} more" if len(changed) > 5 else ""
+        raise UsageError(
+            f"{directory} already has files the {len(files)}-file sample world would "
+            f"overwrite: {', '.join(changed[:5])}{more}; give --force to overwrite them, or "
+            "choose an empty folder"
+        )

@@ -17,7 +17,7 @@ from navlang.pano.images import encode
 from navlang.pano.keyframe import Keyframe, open_keyframe
 from navlang.pano.thumbnail import thumbnail_name
 from navlang.world.files import display_name
-from navlang.world.landmark_edit import set_landmark
+from navlang.world.landmark_edit import set_landmark, world_for_edit
 from navlang.world.settings import WorldConfig
 
 # The entry's fields, the crop, and the warnings of placing the box in a keyframe.
@@ -35,11 +35,17 @@ class Declaration:
     image: bytes
     entry: dict[str, Any]
     warnings: list[Diagnostic]
+    # The thumbnail of the entry this one replaces, when no other entry uses it.
+    replaced: Path | None = None
 
     def write(self) -> None:
-        """The thumbnail first, so the entry never names a file that is not there yet."""
+        """The new thumbnail first, under a name the old entry does not use, then the landmark
+        file, then the old thumbnail goes: an interruption at any point leaves an entry whose
+        box and crop agree (the old pair, or the new one, at worst beside an unused file)."""
         write_atomic(self.thumbnail, self.image)
         write_atomic(self.landmark_file, self.text)
+        if self.replaced is not None and self.replaced != self.thumbnail:
+            self.replaced.unlink(missing_ok=True)
 
 
 def name_problem(name: str) -> str | None:
@@ -93,12 +99,9 @@ def declare(
     """The landmark `name` cropped from keyframe `keyframe_id` by `locate`; nothing is written.
     Raises DiagnosticError for a broken world, an unknown keyframe, a box no camera can take
     or a name that exists (without `replace`)."""
-    from navlang.world.load import load_world
-
     path = landmark_file(config)
-    # Check the world as `navlang check` would, so an edit never builds on a broken
-    # landmark file, and the new landmark's keyframe is a node of the pose graph.
-    world = load_world(config)
+    # The new landmark's keyframe must be a node of the pose graph.
+    world, text = world_for_edit(config)
     if not bool((world.posegraph.ids == keyframe_id).any()):
         raise DiagnosticError(
             [
@@ -110,12 +113,28 @@ def declare(
                 )
             ]
         )
-    text = path.read_text(encoding="utf-8").removeprefix("\ufeff") if path.exists() else ""
     entry, crop, warnings = locate(open_keyframe(config, keyframe_id))
-    relative = f"thumbnails/{thumbnail_name(name)}"
+    old = world.landmarks.get(name) if replace else None
+    old_thumbnail = old.thumbnail if old is not None else None
+    relative = f"thumbnails/{thumbnail_name(name, _file_name(old_thumbnail))}"
     entry["thumbnail"] = relative
     if label is not None:
         entry["label"] = label
     new_text = set_landmark(text, display_name(path), name, entry, replace=replace)
     thumbnail = path.parent / relative
-    return Declaration(name, path, new_text, thumbnail, encode(crop, thumbnail), entry, warnings)
+    # Only a file of our own naming for this landmark is removed, never one the user named.
+    ours = {f"thumbnails/{thumbnail_name(name, taken)}" for taken in (None, thumbnail_name(name))}
+    shared = {lm.thumbnail for other, lm in world.landmarks.items() if other != name}
+    replaced = (
+        path.parent / old_thumbnail
+        if old_thumbnail in ours and old_thumbnail not in shared
+        else None
+    )
+    return Declaration(
+        name, path, new_text, thumbnail, encode(crop, thumbnail), entry, warnings, replaced
+    )
+
+
+def _file_name(relative: str | None) -> str | None:
+    """The file name of a thumbnail path as the landmark file writes it (`thumbnails/x.png`)."""
+    return None if relative is None else relative.replace("\\", "/").rsplit("/", 1)[-1]

@@ -4,6 +4,7 @@ missing, corrupt or wrongly sized image is a diagnostic naming the file."""
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 from typing import Any
 
@@ -12,9 +13,11 @@ import numpy as np
 import numpy.typing as npt
 
 from navlang.diagnostics import Diagnostic, DiagnosticError, error
-from navlang.world.files import display_name
+from navlang.world.files import IMAGE_LIMIT, display_name, read_bytes
 from navlang.world.imagecodec import decode
-from navlang.world.model import Rig
+from navlang.world.imagesize import declared_size
+from navlang.world.model import Camera, Rig
+from navlang.world.occupancy import HEADER_BYTES, MAX_SIDE
 
 Image = npt.NDArray[np.uint8]
 SUFFIXES = (".png", ".jpg", ".jpeg")
@@ -28,23 +31,39 @@ def shown(path: Path) -> str:
 
 
 def find_image(stem: Path) -> Path | None:
-    """The first of stem.png, stem.jpg, stem.jpeg that exists."""
+    """The first of stem.png, stem.jpg, stem.jpeg that exists (as anything: reading it says
+    what is wrong with a folder or FIFO of that name)."""
     for suffix in SUFFIXES:
         candidate = stem.with_name(stem.name + suffix)
-        if candidate.is_file():
+        if os.path.lexists(candidate):
             return candidate
     return None
 
 
-def read_image(path: Path) -> Image:
-    """A colour image (BGR, 8 bits); raises DiagnosticError when it cannot be decoded."""
+def read_image(path: Path, camera: Camera | None = None, rig: Rig | None = None) -> Image:
+    """A colour image (BGR, 8 bits); raises DiagnosticError when it cannot be read or decoded,
+    when its header declares another size than the rig's `camera`, or a side over MAX_SIDE:
+    both are checked before any pixel is decoded."""
     try:
-        data = np.fromfile(path, dtype=np.uint8)
-    except OSError as exc:
+        data = read_bytes(path, shown(path), IMAGE_LIMIT)
+    except DiagnosticError as exc:
+        message = exc.diagnostics[0].message
+        raise DiagnosticError([error("E603", f"image {message}", file=shown(path))]) from None
+    declared = declared_size(data[:HEADER_BYTES])
+    if declared is not None and camera is not None and rig is not None:
+        _check_size(path, declared, camera, rig)
+    if declared is not None and max(declared) > MAX_SIDE:
         raise DiagnosticError(
-            [error("E603", f"cannot read image `{shown(path)}`: {exc.strerror}", file=shown(path))]
-        ) from None
-    image = decode(data, cv2.IMREAD_COLOR)
+            [
+                error(
+                    "E603",
+                    f"image `{shown(path)}` declares {declared[0]}×{declared[1]} pixels, more "
+                    f"than the {MAX_SIDE}×{MAX_SIDE} limit",
+                    file=shown(path),
+                )
+            ]
+        )
+    image = decode(np.frombuffer(data, dtype=np.uint8), cv2.IMREAD_COLOR)
     if image is None:
         raise DiagnosticError(
             [error("E603", f"image `{shown(path)}` is corrupt or not an image", file=shown(path))]
@@ -71,26 +90,32 @@ def camera_images(folder: Path, rig: Rig, keyframe: int) -> list[Image]:
             )
             continue
         try:
-            image = read_image(path)
+            image = read_image(path, camera, rig)
+            height, width = image.shape[:2]
+            _check_size(path, (width, height), camera, rig)
         except DiagnosticError as exc:
             problems.extend(exc.diagnostics)
-            continue
-        height, width = image.shape[:2]
-        if (width, height) != (camera.width, camera.height):
-            problems.append(
-                error(
-                    "E604",
-                    f"image `{shown(path)}` is {width}×{height} but the rig says camera "
-                    f"`{camera.name}` is {camera.width}×{camera.height}",
-                    file=shown(path),
-                    notes=(f"camera `{camera.name}` is at {shown(rig.source)}:{camera.line}",),
-                )
-            )
             continue
         images.append(image)
     if problems:
         raise DiagnosticError(problems)
     return images
+
+
+def _check_size(path: Path, size: tuple[int, int], camera: Camera, rig: Rig) -> None:
+    if size == (camera.width, camera.height):
+        return
+    raise DiagnosticError(
+        [
+            error(
+                "E604",
+                f"image `{shown(path)}` is {size[0]}×{size[1]} but the rig says camera "
+                f"`{camera.name}` is {camera.width}×{camera.height}",
+                file=shown(path),
+                notes=(f"camera `{camera.name}` is at {shown(rig.source)}:{camera.line}",),
+            )
+        ]
+    )
 
 
 def panorama_image(folder: Path, keyframe: int) -> Image:

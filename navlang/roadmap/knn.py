@@ -74,7 +74,8 @@ def nearest(
     `workers` threads (-1: one per CPU, as cKDTree counts them) each take whole chunks, query
     and post-processing alike; the result does not depend on the thread count."""
     n = positions.shape[0]
-    k = max(k, 0)
+    # No node has more than n - 1 others: a larger k only allocates padding (W341 says so).
+    k = min(max(k, 0), max(n - 1, 0))
     result = np.full((n, k), -1, dtype=index_dtype(n))
     if k == 0 or n < 2 or not radius > 0:
         return result

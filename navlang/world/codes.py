@@ -207,4 +207,25 @@ CODES: dict[str, CodeDoc] = {
         'for that `up` (for `up = "-y"`, `[[1,0,0,0],[0,0,1,0],[0,-1,0,0],[0,0,0,1]]`).',
         'up = "-y"   # with a map and the identity map_from_world',
     ),
+    "E360": CodeDoc(
+        "action without a duration",
+        "Every `[actions.NAME]` table in `world.toml` gives the action's `duration` in "
+        "seconds: the compiler adds it to the program's estimated time. `rmf_category` (the "
+        "Open-RMF action category, default the action's name) and `description` are optional.",
+        '[actions.photo]\ndescription = "take a picture"',
+    ),
+    "E361": CodeDoc(
+        "action declared twice",
+        "Two `[actions.NAME]` tables have names that are equal after Unicode NFC normalisation "
+        "(the same letters, encoded differently), so a program could not tell them apart.",
+        '[actions."caf\\u00e9"]\nduration = 1\n[actions."cafe\\u0301"]\nduration = 2',
+    ),
+    "W341": CodeDoc(
+        "`k` larger than the pose graph",
+        "`[roadmap] k` asks each node for more nearest neighbours than there are other vertices "
+        "in the pose graph. The roadmap links each node to all the others in range (k is "
+        "clamped to the vertex count minus one); a k this large usually means a typing slip. "
+        "`k` itself may be at most 1000.",
+        "[roadmap]\nk = 500   # the pose graph has 45 vertices",
+    ),
 }

@@ -19,7 +19,7 @@ from navlang.diagnostics import Diagnostic, DiagnosticError, Sink, error, sugges
 from navlang.files import what_is
 from navlang.names import normal_name
 from navlang.source import SourceFile, Span
-from navlang.textlimits import MAX_DEPTH, MAX_DIGITS, long_number, too_deep
+from navlang.textlimits import beyond_limits
 from navlang.world.files import CONFIG_LIMIT, display_name, read_text
 from navlang.world.settings import ActionSpec, RoadmapParams, RobotParams, TurnParams, WorldConfig
 
@@ -175,12 +175,11 @@ def _syntax_error(source: SourceFile, exc: tomllib.TOMLDecodeError) -> Diagnosti
 
 
 def _beyond_limits(source: SourceFile, exc: Exception) -> Diagnostic:
-    if isinstance(exc, RecursionError):
-        offset, message = too_deep(source.text), "`world.toml` nests arrays or tables too deeply"
-        label = f"more than {MAX_DEPTH} levels"
-    else:
-        offset, message = long_number(source.text), "`world.toml` has a number too long to read"
-        label = f"more than {MAX_DIGITS} digits"
+    found = beyond_limits(source.text, exc)
+    if found is None:
+        raise exc
+    offset, problem, label = found
+    message = f"`world.toml` {problem}"
     help = "no setting of a world needs this; is the file damaged?"
     if offset is None:
         return error("E301", message, file=source.name, help=help)
@@ -296,11 +295,11 @@ class _Checker:
             ),
             "up": self._get("world", "up", "z", _choice(UP_AXES)),
             "map_from_world": _as_matrix(self._get("world", "map_from_world", None, _matrix4)),
-            "frame": self._get("world", "frame", "map", _text),
+            "frame": self._get("world", "frame", "map", _frame_name),
         }
         defaults = RoadmapParams()
         roadmap = RoadmapParams(
-            k=self._get("roadmap", "k", defaults.k, _positive_int),
+            k=self._get("roadmap", "k", defaults.k, _neighbour_count),
             radius=float(self._get("roadmap", "radius", defaults.radius, _positive_number)),
             collision_check=self._get(
                 "roadmap", "collision_check", defaults.collision_check, _boolean
@@ -461,6 +460,18 @@ def _text(value: Any) -> str | None:
     return None if value.strip() else "must not be empty"
 
 
+# A ROS frame id as tf2 and Nav2 write them; it is copied into output headers and comments,
+# so a newline or `#` in it would break those files.
+_FRAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_./-]*")
+
+
+def _frame_name(value: Any) -> str | None:
+    problem = _text(value)
+    if problem is None and not _FRAME.fullmatch(value):
+        return "must be a frame name: letters, digits, `_`, `.`, `/` and `-` (like `map`)"
+    return problem
+
+
 def _boolean(value: Any) -> str | None:
     return None if isinstance(value, bool) else "must be `true` or `false`"
 
@@ -478,6 +489,17 @@ def _positive_int(value: Any) -> str | None:
     if not isinstance(value, int) or isinstance(value, bool):
         return "must be a whole number"
     return None if value >= 1 else "must be at least 1"
+
+
+# k-NN rows are allocated n x k; far above any useful k, far below what would exhaust memory.
+MAX_K = 1000
+
+
+def _neighbour_count(value: Any) -> str | None:
+    problem = _positive_int(value)
+    if problem is None and value > MAX_K:
+        return f"must be at most {MAX_K} (each node links to its k nearest neighbours)"
+    return problem
 
 
 def _positive_number(value: Any) -> str | None:

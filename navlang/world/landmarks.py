@@ -127,10 +127,20 @@ def _key_text(node: Node) -> str:
     return str(node.value) if not isinstance(node, MappingNode | SequenceNode) else "?"
 
 
-def _duplicates(node: Node, source: SourceFile, path: tuple[str, ...], sink: Sink) -> None:
+def _duplicates(
+    node: Node,
+    source: SourceFile,
+    path: tuple[str, ...],
+    sink: Sink,
+    visited: set[int] | None = None,
+) -> None:
+    visited = set() if visited is None else visited
+    if id(node) in visited:
+        return  # an alias: its keys were checked where its anchor is
+    visited.add(id(node))
     if isinstance(node, SequenceNode):
         for item in node.value:
-            _duplicates(item, source, path, sink)
+            _duplicates(item, source, path, sink, visited)
         return
     if not isinstance(node, MappingNode):
         return
@@ -173,7 +183,7 @@ def _duplicates(node: Node, source: SourceFile, path: tuple[str, ...], sink: Sin
             )
         else:
             first[seen] = key
-        _duplicates(value, source, (*path, name), sink)
+        _duplicates(value, source, (*path, name), sink, visited)
 
 
 class _Reader:

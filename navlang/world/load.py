@@ -15,14 +15,14 @@ from typing import Any
 
 import numpy as np
 
-from navlang.diagnostics import Diagnostic, DiagnosticError, Sink, error
+from navlang.diagnostics import Diagnostic, DiagnosticError, Sink, error, warning
 from navlang.world.config import load_config
 from navlang.world.files import display_name
 from navlang.world.landmarks import LandmarkEntry, LandmarkFile, read_landmark_file
 from navlang.world.model import Landmark, OccupancyMap, PoseGraph, Rig, World
 from navlang.world.plane import frame_problem, map_from_world_line
 from navlang.world.plausible import far_vertices
-from navlang.world.settings import WorldConfig
+from navlang.world.settings import RoadmapParams, WorldConfig
 
 UP_VECTORS = {
     "z": (0.0, 0.0, 1.0),
@@ -95,6 +95,9 @@ def _load(config: WorldConfig) -> World:
     far = far_vertices(posegraph, display_name(config.posegraph))
     if far is not None:
         warnings.append(far)
+    many = too_many_neighbours(config, len(posegraph.ids))
+    if many is not None:
+        warnings.append(many)
     if grid_map is not None:
         warnings.extend(grid_map.warnings)
     framed = dataclasses.replace(
@@ -273,3 +276,23 @@ def _camera_range(count: int) -> str:
     if count == 0:
         return "the rig has no cameras"
     return "the only camera is 0" if count == 1 else f"cameras are numbered 0 to {count - 1}"
+
+
+def too_many_neighbours(config: WorldConfig, vertices: int) -> Diagnostic | None:
+    """W341 when `[roadmap] k` asks for more neighbours than the other vertices there are:
+    the roadmap uses all of them (k is clamped), which is rarely what a large k meant."""
+    k = config.roadmap.k
+    # The default k is fine on a tiny test graph; only a k someone raised is worth a word.
+    if k <= max(vertices - 1, RoadmapParams().k):
+        return None
+    from navlang.world.config import value_span
+
+    message = (
+        f"`roadmap.k` is {k} but the pose graph has {vertices} vertices, so each has at most "
+        f"{max(vertices - 1, 0)} neighbours; k = {max(vertices - 1, 0)} is used"
+    )
+    help = "k is the number of nearest neighbours each node links to; 5 to 10 is usual"
+    span = value_span(config.path, "roadmap", "k")
+    if span is None:
+        return warning("W341", message, file=display_name(config.path), help=help)
+    return warning("W341", message, span, "more than the other vertices", help=help)

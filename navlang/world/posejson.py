@@ -21,6 +21,7 @@ import numpy as np
 
 from navlang.diagnostics import Diagnostic, DiagnosticError, Label, error, suggestion_help
 from navlang.source import SourceFile, Span
+from navlang.textlimits import beyond_limits
 from navlang.world.model import PoseGraph
 from navlang.world.posecheck import bad_rotations
 from navlang.world.table import MAX_PROBLEMS
@@ -124,12 +125,56 @@ def read_navlang_json(path: Path, text: str, display: str) -> PoseGraph:
                 )
             ]
         ) from None
+    except (RecursionError, ValueError) as exc:
+        raise _beyond_limits(SourceFile(display, text), exc) from None
+    _no_duplicate_top_keys(SourceFile(display, text), data)
     try:
         return _Reader(path, display, None).read(data)
     except DiagnosticError:
         source = SourceFile(display, text)
-        _Reader(path, display, source).read(_positioned_loads(text))
+        try:
+            positioned = _positioned_loads(text)
+        except RecursionError as exc:  # the pure-Python parser nests deeper per level
+            raise _beyond_limits(source, exc) from None
+        _Reader(path, display, source).read(positioned)
         raise
+
+
+def _beyond_limits(source: SourceFile, exc: Exception) -> DiagnosticError:
+    found = beyond_limits(source.text, exc)
+    if found is None:
+        raise exc
+    offset, problem, label = found
+    message = f"pose graph {problem}"
+    if offset is None:
+        return DiagnosticError([error("E317", message, file=source.name)])
+    return DiagnosticError([error("E317", message, source.span(offset, offset + 1), label)])
+
+
+def _no_duplicate_top_keys(source: SourceFile, data: Any) -> None:
+    """A second `keyposes` would silently replace the first; json keeps only the last."""
+    repeated = any(len(re.findall(f'"{key}"\\s*:', source.text)) > 1 for key in TOP_KEYS)
+    if not isinstance(data, dict) or not repeated:
+        return  # the exact scan below is slow on large files; the regex is not
+    start = len(source.text) - len(source.text.lstrip())
+    first: dict[str, int] = {}
+    for key_at, _ in _members(source.text, start):
+        key = json.loads(_token(source.text, key_at))
+        if key in first:
+            there = source.span(first[key], first[key] + len(key) + 2)
+            raise DiagnosticError(
+                [
+                    error(
+                        "E317",
+                        f"key `{key}` appears twice in the pose graph",
+                        source.span(key_at, key_at + len(key) + 2),
+                        "again here",
+                        secondary=[Label(there, "first here")],
+                        help="JSON readers keep one of the two silently; merge them into one",
+                    )
+                ]
+            )
+        first[key] = key_at
 
 
 def _is_int(value: Any) -> bool:

@@ -10,6 +10,8 @@ only job is to say exactly which line and token is wrong; it also parses odd-but
 from __future__ import annotations
 
 import io
+import re
+import unicodedata
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -147,6 +149,8 @@ class TextTable:
 
     def _fast(self, lines: Ints, columns: int, prefix: bytes) -> Floats | None:
         segment = self._segment(lines)
+        if _PLAIN_BYTES.fullmatch(segment) is None:
+            return None  # loadtxt would split at VT or FF: the slow path says what is wrong
         if prefix:
             segment = segment.replace(prefix, b"")
         try:
@@ -169,7 +173,20 @@ class TextTable:
         keep = np.ones(len(lines), dtype=bool)
         skip = 1 if tagged else 0
         for row, line in enumerate(lines.tolist()):
-            tokens = _tokens(self.text(line))
+            text = self.text(line)
+            odd = _NOT_ASCII_TEXT.search(text.split("#", 1)[0])
+            if odd is not None:
+                self.problem(
+                    error(
+                        "E312",
+                        f"{what} on line {line} has {_character(odd.group())}: pose-graph text "
+                        "files are ASCII, numbers written with 0-9 and separated by spaces or tabs",
+                        Span(self.display, line, odd.start() + 1, line, odd.start() + 2),
+                        "not ASCII" if not odd.group().isascii() else "not a separator",
+                    )
+                )
+                continue
+            tokens = _tokens(text)
             if not tokens:
                 keep[row] = False
                 continue
@@ -206,44 +223,49 @@ class TextTable:
         )
 
 
+# The formats are ASCII: only printable ASCII, spaces and tabs before a comment. Python's own
+# split() and float() would also take NBSP and VT as separators, `1_0` as 10 and Arabic-Indic
+# or full-width digits as numbers.
+_NOT_ASCII_TEXT = re.compile(r"[^\x20-\x7e\t]")
+_PLAIN_BYTES = re.compile(rb"[\x20-\x7e\t\r\n]*")
+_SEPARATORS = re.compile(r"[ \t]+")
+_NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|[+-]?(?:inf|infinity|nan)", re.I)
+
+
+def _character(char: str) -> str:
+    name = unicodedata.name(char, "").lower()
+    return f"the character U+{ord(char):04X}" + (f" ({name})" if name else "")
+
+
 def _tokens(text: str) -> list[str]:
-    return text.split("#", 1)[0].split()
+    return [token for token in _SEPARATORS.split(text.split("#", 1)[0]) if token]
 
 
 def _token_columns(text: str) -> list[tuple[int, int]]:
     body = text.split("#", 1)[0]
-    found = []
-    index = 0
-    while index < len(body):
-        if body[index].isspace():
-            index += 1
-            continue
-        start = index
-        while index < len(body) and not body[index].isspace():
-            index += 1
-        found.append((start, index))
-    return found
+    return [(m.start(), m.end()) for m in re.finditer(r"[^ \t]+", body)]
 
 
 def _number(token: str) -> float | None:
-    try:
-        return float(token)
-    except ValueError:
-        return None
+    return float(token) if _NUMBER.fullmatch(token) else None
 
 
 def whole_ids(table: TextTable, rows: Rows, columns: Sequence[int], what: str) -> Ints:
     """Columns of `rows` that hold ids, as int64; ids that are not whole numbers are errors."""
     raw = rows.values[:, list(columns)]
-    bad = (raw != np.round(raw)) | (np.abs(raw) > 2.0**53)
+    fraction = raw != np.round(raw)
+    bad = fraction | (np.abs(raw) > 2.0**53)
     for row, column in np.argwhere(bad)[:MAX_PROBLEMS]:
         line = int(rows.lines[row])
+        whole = not fraction[row, column] and bool(np.isfinite(raw[row, column]))
         table.problem(
             error(
                 "E312",
-                f"{what} on line {line} has an id that is not a whole number",
+                f"{what} on line {line} has an id beyond ±2^53, the largest navlang reads exactly"
+                if whole
+                else f"{what} on line {line} has an id that is not a whole number",
                 table.span(line, int(columns[column]) + 1),
-                "ids are whole numbers",
+                "too large for an id" if whole else "ids are whole numbers",
             )
         )
     # Bad ids are reported above; zeroing them keeps NaN and inf out of the cast (and numpy's

@@ -160,15 +160,24 @@ def test_duplicate_names_both_lines(tmp_path: Path) -> None:
     assert (d.primary.span.column, d.primary.span.end_column) == (12, 13)
 
 
-@pytest.mark.parametrize("bad_id", ["nan", "1e300", "-inf"])
+@pytest.mark.parametrize(
+    ("bad_id", "words"),
+    [
+        ("nan", "an id that is not a whole number"),
+        ("-inf", "an id that is not a whole number"),
+        ("1e300", "an id beyond ±2^53, the largest navlang reads exactly"),
+        ("9223372036854775808", "an id beyond ±2^53, the largest navlang reads exactly"),
+        ("-9223372036854775808", "an id beyond ±2^53, the largest navlang reads exactly"),
+    ],
+)
 def test_non_finite_or_huge_ids_are_errors_without_numpy_warnings(
-    tmp_path: Path, bad_id: str
+    tmp_path: Path, bad_id: str, words: str
 ) -> None:
     # numpy's "invalid value encountered in cast" on stderr broke `--error-format json`.
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         found = problems(tmp_path, f"VERTEX_SE2 {bad_id} 0 0 0\nVERTEX_SE2 1 1 0 0\n")
-    assert ("E312", 1, "vertex on line 1 has an id that is not a whole number") in found
+    assert ("E312", 1, f"vertex on line 1 has {words}") in found
 
 
 def test_every_bad_line_reported(tmp_path: Path) -> None:
