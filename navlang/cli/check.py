@@ -16,7 +16,7 @@ from navlang.diagnostics import Diagnostic, DiagnosticError, Sink
 from navlang.report import Sources
 
 if TYPE_CHECKING:
-    from navlang.lang.names import LandmarkTable
+    from navlang.lang.names import ActionTable, LandmarkTable
     from navlang.source import SourceFile
 
 
@@ -73,8 +73,10 @@ class Landmarks:
     def __init__(self, args: argparse.Namespace) -> None:
         self.diagnostics: list[Diagnostic] = []
         self._by_world: dict[Path, LandmarkTable | None] = {}
+        self._actions: dict[Path, ActionTable | None] = {}
         self._fixed: LandmarkTable | None = None
         self._has_fixed = False
+        self.args_world: str | None = None if args.landmarks else args.world
         if args.landmarks:
             self._fixed = self._read(existing_path(args.landmarks))
             self._has_fixed = True
@@ -88,6 +90,17 @@ class Landmarks:
         world = world_near(None, program)
         return self._world(world) if world is not None else None
 
+    def actions(self, program: Path) -> ActionTable | None:
+        """The actions of the program's world (of --world); None with --landmarks alone or
+        without a world, where `do` names are not checked."""
+        if self._has_fixed and not self.args_world:
+            return None
+        world = world_argument(self.args_world) if self.args_world else world_near(None, program)
+        if world is None:
+            return None
+        self._world(world)
+        return self._actions.get(world.resolve())
+
     def _world(self, world: Path) -> LandmarkTable | None:
         key = world.resolve()
         if key not in self._by_world:
@@ -99,7 +112,10 @@ class Landmarks:
                 self.diagnostics += exc.diagnostics
                 self._by_world[key] = None
             else:
+                from navlang.lang.names import ActionTable
+
                 self._by_world[key] = self._read(config.landmarks) if config.landmarks else None
+                self._actions[key] = ActionTable(config.path.as_posix(), config.action_spans())
         return self._by_world[key]
 
     def _read(self, path: Path) -> LandmarkTable | None:
@@ -134,7 +150,12 @@ def run(args: argparse.Namespace) -> int:
             diagnostics += exc.diagnostics
             continue
         sources.add(source)
-        result = front_end(source, landmarks=landmarks.table(path), max_steps=args.max_steps)
+        result = front_end(
+            source,
+            landmarks=landmarks.table(path),
+            actions=landmarks.actions(path),
+            max_steps=args.max_steps,
+        )
         diagnostics += result.diagnostics
     code = emit(args, landmarks.diagnostics + diagnostics, sources, summary=False)
     every = Sink()

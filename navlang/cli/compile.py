@@ -32,6 +32,7 @@ if TYPE_CHECKING:
     from navlang.compile.execute import StartFrom
     from navlang.compile.path import CompiledPath
     from navlang.lang.motion import MotionGraph
+    from navlang.lang.names import ActionTable
     from navlang.roadmap.model import Roadmap
     from navlang.world.model import World
 
@@ -139,6 +140,7 @@ class Session:
                 result = front_end(
                     source,
                     landmarks=entry.table if entry else None,
+                    actions=_actions(entry),
                     max_steps=self.max_steps,
                 )
                 found.extend(result.diagnostics)
@@ -195,6 +197,7 @@ def run(args: argparse.Namespace) -> int:
         folder = Path.cwd() if target is None else target.parent
         context = WriteContext(relative(program, folder), relative(outcome.world, folder))
         text = WRITERS[args.path_format](outcome.path, context)
+        diagnostics += dropped_actions(outcome.path, args.path_format)
         if target is None:
             sys.stdout.write(text)
             continue
@@ -287,3 +290,35 @@ def _start_from(text: str | None, world: World, roadmap: Roadmap) -> StartFrom |
             f"--from: no landmark `{text}` in the world" + (f" ({hint})" if hint else "")
         )
     return StartFrom(roadmap.index(landmark.node), f"`{text}`", text)
+
+def _actions(entry: LoadedWorld | None) -> ActionTable | None:
+    """The actions the world declares, for the front end's `do` checks."""
+    if entry is None or entry.config is None:
+        return None
+    from navlang.lang.names import ActionTable
+
+    return ActionTable(entry.config.path.as_posix(), entry.config.action_spans())
+
+
+def dropped_actions(path: CompiledPath, path_format: str) -> list[Diagnostic]:
+    """W530 when the format has no place for the path's `wait` and `do` (poses only)."""
+    from navlang.compile.writers import POSES_ONLY
+    from navlang.diagnostics import warning
+
+    if path_format not in POSES_ONLY or not path.actions:
+        return []
+    first = path.actions[0]
+    # Each statement once, in source order (a loop runs it several times).
+    places = sorted({(a.line, a.column): a.command for a in path.actions}.items())
+    listed = [f"`{command}` at {line}:{column}" for (line, column), command in places]
+    return [
+        warning(
+            "W530",
+            f"`{path_format}` cannot carry actions: {len(path.actions)} dropped",
+            first.span,
+            "not in the output file",
+            notes=["dropped: " + ", ".join(listed)],
+            help="`--format json`, `csv` or `rmf-task` keep the actions",
+            file=path.program,
+        )
+    ]

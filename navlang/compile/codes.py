@@ -122,4 +122,32 @@ CODES: dict[str, CodeDoc] = {
         "probably not what was meant.",
         "start at door\ngo to door",
     ),
+    "E530": CodeDoc(
+        "unknown action",
+        "A `do ACTION` in a motion-command graph (`navlang compile --graph`) names an action "
+        "that the world's `world.toml` does not declare. Programs get E210 from the front end "
+        "instead, before anything is compiled.",
+        "start at door\ndo foto",
+    ),
+    "E531": CodeDoc(
+        "over the time budget",
+        "The program's estimated duration (docs/language.md: Time) is longer than its "
+        "`budget`. The notes name the three largest contributors: the statement, the loop "
+        "iteration and its seconds, so you know what to shorten.",
+        "budget 10 s\nstart at door\nwait 1 min\ngo to pillar",
+    ),
+    "E532": CodeDoc(
+        "no order of a `visit` reaches every landmark",
+        "Some landmark of `visit a, b, c` cannot be reached from the robot's position or from "
+        "another listed landmark under the avoids in force, so no order visits them all. The "
+        "notes name the legs without a route.",
+        "start at door\navoid pillar within 100 m < visit sign, exit >",
+    ),
+    "W530": CodeDoc(
+        "the output format drops actions",
+        "`nav2-yaml` and `ros-path` hold poses only: the `wait` and `do` of the program are "
+        "not in the file. The warning names each dropped action; use `--format json`, `csv` "
+        "or `rmf-task` to keep them.",
+        "start at door\ndo photo   (compiled with --format nav2-yaml)",
+    ),
 }

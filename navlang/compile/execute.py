@@ -18,14 +18,24 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 import numpy.typing as npt
 
-from navlang.compile.path import CompiledPath, Segment, Waypoint
+from navlang.compile.budget import over_budget
+from navlang.compile.path import Action, CompiledPath, Segment, Waypoint
+from navlang.compile.timing import segment_durations
 from navlang.compile.turns import exits, heading, on_side, side, unit
+from navlang.compile.visit_order import best_order
 from navlang.diagnostics import Diagnostic, Label, Severity, error, suggestion_help, warning
 from navlang.lang.motion import Edge, Kind, MotionGraph, Node
 from navlang.names import normal_name
 from navlang.roadmap.components import components
 from navlang.roadmap.model import Roadmap
-from navlang.roadmap.search import Route, edge_entries, incident_entries, shortest_path, within
+from navlang.roadmap.search import (
+    Route,
+    distances_from,
+    edge_entries,
+    incident_entries,
+    shortest_path,
+    within,
+)
 from navlang.world.model import World
 from navlang.world.settings import TurnParams
 
@@ -63,6 +73,7 @@ class _State:
     nodes: list[int] = field(default_factory=list)
     labels: list[str | None] = field(default_factory=list)
     segments: list[Segment] = field(default_factory=list)
+    actions: list[Action] = field(default_factory=list)
     pending: list[_Edit] = field(default_factory=list)
     scopes: list[tuple[int, _Edit | None]] = field(default_factory=list)
     # False after a failed search: position known, heading not.
@@ -107,9 +118,21 @@ def execute(
         for i, p, label in zip(ids, positions, state.labels, strict=True)
     )
     up = tuple(float(c) for c in run.up)
+    spans = [(s.start, s.end, s.length) for s in state.segments]
+    seconds = segment_durations(roadmap.positions[nodes], up, spans, world.config.robot)
+    segments = tuple(replace(s, duration=d) for s, d in zip(state.segments, seconds, strict=True))
     path = CompiledPath(
-        graph.program, world.config.frame, waypoints, tuple(state.segments), (up[0], up[1], up[2])
+        graph.program,
+        world.config.frame,
+        waypoints,
+        segments,
+        (up[0], up[1], up[2]),
+        tuple(state.actions),
     )
+    budget = next((n for n in graph.nodes if n.kind is Kind.BUDGET), None)
+    problem = over_budget(path, budget) if budget is not None else None
+    if problem is not None:
+        return ExecResult(None, [*run.diagnostics, problem])
     return ExecResult(path, run.diagnostics)
 
 
@@ -180,7 +203,7 @@ class _Run:
                 self.checkpoint()
             node = self.graph.node(current)
             self.visits[current] = self.visits.get(current, 0) + 1
-            if node.kind.is_search or node.kind.is_edit:
+            if node.kind.counts_as_step:
                 commands, idle = commands + 1, 0
             else:
                 idle += 1
@@ -278,10 +301,15 @@ class _Run:
             self.avoid_begin(node)
         elif kind is Kind.AVOID_END:
             self.avoid_end(node)
+        elif kind.is_timed:
+            self.timed(node)
+        elif kind is Kind.VISIT:
+            self.visit(node)
 
-    def landmark(self, node: Node) -> int | None:
-        """Roadmap index of the command's landmark (reports E510 when there is none)."""
-        name = node.landmark or ""
+    def landmark(self, node: Node, listed: str | None = None) -> int | None:
+        """Roadmap index of the command's landmark, or of `listed` (one of a `visit`'s);
+        reports E510 when there is none."""
+        name = listed if listed is not None else node.landmark or ""
         entry = self.world.landmarks.get(normal_name(name))
         if entry is not None and self.roadmap.has_node(entry.node):
             return self.roadmap.index(entry.node)
@@ -317,41 +345,19 @@ class _Run:
         if state.current is None and node.kind is Kind.START and self.start_from is not None:
             self.begin_path(self.start_from.index, self.start_from.landmark)
             state.here = self.start_from.name
-        if state.current is None:
-            if state.started:
-                return
-            self.report(
-                error(
-                    "E511",
-                    f"`{node.text}` before `start at`: the robot has no position yet",
-                    node.span,
-                    "no start position",
-                    help="begin the program with `start at LANDMARK`",
-                ),
-                node,
-            )
+        if not self.has_position(node):
             state.pending = []
             return
-        edits = [*state.pending, *(e for _, e in state.scopes if e is not None)]
+        edits = [*state.pending, *self.scoped()]
         state.pending = []
         if target is None:
             self.lose_track(None, name)
             return
-        for edit in edits:
-            if edit.avoided is not None and bool(np.any(edit.avoided == target)):
-                self.report(
-                    error(
-                        "E507",
-                        f"`{name}` is inside the area avoided by `{edit.command.text}`",
-                        node.span,
-                        "this search ends on an avoided node",
-                        secondary=[Label(edit.command.span, "avoided here")],
-                    ),
-                    node,
-                )
-                self.lose_track(target, name)
-                return
+        if self.ends_avoided(node, target, name, edits):
+            self.lose_track(target, name)
+            return
         source = state.current
+        assert source is not None
         start = len(state.nodes) - 1
         if source == target:
             self.report(
@@ -367,9 +373,52 @@ class _Run:
             self.add_segment(node, start, start, 0.0)
             state.here = f"`{name}`"
             return
+        self.drive(node, source, target, name, edits)
+
+    def has_position(self, node: Node) -> bool:
+        """The robot has a position for `node`; E511 when no `start at` ran before it."""
+        if self.state.current is not None:
+            return True
+        if not self.state.started:
+            self.report(
+                error(
+                    "E511",
+                    f"`{node.text}` before `start at`: the robot has no position yet",
+                    node.span,
+                    "no start position",
+                    help="begin the program with `start at LANDMARK`",
+                ),
+                node,
+            )
+        return False
+
+    def scoped(self) -> list[_Edit]:
+        return [e for _, e in self.state.scopes if e is not None]
+
+    def ends_avoided(self, node: Node, target: int, name: str, edits: Sequence[_Edit]) -> bool:
+        """E507 when `target` is inside an area one of `edits` avoids."""
+        for edit in edits:
+            if edit.avoided is not None and bool(np.any(edit.avoided == target)):
+                self.report(
+                    error(
+                        "E507",
+                        f"`{name}` is inside the area avoided by `{edit.command.text}`",
+                        node.span,
+                        "this search ends on an avoided node",
+                        secondary=[Label(edit.command.span, "avoided here")],
+                    ),
+                    node,
+                )
+                return True
+        return False
+
+    def drive(self, node: Node, source: int, target: int, name: str, edits: list[_Edit]) -> None:
+        """Search source -> target under `edits` and append the route as one segment."""
+        state = self.state
+        start = len(state.nodes) - 1
         route = self.route(source, target, _blocked(edits))
         if route is None:
-            self.explain_no_path(node, source, target, edits)
+            self.explain_no_path(node, source, target, edits, name)
             self.lose_track(target, name)
             return
         if len(state.nodes) + len(route.nodes) - 1 > self.max_waypoints:
@@ -392,7 +441,7 @@ class _Run:
         state.current = target
         state.here = f"`{name}`"
         state.heading_known = True
-        self.add_segment(node, start, len(state.nodes) - 1, float(route.length))
+        self.add_segment(node, start, len(state.nodes) - 1, float(route.length), name)
 
     def begin_path(self, index: int, label: str | None) -> None:
         state = self.state
@@ -402,19 +451,159 @@ class _Run:
         state.here = f"`{label}`" if label else f"node {int(self.roadmap.ids[index])}"
         state.heading_known = True
 
-    def add_segment(self, node: Node, start: int, end: int, length: float) -> None:
-        self.state.segments.append(
+    def add_segment(
+        self, node: Node, start: int, end: int, length: float, landmark: str | None = None
+    ) -> None:
+        state = self.state
+        state.segments.append(
             Segment(
                 node.text,
                 node.span.line,
                 node.span.column,
                 self.iterations(node),
-                node.landmark or "",
+                landmark if landmark is not None else node.landmark or "",
                 start,
                 end,
                 length,
+                step=len(state.segments) + len(state.actions),
             )
         )
+
+    # --- time: `wait` and `do` ---------------------------------------------------------------
+
+    def timed(self, node: Node) -> None:
+        """`wait D` and `do ACTION` take their time at the waypoint where the robot stands."""
+        state = self.state
+        name: str | None = None
+        if node.kind is Kind.WAIT:
+            seconds = float(node.duration or 0.0)
+        else:
+            spec = self.world.config.action(normal_name(node.action or ""))
+            if spec is None:
+                self.unknown_action(node)
+                return
+            name, seconds = spec.name, spec.duration
+        if not self.has_position(node):
+            return
+        state.actions.append(
+            Action(
+                node.kind.value,
+                name,
+                node.text,
+                len(state.nodes) - 1,
+                seconds,
+                node.span.line,
+                node.span.column,
+                self.iterations(node),
+                step=len(state.segments) + len(state.actions),
+                span=node.span,
+            )
+        )
+
+    def unknown_action(self, node: Node) -> None:
+        declared = {a.name: a for a in self.world.config.actions}
+        name = node.action or ""
+        self.report(
+            error(
+                "E530",
+                f"no action `{name}` in the world",
+                node.span,
+                "not declared in `world.toml`",
+                help=suggestion_help(normal_name(name), declared)
+                or f"declare it: `[actions.{name}]` with `duration = SECONDS`",
+            ),
+            node,
+        )
+
+    # --- `visit`: every listed landmark, in the shortest order ------------------------------
+
+    def visit(self, node: Node) -> None:
+        state = self.state
+        names = list(node.targets)
+        targets = [self.landmark(node, name) for name in names]
+        if not self.has_position(node):
+            state.pending = []
+            return
+        pending, scoped = state.pending, self.scoped()
+        state.pending = []
+        known = [t for t in targets if t is not None]
+        if len(known) < len(targets):
+            self.lose_track(None, "")
+            return
+        for target, name in zip(known, names, strict=True):
+            if self.ends_avoided(node, target, name, scoped):
+                self.lose_track(target, name)
+                return
+        source = state.current
+        assert source is not None
+        order = self.visit_order(node, source, known, names, [*pending, *scoped], scoped)
+        if order is None:
+            self.lose_track(known[-1], names[-1])
+            return
+        edits: list[_Edit] = [*pending, *scoped]
+        for j in order:
+            here = state.current
+            assert here is not None
+            if here == known[j]:
+                start = len(state.nodes) - 1
+                state.labels[-1] = state.labels[-1] or names[j]
+                self.add_segment(node, start, start, 0.0, names[j])
+            else:
+                self.drive(node, here, known[j], names[j], edits)
+            if not state.heading_known:
+                return
+            edits = scoped
+
+    def visit_order(
+        self,
+        node: Node,
+        source: int,
+        targets: list[int],
+        names: list[str],
+        first_edits: list[_Edit],
+        scoped: list[_Edit],
+    ) -> list[int] | None:
+        """The listed indices in visiting order (E532 when no order reaches them all)."""
+        first = distances_from(self.roadmap, [source], _blocked(first_edits))[0, targets]
+        # The first leg may not end on a node that a pending avoid keeps clear.
+        for j, target in enumerate(targets):
+            if any(
+                e.avoided is not None and bool(np.any(e.avoided == target)) for e in first_edits
+            ):
+                first[j] = np.inf
+        between = distances_from(self.roadmap, targets, _blocked(scoped))[:, targets]
+        found = best_order(first, between)
+        if found is not None:
+            return found[0]
+        cut = [names[j] for j in range(len(targets)) if not np.isfinite(first[j])]
+        apart = [
+            f"`{names[i]}` → `{names[j]}`"
+            for i in range(len(targets))
+            for j in range(len(targets))
+            if i != j and not np.isfinite(between[i, j])
+        ]
+        notes = []
+        if cut:
+            notes.append(
+                f"from {self.state.here} no route reaches " + ", ".join(f"`{n}`" for n in cut)
+            )
+        if apart:
+            notes.append(
+                "no route for " + ", ".join(apart[:6]) + (" ..." if len(apart) > 6 else "")
+            )
+        self.report(
+            error(
+                "E532",
+                f"no order of `{node.text}` reaches every landmark",
+                node.span,
+                "some listed landmark cannot be reached",
+                notes=notes,
+                help="check that the landmarks are in the robot's part of the roadmap and that "
+                "the avoids in force leave a way through",
+            ),
+            node,
+        )
+        return None
 
     def lose_track(self, target: int | None, name: str) -> None:
         """After a failed search: continue from its target, heading unknown."""
@@ -430,8 +619,9 @@ class _Run:
             self._routes[key] = shortest_path(self.roadmap, source, target, blocked)
         return self._routes[key]
 
-    def explain_no_path(self, node: Node, source: int, target: int, edits: Sequence[_Edit]) -> None:
-        name = node.landmark or ""
+    def explain_no_path(
+        self, node: Node, source: int, target: int, edits: Sequence[_Edit], name: str
+    ) -> None:
         free = self.route(source, target, None) if edits else None
         if free is None:
             labels, sizes = components(self.roadmap)

@@ -1,4 +1,4 @@
-"""Path file writers: json (canonical `navlang.path/1`), csv, geojson, nav2-yaml, ros-path.
+"""Path file writers: json (canonical `navlang.path/2`), csv, geojson, nav2-yaml, ros-path.
 
 Every writer is a pure function of the path and the context and returns text that is the same
 bytes on every machine and hash seed: floats rounded to 1e-6, keys in a fixed order, `\\n` line
@@ -14,9 +14,9 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from navlang.compile.path import CompiledPath, Waypoint
+from navlang.compile.path import Action, CompiledPath, Waypoint
 
-FORMAT = "navlang.path/1"
+FORMAT = "navlang.path/2"
 
 
 @dataclass(frozen=True)
@@ -76,9 +76,24 @@ def write_json(path: CompiledPath, ctx: WriteContext) -> str:
                 "from": s.start,
                 "to": s.end,
                 "length": num(s.length),
+                "duration": num(s.duration),
             }
         )
         for s in path.segments
+    ]
+    actions = [
+        _dump(
+            {
+                "kind": a.kind,
+                "name": a.name,
+                "waypoint": a.waypoint,
+                "duration": num(a.duration),
+                "line": a.line,
+                "column": a.column,
+                "iterations": list(a.iterations),
+            }
+        )
+        for a in path.actions
     ]
     head = [
         ("format", FORMAT),
@@ -86,33 +101,46 @@ def write_json(path: CompiledPath, ctx: WriteContext) -> str:
         ("world", ctx.world),
         ("frame", path.frame),
         ("length", num(path.length)),
+        ("duration", num(path.duration)),
     ]
     out = ["{"]
     out += [f"  {_dump(k)}: {_dump(v)}," for k, v in head]
     out.append(f'  "waypoints": {_array(waypoints, "  ")},')
-    out.append(f'  "segments": {_array(segments, "  ")}')
+    out.append(f'  "segments": {_array(segments, "  ")},')
+    out.append(f'  "actions": {_array(actions, "  ")}')
     out.append("}")
     return "\n".join(out) + "\n"
 
 
 def write_csv(path: CompiledPath, ctx: WriteContext) -> str:
-    """One row per waypoint; `command`/`line` name the command whose segment ends there."""
+    """One row per waypoint; `command`/`line`/`duration` name the command whose segment ends
+    there and its seconds. Each `wait` and `do` adds a row after its waypoint's, with the same
+    index and position (`kind` tells the rows apart)."""
     ends = {s.end: s for s in path.segments}
+    at: dict[int, list[Action]] = {}
+    for action in path.actions:
+        at.setdefault(action.waypoint, []).append(action)
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(["index", "node", "x", "y", "z", "landmark", "command", "line"])
+    writer.writerow(
+        ["index", "node", "x", "y", "z", "landmark", "kind", "command", "line", "duration"]
+    )
     for i, w in enumerate(path.waypoints):
         seg = ends.get(i)
+        place = [i, w.node, *(repr(num(c)) for c in w.position)]
         writer.writerow(
             [
-                i,
-                w.node,
-                *(repr(num(c)) for c in w.position),
+                *place,
                 w.landmark or "",
+                "waypoint",
                 seg.command if seg else "",
                 seg.line if seg else "",
+                repr(num(seg.duration)) if seg else "",
             ]
         )
+        for action in at.get(i, ()):
+            row = [action.kind, action.command, action.line, repr(num(action.duration))]
+            writer.writerow([*place, "", *row])
     return buffer.getvalue()
 
 
@@ -275,6 +303,9 @@ WRITERS: dict[str, Writer] = {
     "nav2-yaml": write_nav2_yaml,
     "ros-path": write_ros_path,
 }
+
+# Formats that hold poses only: a path's `wait` and `do` are dropped from them (W530).
+POSES_ONLY = ("nav2-yaml", "ros-path")
 
 # The file suffix each format gets when the output name is chosen for the user.
 SUFFIXES: dict[str, str] = {

@@ -15,7 +15,25 @@ from navlang.lang.motion import Kind
 from navlang.source import Span
 
 # Words of the language. Any of them is still a landmark name where a name is expected.
-KEYWORDS = ("start", "at", "go", "to", "stop", "left", "right", "avoid", "loop", "within", "m")
+KEYWORDS = (
+    "start",
+    "at",
+    "go",
+    "to",
+    "stop",
+    "left",
+    "right",
+    "avoid",
+    "loop",
+    "within",
+    "m",
+    "wait",
+    "do",
+    "visit",
+    "budget",
+    "s",
+    "min",
+)
 _KEYWORD_SET = frozenset(KEYWORDS)
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_\-]*")
 
@@ -89,7 +107,56 @@ class Loop:
     close: Span = field(compare=False)
 
 
-Statement = Command | Avoid | AvoidBlock | Loop
+@dataclass(frozen=True)
+class Duration:
+    """A number of seconds or minutes as written (`5 s`, `1.5 min`)."""
+
+    number: Number
+    unit: str  # "s" | "min"
+    span: Span = field(compare=False)
+
+    @property
+    def seconds(self) -> float:
+        return self.number.value * (60.0 if self.unit == "min" else 1.0)
+
+    @property
+    def text(self) -> str:
+        return f"{self.number.text} {self.unit}"
+
+
+@dataclass(frozen=True)
+class Wait:
+    """`wait D`: the robot stays where it is for D."""
+
+    duration: Duration
+    span: Span = field(compare=False)
+
+
+@dataclass(frozen=True)
+class Do:
+    """`do ACTION`: an action `world.toml` declares, run where the robot stands."""
+
+    action: Name
+    span: Span = field(compare=False)
+
+
+@dataclass(frozen=True)
+class Visit:
+    """`visit a, b, c`: every landmark, in the order that makes the path shortest."""
+
+    landmarks: tuple[Name, ...]
+    span: Span = field(compare=False)
+
+
+@dataclass(frozen=True)
+class Budget:
+    """`budget D`: the program's estimated duration must be at most D."""
+
+    duration: Duration
+    span: Span = field(compare=False)
+
+
+Statement = Command | Avoid | AvoidBlock | Loop | Wait | Do | Visit | Budget
 
 
 @dataclass(frozen=True)
@@ -114,10 +181,19 @@ def walk(statements: tuple[Statement, ...]) -> Iterator[tuple[Statement, int]]:
 
 
 def names(statements: tuple[Statement, ...]) -> Iterator[Name]:
-    """Every landmark name used, in source order."""
+    """Every landmark name used, in source order (action names are not landmarks)."""
     for statement, _ in walk(statements):
-        if not isinstance(statement, Loop):
+        if isinstance(statement, Visit):
+            yield from statement.landmarks
+        elif isinstance(statement, Command | Avoid | AvoidBlock):
             yield statement.landmark
+
+
+def actions(statements: tuple[Statement, ...]) -> Iterator[Name]:
+    """Every action name used by `do`, in source order."""
+    for statement, _ in walk(statements):
+        if isinstance(statement, Do):
+            yield statement.action
 
 
 def quote(name: str) -> str:
@@ -133,5 +209,12 @@ def head_text(statement: Statement) -> str:
         return f"{statement.kind.value} {quote(statement.landmark.text)}"
     if isinstance(statement, Loop):
         return f"loop {statement.count.text}"
+    if isinstance(statement, Wait | Budget):
+        word = "wait" if isinstance(statement, Wait) else "budget"
+        return f"{word} {statement.duration.text}"
+    if isinstance(statement, Do):
+        return f"do {quote(statement.action.text)}"
+    if isinstance(statement, Visit):
+        return "visit " + ", ".join(quote(n.text) for n in statement.landmarks)
     text = f"avoid {quote(statement.landmark.text)}"
     return f"{text} within {statement.radius.text} m" if statement.radius else text

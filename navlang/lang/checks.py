@@ -1,5 +1,6 @@
-"""Structural checks that need no world: where `start at`/`stop at` may stand, loop counts,
-distances, empty blocks, and the executed-command budget (counted, never run)."""
+"""Structural checks that need no world: where `start at`/`stop at`/`budget` may stand, loop
+counts, distances, durations, `visit` lists, empty blocks, and the executed-command budget
+(counted, never run)."""
 
 from __future__ import annotations
 
@@ -7,7 +8,19 @@ import math
 from collections.abc import Iterator
 
 from navlang.diagnostics import Diagnostic, Label, error, warning
-from navlang.lang.ast import Avoid, AvoidBlock, Command, Loop, Program, Statement, walk
+from navlang.lang.ast import (
+    Avoid,
+    AvoidBlock,
+    Budget,
+    Command,
+    Duration,
+    Loop,
+    Program,
+    Statement,
+    Visit,
+    Wait,
+    walk,
+)
 from navlang.lang.motion import Kind
 from navlang.source import Span
 
@@ -15,11 +28,15 @@ from navlang.source import Span
 _MAX_COUNT_DIGITS = 18
 # Step counts are capped here, so nested huge loops never build enormous integers.
 _CAP = 10**18
+# `visit` tries every order exactly (Held-Karp: 2^n n^2 steps), so n stays small.
+MAX_VISIT = 12
 
 
 def check_structure(program: Program, *, max_steps: int = 100_000) -> list[Diagnostic]:
     out = list(_placement(program))
+    out += _budget_placement(program)
     out += _values(program)
+    out += _visits(program)
     out += _budget(program, max_steps)
     return out
 
@@ -35,7 +52,8 @@ def _placement(program: Program) -> Iterator[Diagnostic]:
             file=program.span.file,
         )
         return
-    first = top[0]
+    # A `budget` is a declaration about the whole program: it may come before `start at`.
+    first = next((s for s in top if not isinstance(s, Budget)), top[0])
     begins = isinstance(first, Command) and first.kind is Kind.START
     if not begins:
         yield error(
@@ -86,6 +104,85 @@ def _placement(program: Program) -> Iterator[Diagnostic]:
             )
 
 
+def _budget_placement(program: Program) -> Iterator[Diagnostic]:
+    first: Budget | None = None
+    for statement, depth in walk(program.statements):
+        if not isinstance(statement, Budget):
+            continue
+        if depth > 0:
+            yield error(
+                "E122",
+                "`budget` cannot be inside a block",
+                statement.span,
+                "inside a block",
+                help="a budget is for the whole program: move it to the top level",
+            )
+        elif first is not None:
+            yield error(
+                "E121",
+                "a program can have only one `budget`",
+                statement.span,
+                "a second budget",
+                secondary=[Label(first.span, "the first budget")],
+                help="keep one of them",
+            )
+        else:
+            first = statement
+
+
+def _duration_problem(duration: Duration, what: str) -> Diagnostic | None:
+    number = duration.number
+    if number.text.startswith("-") or not math.isfinite(duration.seconds):
+        return error(
+            "E120",
+            f"{what} must be a non-negative duration, found `{duration.text}`",
+            duration.span,
+            "not a usable duration",
+            help="write a duration like `5 s` or `1.5 min`",
+        )
+    return None
+
+
+def _visits(program: Program) -> Iterator[Diagnostic]:
+    for statement, _ in walk(program.statements):
+        if not isinstance(statement, Visit):
+            continue
+        seen: dict[str, Span] = {}
+        for name in statement.landmarks:
+            if name.text in seen:
+                yield error(
+                    "E123",
+                    f"`visit` lists `{name.text}` twice",
+                    name.span,
+                    "listed again here",
+                    secondary=[Label(seen[name.text], "first listed here")],
+                    help="list each landmark once: `visit` goes to every one of them",
+                )
+            else:
+                seen[name.text] = name.span
+        if len(statement.landmarks) > MAX_VISIT:
+            extra = statement.landmarks[MAX_VISIT]
+            yield error(
+                "E124",
+                f"`visit` lists {len(statement.landmarks)} landmarks, more than {MAX_VISIT}",
+                Span(
+                    extra.span.file,
+                    extra.span.line,
+                    extra.span.column,
+                    statement.span.end_line,
+                    statement.span.end_column,
+                    extra.span.start,
+                    statement.span.end,
+                ),
+                f"past the {MAX_VISIT}th landmark",
+                notes=(
+                    f"the best order is searched exactly, which grows as 2^n; {MAX_VISIT} "
+                    "is the most that stays fast",
+                ),
+                help="split the list into two `visit` statements",
+            )
+
+
 def _head(statement: Statement) -> Span:
     return statement.head if isinstance(statement, AvoidBlock | Loop) else statement.span
 
@@ -127,6 +224,11 @@ def _values(program: Program) -> Iterator[Diagnostic]:
                     radius.span,
                     "not a usable distance",
                 )
+        if isinstance(statement, Wait | Budget):
+            what = "`wait`" if isinstance(statement, Wait) else "`budget`"
+            problem = _duration_problem(statement.duration, what)
+            if problem:
+                yield problem
         if isinstance(statement, AvoidBlock | Loop) and not statement.body:
             yield warning(
                 "W103",
@@ -147,7 +249,7 @@ def _budget(program: Program, max_steps: int) -> list[Diagnostic]:
     over_ids: set[int] = set()  # blocks over the limit, by themselves or through a child
     blocks = [s for s, _ in walk(program.statements) if isinstance(s, AvoidBlock | Loop)]
     for block in reversed(blocks):  # a block's children come after it in `walk` order
-        body = min(sum(cost.get(id(s), 1) for s in block.body), _CAP)
+        body = min(sum(cost.get(id(s), _steps(s)) for s in block.body), _CAP)
         total = _budget_count(block) * body if isinstance(block, Loop) else body
         cost[id(block)] = min(total, _CAP)
         if any(id(s) in over_ids for s in block.body):
@@ -160,7 +262,7 @@ def _budget(program: Program, max_steps: int) -> list[Diagnostic]:
         return over
     total = 0
     for statement in program.statements:
-        total += cost.get(id(statement), 1)
+        total += cost.get(id(statement), _steps(statement))
         if total > max_steps:
             return [
                 error(
@@ -172,6 +274,11 @@ def _budget(program: Program, max_steps: int) -> list[Diagnostic]:
                 )
             ]
     return []
+
+
+def _steps(statement: Statement) -> int:
+    """Executed commands of a statement that is not a block, as the executor counts them."""
+    return 0 if isinstance(statement, Budget) else 1
 
 
 def _budget_count(loop: Loop) -> int:

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from navlang.lang.ast import Avoid, AvoidBlock, Command, Loop, Program, Statement, head_text
+from navlang.lang.ast import AvoidBlock, Loop, Program, Statement, head_text
 from navlang.lang.grammar import parser as lark_parser
 from navlang.source import SourceFile
 
@@ -80,7 +80,7 @@ def _inline(block: AvoidBlock | Loop, depth: int, comments: list[int]) -> str | 
     """The one-line form of a block, or None when it must be laid out over lines."""
     if block.span.line != block.span.end_line:
         return None
-    if not all(isinstance(s, Command | Avoid) for s in block.body):
+    if any(isinstance(s, AvoidBlock | Loop) for s in block.body):
         return None
     if any(block.span.start <= c < block.span.end for c in comments):
         return None
@@ -104,7 +104,7 @@ def _layout(program: Program, comments: list[int]) -> list[_Line]:
             continue
         statement = pending.pop()
         span = statement.span
-        if isinstance(statement, Command | Avoid):
+        if not isinstance(statement, AvoidBlock | Loop):
             lines.append(_Line(depth, head_text(statement), span.line, span.end_line))
             continue
         one_line = _inline(statement, depth, comments)

@@ -1,5 +1,6 @@
-"""The motion-command graph as JSON (`navlang.graph/1`): written by `navlang graph`, read back
-by the compiler (`navlang compile --graph`). docs/formats.md describes the format.
+"""The motion-command graph as JSON (`navlang.graph/2`): written by `navlang graph`, read back
+by the compiler (`navlang compile --graph`). docs/formats.md describes the format. `/1` files
+(without `wait`, `do`, `visit` and `budget` and their keys) are still read.
 
 One node or edge per line keeps the files diffable; keys are always present (null when
 unset), so the bytes depend on the graph only.
@@ -8,6 +9,7 @@ unset), so the bytes depend on the graph only.
 from __future__ import annotations
 
 import json
+import math
 import os
 import posixpath
 import re
@@ -16,8 +18,12 @@ from typing import Any
 from navlang.diagnostics import Diagnostic, DiagnosticError, error
 from navlang.lang.motion import Condition, Edge, Kind, MotionGraph, Node, Op
 from navlang.source import SourceFile, Span
+from navlang.textlimits import beyond_limits
 
-FORMAT = "navlang.graph/1"
+FORMAT = "navlang.graph/2"
+READS = ("navlang.graph/1", FORMAT)
+# Keys `/2` added; a `/1` file has none of them.
+_NEW_KEYS = ("duration", "action", "targets")
 
 
 def dump_graph(graph: MotionGraph) -> str:
@@ -52,6 +58,9 @@ def _node_json(node: Node) -> dict[str, object]:
         "count": node.count,
         "scope": node.scope,
         "loops": list(node.loops),
+        "duration": node.duration,
+        "action": node.action,
+        "targets": list(node.targets),
         "span": [s.line, s.column, s.end_line, s.end_column, s.start, s.end],
     }
 
@@ -78,6 +87,13 @@ def load_graph(text: str, name: str) -> MotionGraph:
         raise DiagnosticError(
             [error("E040", f"graph file is not valid JSON: {exc.msg.lower()}", span, "here")]
         ) from None
+    except (RecursionError, ValueError) as exc:
+        found = beyond_limits(text, exc)
+        if found is None:
+            raise
+        offset, problem, label = found
+        at = SourceFile(name, text).span(offset or 0, (offset or 0) + 1)
+        raise DiagnosticError([error("E040", f"graph file {problem}", at, label)]) from None
     return _Loader(SourceFile(name, text)).graph(data)
 
 
@@ -87,6 +103,7 @@ class _Loader:
         self.name = source.name
         self.problems: list[Diagnostic] = []
         self.count = 0  # problems found, also those past the cap
+        self.version: object = FORMAT
 
     def fail(self, path: str, message: str) -> None:
         self.count += 1
@@ -116,14 +133,16 @@ class _Loader:
             self.fail("$", "must be a JSON object")
             raise DiagnosticError(self.problems)
         fmt = data.get("format")
-        if fmt != FORMAT:
+        self.version = fmt
+        if fmt not in READS:
             shown = json.dumps(fmt) if fmt is not None else "missing"
             span = self.source.span(*_locate(self.source.text, "$.format"))
             raise DiagnosticError(
                 [
                     error(
                         "E042",
-                        f"unsupported graph format {shown}: this navlang reads `{FORMAT}`",
+                        f"unsupported graph format {shown}: this navlang reads "
+                        + " and ".join(f"`{f}`" for f in READS),
                         span,
                         "unknown format",
                     )
@@ -163,6 +182,7 @@ class _Loader:
         scope = self.field(raw, "scope", path, (int, type(None)))
         loops = self.field(raw, "loops", path, (list,))
         span = self.field(raw, "span", path, (list,))
+        duration, action, targets = self.new_fields(raw, path)
         kind = None
         if kind_text is not None:
             try:
@@ -180,6 +200,7 @@ class _Loader:
                 self.fail(f"{path}.count", "must be a whole number of at least 1 for `loop`")
             if kind is Kind.AVOID_END and scope is None:
                 self.fail(f"{path}.scope", "must name the `avoid_begin` node")
+            self.check_new(kind, path, duration, action, targets)
         if self.count != before or kind is None:
             return None
         line, column, end_line, end_column, start, end = span
@@ -193,7 +214,37 @@ class _Loader:
             count,
             scope,
             tuple(loops),
+            float(duration) if duration is not None else None,
+            action,
+            tuple(targets or ()),
         )
+
+    def new_fields(self, raw: dict[str, Any], path: str) -> tuple[Any, Any, Any]:
+        """`duration`, `action` and `targets`: required in `/2`, absent in `/1`."""
+        if self.version != FORMAT:
+            for key in _NEW_KEYS:
+                if key in raw:
+                    self.fail(f"{path}.{key}", f"is not a key of `{self.version}`")
+            return None, None, []
+        duration = self.field(raw, "duration", path, (int, float, type(None)))
+        action = self.field(raw, "action", path, (str, type(None)))
+        targets = self.field(raw, "targets", path, (list,))
+        if targets is not None and not all(isinstance(t, str) and t for t in targets):
+            self.fail(f"{path}.targets", "must be a list of landmark names")
+            targets = None
+        return duration, action, targets
+
+    def check_new(
+        self, kind: Kind, path: str, duration: Any, action: Any, targets: list[str] | None
+    ) -> None:
+        if kind in (Kind.WAIT, Kind.BUDGET) and (
+            duration is None or not math.isfinite(duration) or duration < 0
+        ):
+            self.fail(f"{path}.duration", f"must be a number of seconds, at least 0, for `{kind}`")
+        if kind is Kind.DO and not action:
+            self.fail(f"{path}.action", "is required for `do`")
+        if kind is Kind.VISIT and not targets:
+            self.fail(f"{path}.targets", "must list at least one landmark for `visit`")
 
     def edge(self, raw: Any, path: str) -> Edge | None:
         if not isinstance(raw, dict):

@@ -4,7 +4,20 @@ from __future__ import annotations
 
 from collections import deque
 
-from navlang.lang.ast import Avoid, AvoidBlock, Command, Loop, Program, Statement, head_text, walk
+from navlang.lang.ast import (
+    Avoid,
+    AvoidBlock,
+    Budget,
+    Command,
+    Do,
+    Loop,
+    Program,
+    Statement,
+    Visit,
+    Wait,
+    head_text,
+    walk,
+)
 from navlang.lang.motion import Condition, Edge, Kind, MotionGraph, Node, Op
 
 
@@ -76,6 +89,16 @@ def _node(node_id: int, statement: Statement, loops: tuple[int, ...]) -> Node:
     if isinstance(statement, Loop):
         count = int(statement.count.text)
         return Node(node_id, Kind.LOOP, statement.head, text, count=count, loops=loops)
+    if isinstance(statement, Wait | Budget):
+        kind = Kind.WAIT if isinstance(statement, Wait) else Kind.BUDGET
+        seconds = statement.duration.seconds
+        return Node(node_id, kind, statement.span, text, duration=seconds, loops=loops)
+    if isinstance(statement, Do):
+        action = statement.action.text
+        return Node(node_id, Kind.DO, statement.span, text, action=action, loops=loops)
+    if isinstance(statement, Visit):
+        targets = tuple(n.text for n in statement.landmarks)
+        return Node(node_id, Kind.VISIT, statement.span, text, targets=targets, loops=loops)
     simple = isinstance(statement, Avoid)
     return Node(
         node_id,
@@ -89,11 +112,11 @@ def _node(node_id: int, statement: Statement, loops: tuple[int, ...]) -> Node:
 
 
 def unused_edits(graph: MotionGraph) -> list[Node]:
-    """Edit nodes from which no move (`go to`, `stop at`) can be reached."""
+    """Edit nodes from which no move (`go to`, `stop at`, `visit`) can be reached."""
     into: dict[int, list[int]] = {}
     for edge in graph.edges:
         into.setdefault(edge.target, []).append(edge.source)
-    reaches = {n.id for n in graph.nodes if n.kind in (Kind.GOTO, Kind.STOP)}
+    reaches = {n.id for n in graph.nodes if n.kind.is_move}
     frontier = list(reaches)
     while frontier:
         for source in into.get(frontier.pop(), ()):

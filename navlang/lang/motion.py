@@ -28,6 +28,10 @@ class Kind(StrEnum):
     LOOP = "loop"
     AVOID_BEGIN = "avoid_begin"
     AVOID_END = "avoid_end"
+    WAIT = "wait"
+    DO = "do"
+    VISIT = "visit"
+    BUDGET = "budget"
 
     @property
     def is_search(self) -> bool:
@@ -36,6 +40,21 @@ class Kind(StrEnum):
     @property
     def is_edit(self) -> bool:
         return self in (Kind.AVOID, Kind.LEFT, Kind.RIGHT)
+
+    @property
+    def is_move(self) -> bool:
+        """A command that consumes the pending edits by moving the robot."""
+        return self in (Kind.GOTO, Kind.STOP, Kind.VISIT)
+
+    @property
+    def is_timed(self) -> bool:
+        """A command that only takes time where the robot stands."""
+        return self in (Kind.WAIT, Kind.DO)
+
+    @property
+    def counts_as_step(self) -> bool:
+        """Counted against `--max-steps` (a `budget` is a declaration, not a step)."""
+        return self.is_search or self.is_edit or self.is_timed or self is Kind.VISIT
 
 
 class Op(StrEnum):
@@ -70,7 +89,8 @@ class Condition:
 class Node:
     """One command. `landmark` for search/edit/avoid_begin; `radius` for avoids (metres);
     `count` for loop heads; `scope` on avoid_end is the id of its avoid_begin. `loops` are the
-    ids of the enclosing loop heads, outermost first (for "in iteration 2 of `loop 3`")."""
+    ids of the enclosing loop heads, outermost first (for "in iteration 2 of `loop 3`").
+    `duration` (seconds) for `wait` and `budget`; `action` for `do`; `targets` for `visit`."""
 
     id: int
     kind: Kind
@@ -81,6 +101,9 @@ class Node:
     count: int | None = None
     scope: int | None = None
     loops: tuple[int, ...] = ()
+    duration: float | None = None
+    action: str | None = None
+    targets: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True, slots=True)

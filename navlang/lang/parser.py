@@ -22,12 +22,17 @@ from navlang.lang.ast import (
     KEYWORDS,
     Avoid,
     AvoidBlock,
+    Budget,
     Command,
+    Do,
+    Duration,
     Loop,
     Name,
     Number,
     Program,
     Statement,
+    Visit,
+    Wait,
 )
 from navlang.lang.grammar import parser as lark_parser
 from navlang.lang.motion import Kind
@@ -44,10 +49,22 @@ _COMMANDS = {
 }
 _KEYWORD_TERMINALS = frozenset(k.upper() for k in KEYWORDS)
 _NAME_TERMINALS = _KEYWORD_TERMINALS | {"NAME", "STRING", "OPEN_STRING"}
-_STATEMENT_STARTS = ("start at", "go to", "stop at", "left at", "right at", "avoid", "loop")
+_STATEMENT_STARTS = (
+    "start at",
+    "go to",
+    "stop at",
+    "left at",
+    "right at",
+    "avoid",
+    "wait",
+    "do",
+    "visit",
+    "budget",
+    "loop",
+)
 _SEPARATORS = frozenset({"_SEMI", "_NEWLINE"})
 _SYNC = _SEPARATORS | {"CLOSE", "$END"}
-_WORD_BREAKS = frozenset(' \t\r\n\f\v;<>#"')
+_WORD_BREAKS = frozenset(' \t\r\n\f\v;,<>#"')
 
 
 @dataclass(frozen=True)
@@ -215,12 +232,35 @@ class _Builder:
                 return self._number(number), last
         return None, None
 
+    def _duration(self, tree: Tree[Token]) -> Duration:
+        number, unit = tree.children
+        assert isinstance(number, Token) and isinstance(unit, Token)
+        return Duration(self._number(number), str(unit), self._span(number, unit))
+
     def _simple(self, tree: Tree[Token]) -> Statement:
         first = tree.children[0]
+        assert isinstance(first, Token)
+        start = _token_span(self.source, first)
+        if tree.data in ("wait", "budget"):
+            duration_tree = tree.children[1]
+            assert isinstance(duration_tree, Tree)
+            duration = self._duration(duration_tree)
+            kind = Wait if tree.data == "wait" else Budget
+            return kind(duration, _join(start, duration.span))
+        if tree.data == "visit":
+            listed = []
+            for child in tree.children[1:]:
+                assert isinstance(child, Tree)
+                listed.append(self._name(child))
+            return Visit(tuple(listed), _join(start, listed[-1].span))
+        if tree.data == "do":
+            action_tree = tree.children[1]
+            assert isinstance(action_tree, Tree)
+            action = self._name(action_tree)
+            return Do(action, _join(start, action.span))
         name_tree = tree.children[-1] if tree.data != "avoid" else tree.children[1]
         assert isinstance(first, Token) and isinstance(name_tree, Tree)
         name = self._name(name_tree)
-        start = _token_span(self.source, first)
         if tree.data == "avoid":
             radius, last = self._radius(tree.children)
             end = _token_span(self.source, last) if last else name.span
@@ -477,16 +517,20 @@ def _describe(token: Token) -> str:
 def _expected_words(expected: set[str], previous: Token) -> str:
     words: list[str] = []
     if expected & _NAME_TERMINALS and "NAME" in expected:
-        words.append("a landmark name")
+        words.append("an action name" if previous.type == "DO" else "a landmark name")
     if "NUMBER" in expected:
         if previous.type == "LOOP":
             words.append("a repeat count")
         elif previous.type == "WITHIN":
             words.append("a distance in metres")
+        elif previous.type in ("WAIT", "BUDGET"):
+            words.append("a duration (`5 s`, `1.5 min`)")
         else:
             words.append("a number")
     if "NAME" not in expected:
         words += [f"`{k}`" for k in KEYWORDS if k.upper() in expected]
+    if "_COMMA" in expected:
+        words.append("`,`")
     if "OPEN" in expected:
         words.append("`<`")
     if expected & _SEPARATORS:
@@ -519,4 +563,6 @@ def _help(expected: set[str], token: Token, partial: list[Token]) -> str | None:
         return f'quote a name that contains spaces: `"{_name_text(previous)} {token}"`'
     if token.type == "OPEN" and expected & _SEPARATORS:
         return "only `loop N` and `avoid L` take a block"
+    if expected & {"S", "MIN"} and "NAME" not in expected:
+        return f"a duration needs its unit: `{previous} s` or `{previous} min`"
     return None

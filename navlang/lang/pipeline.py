@@ -9,7 +9,7 @@ from navlang.lang.ast import Program
 from navlang.lang.checks import check_structure
 from navlang.lang.lower import lower, unused_edits
 from navlang.lang.motion import MotionGraph
-from navlang.lang.names import LandmarkTable, resolve
+from navlang.lang.names import ActionTable, LandmarkTable, resolve, resolve_actions
 from navlang.lang.parser import parse, without_gc
 from navlang.lang.reader import MAX_BYTES, too_large
 from navlang.source import SourceFile
@@ -30,17 +30,19 @@ def front_end(
     source: SourceFile,
     *,
     landmarks: LandmarkTable | None = None,
+    actions: ActionTable | None = None,
     max_steps: int = 100_000,
     max_depth: int = 200,
     max_bytes: int = MAX_BYTES,
 ) -> FrontEnd:
     with without_gc():
-        return _front_end(source, landmarks, max_steps, max_depth, max_bytes)
+        return _front_end(source, landmarks, actions, max_steps, max_depth, max_bytes)
 
 
 def _front_end(
     source: SourceFile,
     landmarks: LandmarkTable | None,
+    actions: ActionTable | None,
     max_steps: int,
     max_depth: int,
     max_bytes: int,
@@ -57,6 +59,8 @@ def _front_end(
     sink.extend(check_structure(program, max_steps=max_steps))
     if landmarks is not None:
         sink.extend(resolve(program, landmarks))
+    if actions is not None:
+        sink.extend(resolve_actions(program, actions))
     graph = None
     if not sink.has_errors:
         graph = lower(program)

@@ -11,6 +11,8 @@ edited.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 import numpy as np
@@ -57,15 +59,24 @@ def shortest_path(
             raise IndexError(f"node index {node} out of range for {n} nodes")
     if source == target:
         return Route([source], 0.0)
-    graph = roadmap.csgraph
-    data = graph.data
-    if blocked is None or blocked.size == 0:
+    with blocked_edges(roadmap, blocked) as graph:
         return _search(roadmap, graph, source, target)
+
+
+@contextmanager
+def blocked_edges(roadmap: Roadmap, blocked: npt.NDArray[np.int64] | None) -> Iterator[object]:
+    """The roadmap's search matrix with the `blocked` CSR entries set to inf, restored on the
+    way out (also after an exception)."""
+    graph = roadmap.csgraph
+    if blocked is None or blocked.size == 0:
+        yield graph
+        return
+    data = graph.data
     blocked = np.asarray(blocked, dtype=np.int64)
     saved = data[blocked].copy()
     try:
         data[blocked] = np.inf
-        return _search(roadmap, graph, source, target)
+        yield graph
     finally:
         data[blocked] = saved
 
@@ -169,3 +180,19 @@ def within(roadmap: Roadmap, node: int, radius: float) -> npt.NDArray[np.int64]:
     d = roadmap.positions - roadmap.positions[node]
     d2 = d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] + d[:, 2] * d[:, 2]
     return np.flatnonzero(np.sqrt(d2) <= radius).astype(np.int64)
+
+
+def distances_from(
+    roadmap: Roadmap,
+    sources: list[int],
+    blocked: npt.NDArray[np.int64] | None = None,
+) -> npt.NDArray[np.float64]:
+    """Shortest route lengths from each source to every node (one row per source, inf where
+    unreachable), avoiding the `blocked` CSR entries. One scipy call for all sources, so the
+    pairwise lengths of a `visit` cost one single-source search per landmark."""
+    from scipy.sparse.csgraph import dijkstra
+
+    if not sources:
+        return np.zeros((0, roadmap.node_count))
+    with blocked_edges(roadmap, blocked) as graph:
+        return np.atleast_2d(dijkstra(graph, directed=True, indices=sources))

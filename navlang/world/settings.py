@@ -1,4 +1,5 @@
-"""What `world.toml` says: the world's files, its frame and the roadmap and turn parameters.
+"""What `world.toml` says: the world's files, its frame, the roadmap and turn parameters, the
+robot's speeds and the actions it can perform.
 
 Apart from the loaded world data (`navlang.world.model`) because `navlang check` reads
 `world.toml` for the landmark file's name and needs nothing else of the world.
@@ -8,6 +9,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
+
+from navlang.source import Span
 
 
 @dataclass(frozen=True)
@@ -23,6 +26,27 @@ class RoadmapParams:
 class TurnParams:
     min_angle: float = 30.0
     max_angle: float = 150.0
+
+
+@dataclass(frozen=True)
+class RobotParams:
+    """`speed` in m/s along the path; `turn_rate` in degrees per second for each heading
+    change at a waypoint (docs/language.md: Time)."""
+
+    speed: float = 0.5
+    turn_rate: float = 90.0
+
+
+@dataclass(frozen=True)
+class ActionSpec:
+    """`[actions.NAME]`: `name` NFC-normalised as programs are compared with it; `duration`
+    in seconds; `span` is where the action is declared (its table header or key)."""
+
+    name: str
+    duration: float
+    rmf_category: str | None = None
+    description: str | None = None
+    span: Span | None = field(default=None, compare=False)
 
 
 @dataclass(frozen=True)
@@ -47,6 +71,17 @@ class WorldConfig:
     frame: str = "map"
     roadmap: RoadmapParams = field(default_factory=RoadmapParams)
     turns: TurnParams = field(default_factory=TurnParams)
+    robot: RobotParams = field(default_factory=RobotParams)
+    actions: tuple[ActionSpec, ...] = ()
+
+    def action(self, name: str) -> ActionSpec | None:
+        """The action declared as `name` (NFC-normalised by the caller)."""
+        return next((a for a in self.actions if a.name == name), None)
+
+    def action_spans(self) -> dict[str, Span]:
+        """Action name -> where `world.toml` declares it, for the front end's name checks."""
+        whole = Span.whole_line(self.path.as_posix(), 1)
+        return {a.name: a.span or whole for a in self.actions}
 
     @property
     def folder(self) -> Path:

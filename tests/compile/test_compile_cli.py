@@ -34,7 +34,7 @@ def test_compile_writes_beside_the_program_and_says_so(tree: Path, capsys) -> No
     data = json.loads(out.read_text(encoding="utf-8"))
     assert stdout == (
         f"wrote world/programs/tour.path.json: {len(data['waypoints'])} waypoints, "
-        f"{len(data['segments'])} segments, {data['length']:.1f} m\n"
+        f"{len(data['segments'])} segments, {data['length']:.1f} m, {data['duration']:.1f} s\n"
     )
     expected = GOLDEN / "world" / "programs" / "tour.path.json"
     assert out.read_text(encoding="utf-8") == expected.read_text(encoding="utf-8")
@@ -60,7 +60,10 @@ def test_several_programs_share_one_world_load(tree: Path, monkeypatch, capsys) 
     monkeypatch.setattr(build, "build_roadmap", counting_build)
     code = main(["compile", "world/programs", "--out-dir", "out"])
     assert code == 1  # the error cases fail ...
-    assert sorted(p.name for p in (tree / "out").iterdir()) == ["tour.path.json"]
+    assert sorted(p.name for p in (tree / "out").iterdir()) == [
+        "round2.path.json",
+        "tour.path.json",
+    ]
     assert calls == {"load": 1, "build": 1}
     err = capsys.readouterr().err
     assert "error[E501]" in err and "error[E503]" in err
@@ -93,7 +96,8 @@ def test_output_options(tree: Path, capsys) -> None:  # type: ignore[no-untyped-
     assert data["world"] == "../world/world.toml"
     capsys.readouterr()
     assert main(["compile", program, "-o", "-", "--format", "csv"]) == 0
-    assert capsys.readouterr().out.startswith("index,node,x,y,z,landmark,command,line\n")
+    header = "index,node,x,y,z,landmark,kind,command,line,duration\n"
+    assert capsys.readouterr().out.startswith(header)
     for fmt, suffix in [
         ("geojson", ".path.geojson"),
         ("nav2-yaml", ".waypoints.yaml"),
@@ -196,7 +200,7 @@ def test_output_is_identical_across_hash_seeds(tree: Path) -> None:
         )
         folder = tree / f"out-{seed}"
         outputs.append({p.name: p.read_bytes() for p in sorted(folder.iterdir())})
-    assert len(outputs[0]) == 5
+    assert len(outputs[0]) == 10  # tour and round2, five formats each
     assert outputs[0] == outputs[1] == outputs[2]
 
 

@@ -9,10 +9,9 @@ from pathlib import Path
 import pytest
 from compile_fixtures import make_roadmap, make_world
 
-from navlang.cli.compile import Session
-from navlang.cli.test import actual_output
 from navlang.compile.execute import execute
 from navlang.diagnostics import Sink
+from navlang.goldens.outputs import GoldenCompiler
 from navlang.lang.motion import Edge, Kind, MotionGraph, Node
 from navlang.report import Sources, render_text, summary_line
 from navlang.source import SourceFile, Span
@@ -22,13 +21,13 @@ CASES = sorted((GOLDEN / "world" / "programs").glob("*.nav"))
 
 
 @pytest.fixture(scope="module")
-def session() -> Session:
-    return Session(None, None, 100_000, 100_000)
+def compiler() -> GoldenCompiler:
+    return GoldenCompiler()
 
 
 @pytest.mark.parametrize("program", CASES, ids=[p.stem for p in CASES])
-def test_case(program: Path, session: Session, golden) -> None:  # type: ignore[no-untyped-def]
-    target, actual = actual_output(session, program)
+def test_case(program: Path, compiler: GoldenCompiler, golden) -> None:  # type: ignore[no-untyped-def]
+    target, actual = compiler.actual(program)
     golden.check(target, actual)
 
 
@@ -36,8 +35,9 @@ def test_every_compile_error_has_a_golden_case() -> None:
     from navlang.compile.codes import CODES
 
     covered = {p.stem.split("_")[0] for p in CASES} | set(GRAPH_CASES)
-    # E514 (no world) depends on where the file is; tested in test_compile_cli.
-    assert covered >= set(CODES) - {"E514"}
+    # E514 (no world) depends on where the file is; W530 (actions a format drops) on the
+    # output format; both are tested in test_compile_cli.
+    assert covered >= set(CODES) - {"E514", "W530"}
 
 
 # --- graph-only errors: a graph written by hand (`--graph`) can do what no program does ----
@@ -105,6 +105,15 @@ GRAPH_CASES: dict[str, tuple[str, MotionGraph, int]] = {
         _graph(
             "start at door\n>\n",
             [(Kind.START, {"landmark": "door"}), (Kind.AVOID_END, {"scope": 7})],
+            [Edge(0, 1)],
+        ),
+        100,
+    ),
+    "E530": (
+        "start at door\ndo foto\n",
+        _graph(
+            "start at door\ndo foto\n",
+            [(Kind.START, {"landmark": "door"}), (Kind.DO, {"action": "foto"})],
             [Edge(0, 1)],
         ),
         100,

@@ -60,8 +60,18 @@ def test_every_format_ends_with_one_newline_and_has_no_cr(fmt: str) -> None:
 def test_json_schema_and_rounding() -> None:
     text = WRITERS["json"](tour(), CONTEXT)
     data = json.loads(text)
-    assert list(data) == ["format", "program", "world", "frame", "length", "waypoints", "segments"]
-    assert data["format"] == "navlang.path/1"
+    assert list(data) == [
+        "format",
+        "program",
+        "world",
+        "frame",
+        "length",
+        "duration",
+        "waypoints",
+        "segments",
+        "actions",
+    ]
+    assert data["format"] == "navlang.path/2"
     assert data["program"] == "../programs/tour.nav" and data["world"] == "../world/world.toml"
     assert list(data["waypoints"][0]) == ["node", "position", "landmark"]
     assert list(data["segments"][0]) == [
@@ -73,6 +83,7 @@ def test_json_schema_and_rounding() -> None:
         "from",
         "to",
         "length",
+        "duration",
     ]
     assert data["waypoints"][1]["position"] == [0.333333, 0.0, 0.0]
     # -1e-9 rounds to 0.0, never to -0.0.
@@ -89,9 +100,20 @@ def test_json_schema_and_rounding() -> None:
 def test_csv_has_a_header_and_one_row_per_waypoint() -> None:
     path = tour()
     rows = list(csv.reader(io.StringIO(WRITERS["csv"](path, CONTEXT))))
-    assert rows[0] == ["index", "node", "x", "y", "z", "landmark", "command", "line"]
+    assert rows[0] == [
+        "index",
+        "node",
+        "x",
+        "y",
+        "z",
+        "landmark",
+        "kind",
+        "command",
+        "line",
+        "duration",
+    ]
     assert len(rows) == len(path.waypoints) + 1
-    assert rows[1][:6] == ["0", "7", "0.0", "0.0", "0.0", "door"]
+    assert rows[1][:7] == ["0", "7", "0.0", "0.0", "0.0", "door", "waypoint"]
 
 
 def test_geojson_is_a_linestring_and_landmark_points_in_map_metres() -> None:

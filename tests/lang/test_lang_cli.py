@@ -67,7 +67,7 @@ def test_check_folders_and_paths_as_given(
 
 
 def test_check_machine_formats(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    bad = write(tmp_path, "bad.nav", "start at door\ngo to, x\n")
+    bad = write(tmp_path, "bad.nav", "start at door\ngo to@ x\n")
     # The document alone on stdout (so `> out.sarif` works), the summary on stderr.
     code, out, err = run(["check", "--format", "json", str(bad)], capsys)
     payload = json.loads(out)

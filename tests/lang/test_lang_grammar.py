@@ -29,7 +29,7 @@ def fresh_parser() -> Iterator[None]:
 
 
 def test_the_grammar_ships_as_a_package_resource() -> None:
-    assert grammar.grammar_text().startswith("// navlang v1")
+    assert grammar.grammar_text().startswith("// navlang v2")
 
 
 def test_generated_parser_is_current(golden: Golden) -> None:

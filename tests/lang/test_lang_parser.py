@@ -117,7 +117,7 @@ def test_graph_json_round_trips_and_resolves_the_program_path() -> None:
     ("edit", "code", "words"),
     [
         (lambda t: t[:-10], "E040", "not valid JSON"),
-        (lambda t: t.replace("navlang.graph/1", "navlang.graph/9"), "E042", "navlang.graph/9"),
+        (lambda t: t.replace("navlang.graph/2", "navlang.graph/9"), "E042", "navlang.graph/9"),
         (lambda t: t.replace('"kind": "loop"', '"kind": "spin"'), "E041", "$.nodes[1].kind"),
         (lambda t: t.replace('"target": 2', '"target": 99'), "E041", "names no node: 99"),
         (lambda t: t.replace('"count": 2', '"count": "2"'), "E041", "$.nodes[1].count"),

@@ -1,0 +1,38 @@
+"""`budget D`: the estimated duration of the whole program must be at most D (E531)."""
+
+from __future__ import annotations
+
+from navlang.compile.path import Action, CompiledPath, Segment
+from navlang.diagnostics import Diagnostic, error
+from navlang.lang.motion import Node
+
+# How many of the largest contributors the error names.
+SHOWN = 3
+
+
+def over_budget(path: CompiledPath, budget: Node) -> Diagnostic | None:
+    limit = float(budget.duration or 0.0)
+    total = path.duration
+    if total <= limit:
+        return None
+    steps = path.steps()
+    # Largest first; among equals, the one that ran first.
+    largest = sorted(steps, key=lambda s: (-s.duration, s.step))[:SHOWN]
+    notes = [f"{_describe(step)}: {step.duration:.1f} s" for step in largest]
+    return error(
+        "E531",
+        f"the program takes about {total:.1f} s, more than its budget of {limit:g} s",
+        budget.span,
+        f"over by {total - limit:.1f} s",
+        notes=["the largest parts: " + "; ".join(notes)],
+        help="raise the budget, or shorten the route, the waits or the loops",
+    )
+
+
+def _describe(step: Segment | Action) -> str:
+    where = f"`{step.command}` at {step.line}:{step.column}"
+    if isinstance(step, Segment) and step.command.startswith("visit"):
+        where += f" (to `{step.landmark}`)"
+    if step.iterations:
+        where += " in iteration " + ".".join(str(i) for i in step.iterations)
+    return where
