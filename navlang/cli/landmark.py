@@ -9,17 +9,20 @@ from typing import TYPE_CHECKING, Any
 
 from navlang.cli.common import EXIT_OK, UsageError, add_common, claim_stdout, emit, say
 from navlang.cli.pano import output_path, panorama_width, world_config
+from navlang.cli.places import metres, point, shown
 from navlang.cli.worlds import add_world_option
-from navlang.diagnostics import DiagnosticError, error, suggestion_help
+from navlang.diagnostics import Diagnostic, DiagnosticError, error, suggestion_help
 from navlang.files import write_atomic
 from navlang.names import normal_name
 from navlang.report import Sources
+from navlang.world.files import display_name
 
 if TYPE_CHECKING:
     from navlang.pano.declare import Located
     from navlang.pano.keyframe import Keyframe
     from navlang.world.settings import WorldConfig
 
+DEFAULT_LANDMARK_FILE = "landmarks.yaml"
 LIST_KEYS = ("name", "label", "keyframe", "camera", "bbox", "node", "component")
 
 
@@ -47,10 +50,27 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     landmark = subparsers.add_parser("landmark", help="declare, list and show landmarks")
     commands = landmark.add_subparsers(dest="landmark_command", metavar="ACTION", required=True)
 
-    add = commands.add_parser("add", help="add a landmark by cropping a keyframe")
+    add = commands.add_parser(
+        "add",
+        help="add a landmark at a node or a place, or by cropping a keyframe",
+        description="Add a landmark to the world's landmark file: at a pose-graph node "
+        "(--node), at the keypose nearest a point (--at), or cropped from a keyframe's images "
+        "(--keyframe with --box or --pano-box). The landmark file, and the `landmarks =` line "
+        "of world.toml, are created when the world has none yet.",
+    )
     add.add_argument("name", help="landmark name")
-    add.add_argument("--keyframe", type=int, required=True, help="keyframe (pose-graph id)")
-    where = add.add_mutually_exclusive_group(required=True)
+    place = add.add_mutually_exclusive_group(required=True)
+    place.add_argument("--node", type=int, help="the landmark's node (pose-graph id); no images")
+    place.add_argument(
+        "--at",
+        type=point,
+        metavar="X,Y[,Z]",
+        help="the keypose nearest this point, in frame coordinates (X,Y: in the x-y plane)",
+    )
+    place.add_argument(
+        "--keyframe", type=int, help="keyframe to crop (pose-graph id), with --box or --pano-box"
+    )
+    where = add.add_mutually_exclusive_group()
     where.add_argument(
         "--pano-box",
         type=pano_box,
@@ -121,33 +141,106 @@ def _locate(args: argparse.Namespace, keyframe: Keyframe) -> Located:
 
 def run_add(args: argparse.Namespace) -> int:
     from navlang.pano.declare import declare, name_problem
-    from navlang.world.files import display_name
 
     name: str = args.name
     problem = name_problem(name)
     if problem:
         raise UsageError(problem)
+    boxed = args.pano_box is not None or args.box is not None
+    if args.keyframe is not None and not boxed:
+        raise UsageError("--keyframe needs the landmark's box: --box X,Y,W,H or --pano-box")
+    if args.keyframe is None and boxed:
+        raise UsageError("--box and --pano-box go with --keyframe (the image they are in)")
     try:
-        declaration = declare(
-            world_config(args),
-            name,
-            args.keyframe,
-            lambda keyframe: _locate(args, keyframe),
-            label=args.label,
-            replace=args.replace,
-        )
+        config, world_toml = _landmark_world(args)
+        if args.keyframe is not None:
+            declaration = declare(
+                config,
+                name,
+                args.keyframe,
+                lambda keyframe: _locate(args, keyframe),
+                label=args.label,
+                replace=args.replace,
+            )
+        else:
+            text, where = _place(args, config)
     except DiagnosticError as exc:
         return emit(args, exc.diagnostics)
-    declaration.write()
-    entry = declaration.entry
-    camera = "" if entry["camera"] is None else f", camera {entry['camera']}"
-    bbox = ", ".join(str(v) for v in entry["bbox"])
-    say(
-        args,
-        f"{name}: keyframe {entry['keyframe']}{camera}, bbox [{bbox}], "
-        f"thumbnail {display_name(declaration.thumbnail)}",
+    landmarks = config.landmarks
+    assert landmarks is not None  # _landmark_world names one
+    created = not landmarks.exists()
+    warnings = []
+    if args.keyframe is not None:
+        declaration.write()
+        warnings = declaration.warnings
+        entry = declaration.entry
+        camera = "" if entry["camera"] is None else f", camera {entry['camera']}"
+        bbox = ", ".join(str(v) for v in entry["bbox"])
+        wrote = f"{display_name(landmarks)} and {display_name(declaration.thumbnail)}"
+        where = f"keyframe {entry['keyframe']}{camera}, bbox [{bbox}]"
+    else:
+        write_atomic(landmarks, text)
+        wrote = display_name(landmarks)
+    if world_toml is not None:
+        # After the landmark file, so world.toml never names a file that is not there.
+        write_atomic(config.path, world_toml)
+        wrote += f" (new; {display_name(config.path)} now names it)"
+    elif created:
+        wrote += " (new)"
+    say(args, f"wrote {wrote}: `{name}` at {where}")
+    return emit(args, warnings, summary=False)
+
+
+def _place(args: argparse.Namespace, config: WorldConfig) -> tuple[str, str]:
+    """The landmark file's new text for `--node` or `--at`, and where the landmark is."""
+    from navlang.world.landmark_edit import set_landmark, world_for_edit
+    from navlang.world.nearest import nearest
+
+    world, text = world_for_edit(config)
+    graph = world.posegraph
+    if args.at is not None:
+        found = nearest(graph.ids, graph.positions, args.at, 1)
+        if not found:
+            raise UsageError("the pose graph has no keyposes")
+        node, distance = found[0]
+        where = f"node {node}, the keypose nearest {shown(args.at)} ({metres(distance)} away)"
+    else:
+        node = args.node
+        if not bool((graph.ids == node).any()):
+            raise DiagnosticError([_not_a_node(node, display_name(config.posegraph))])
+        where = f"node {node}"
+    entry: dict[str, Any] = {"node": node}
+    if args.label is not None:
+        entry["label"] = args.label
+    assert config.landmarks is not None
+    return set_landmark(
+        text, display_name(config.landmarks), args.name, entry, replace=args.replace
+    ), where
+
+
+def _not_a_node(node: int, posegraph: str) -> Diagnostic:
+    return error(
+        "E620",
+        f"node {node} is not a vertex of the pose graph",
+        file=posegraph,
+        help="`navlang roadmap --near X,Y` lists the nodes nearest a place, with their ids; "
+        "`navlang render --roadmap-only --ids -o ids.png` draws them",
     )
-    return emit(args, declaration.warnings, summary=False)
+
+
+def _landmark_world(args: argparse.Namespace) -> tuple[WorldConfig, str | None]:
+    """The world, with the landmark file a new landmark goes into, and the new text of
+    world.toml when it names no landmark file yet (`landmarks.yaml` beside it is used)."""
+    from dataclasses import replace
+
+    from navlang.world.toml_edit import with_world_key
+
+    config = world_config(args, new_landmark_file=True)
+    if config.landmarks is not None:
+        return config, None
+    text = config.path.read_text(encoding="utf-8")
+    new_text = with_world_key(text, "landmarks", DEFAULT_LANDMARK_FILE)
+    return replace(config, landmarks=config.path.parent / DEFAULT_LANDMARK_FILE), new_text
 
 
 def _rows(config: WorldConfig) -> list[dict[str, Any]]:

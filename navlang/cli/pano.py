@@ -18,15 +18,16 @@ MAX_PANORAMA_WIDTH = 8192
 MAX_VIEW_SIDE = 4096
 
 
-def world_config(args: argparse.Namespace) -> WorldConfig:
+def world_config(args: argparse.Namespace, *, new_landmark_file: bool = False) -> WorldConfig:
     """`--world` (a world.toml or its folder), else the nearest world.toml from the current
-    folder upward. Raises DiagnosticError for a bad world.toml, UsageError when none exists."""
+    folder upward. Raises DiagnosticError for a bad world.toml, UsageError when none exists.
+    `new_landmark_file`: see `navlang.world.config.load_config`."""
     from navlang.world.config import load_config
 
     found = world_near(args.world, Path("."))
     if found is None:
         raise UsageError("no world.toml here or in any parent folder (pass --world)")
-    return load_config(found)
+    return load_config(found, new_landmark_file=new_landmark_file)
 
 
 def output_path(text: str) -> Path:

@@ -24,6 +24,7 @@ from navlang.cli.common import (
     emit,
     human_stream,
 )
+from navlang.cli.lookup import add_lookup_options, lookup_listing
 from navlang.cli.worlds import add_world_option, world_near
 from navlang.diagnostics import Diagnostic, DiagnosticError, error
 from navlang.files import WriteError, write_atomic
@@ -65,6 +66,7 @@ def register(subparsers: Any) -> None:
         help=f"keep built roadmaps in DIR, keyed by the content of every input (default: "
         f"${CACHE_ENV}, else no cache)",
     )
+    add_lookup_options(parser)
     add_common(parser)
     parser.set_defaults(run=run)
 
@@ -97,6 +99,12 @@ def run(args: argparse.Namespace) -> int:
     except DiagnosticError as exc:
         return max(emit(args, [*diagnostics, *exc.diagnostics]), EXIT_INPUT)
 
+    listing = lookup_listing(args, roadmap, world)
+    if listing is not None:
+        out = sys.stdout if args.report_format == "json" else human_stream(args)
+        out.write(listing)
+        out.flush()
+        return emit(args, diagnostics)
     display = _display(world_file)
     report = roadmap_report(roadmap, world, display)
     landmarks = world.config.landmarks

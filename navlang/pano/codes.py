@@ -96,6 +96,13 @@ CODES: dict[str, CodeDoc] = {
         "keyframe must be the id of a vertex of the world's pose graph.",
         "navlang landmark add door --keyframe 9999 --camera 0 --box 10,10,50,80",
     ),
+    "E620": CodeDoc(
+        "node is not a pose-graph vertex",
+        "`navlang landmark add NAME --node ID` puts the landmark at roadmap node ID, which must "
+        "be the id of a vertex of the world's pose graph. `navlang roadmap --near X,Y` lists "
+        "the nodes nearest a place and `navlang render --roadmap-only --ids` draws their ids.",
+        "navlang landmark add dock --node 9999   # the pose graph's ids end at 1227",
+    ),
     "W610": CodeDoc(
         "box clipped to the image",
         "Part of the box lies outside the camera image that sees the rest, and no other "

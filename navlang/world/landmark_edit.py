@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import io
 from collections.abc import Mapping
+from dataclasses import replace
+from typing import TYPE_CHECKING
 
 from ruamel.yaml import YAML
 from ruamel.yaml.comments import CommentedMap, CommentedSeq
@@ -13,10 +15,26 @@ from ruamel.yaml.error import MarkedYAMLError
 from ruamel.yaml.tokens import CommentToken
 
 from navlang.diagnostics import DiagnosticError, error, suggestion_help
+from navlang.names import normal_name
 from navlang.source import Span
+from navlang.world.settings import WorldConfig
 from navlang.world.yaml_bounds import bounded_yaml
 
+if TYPE_CHECKING:
+    from navlang.world.model import World
+
 Value = int | float | str | list[int] | list[float] | None
+
+
+def world_for_edit(config: WorldConfig) -> tuple[World, str]:
+    """The world checked as `navlang check` would (an edit never builds on a broken file) and
+    the landmark file's text; a landmark file that does not exist yet is empty text."""
+    from navlang.world.load import load_world
+
+    path = config.landmarks
+    if path is None or not path.exists():
+        return load_world(replace(config, landmarks=None)), ""
+    return load_world(config), path.read_text(encoding="utf-8").removeprefix("\ufeff")
 
 
 def _yaml() -> YAML:
@@ -85,7 +103,12 @@ def set_landmark(
     indent = 2
     if len(table):
         indent = max(1, int(table.lc.key(next(iter(table)))[1]))
-    if name in table:
+    # The entry as the file spells it: names are equal after NFC (`navlang.names`).
+    spelled = next((k for k in table if str(k) == name), None) or next(
+        (k for k in table if normal_name(str(k)) == normal_name(name)), name
+    )
+    if spelled in table:
+        name = spelled
         existing = table[name]
         if not replace:
             line = int(table.lc.key(name)[0]) + 1

@@ -116,7 +116,9 @@ def test_landmark_add_pano_box_recovers_the_camera_box(navlang: Run, world: Path
     thumb = read(world / "thumbnails" / "sign.png")
     x, y, w, h = bbox
     assert np.array_equal(thumb, texture(RIG.cameras[1], 1 + 10)[y : y + h, x : x + w])
-    assert "sign: keyframe 1, camera 1" in out
+    assert out.startswith(
+        "wrote landmarks.yaml and thumbnails/sign.png: `sign` at keyframe 1, camera 1"
+    )
 
 
 def test_landmark_add_camera_box_replace_and_duplicates(navlang: Run, world: Path) -> None:
