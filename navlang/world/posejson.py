@@ -2,7 +2,9 @@
 
 `{"keyposes": [{"id": 0, "R": [[...], [...], [...]], "t": [x, y, z]}, ...], "edges": [[0, 1]]}`
 with R, t the world-to-camera pose of the reference camera, so the position is -R^T t (paper
-Sec. III-D). Other keys inside a keypose are ignored. The file is read with the fast C parser;
+Sec. III-D). A hand-written keypose may give its `position` instead (x, y[, z] in world
+coordinates), with an optional `yaw` (radians) or `quaternion` ([qx, qy, qz, qw]) that is checked
+but, like R, not otherwise used. Other keys inside a keypose are ignored. The file is read with the fast C parser;
 only when something is wrong is it read again with a parser that remembers where each object
 and list starts, so the error can name its line.
 """
@@ -23,7 +25,7 @@ from navlang.diagnostics import Diagnostic, DiagnosticError, Label, error, sugge
 from navlang.source import SourceFile, Span
 from navlang.textlimits import beyond_limits
 from navlang.world.model import PoseGraph
-from navlang.world.posecheck import bad_rotations
+from navlang.world.posecheck import UNIT_TOLERANCE, bad_rotations
 from navlang.world.table import MAX_PROBLEMS
 
 TOP_KEYS = ("keyposes", "edges")
@@ -256,33 +258,44 @@ class _Reader:
         elif not keyposes:
             self.problem("E316", "pose graph has no keyposes", keyposes, "empty list")
         self.stop()
-        ids, rotations, translations = [], [], []
+        ids, places, posed = [], [], []  # posed: (row, R, t) of the keyposes given by R and t
         for index in range(len(keyposes)):
             checked = self._keypose(keyposes, index)
             if checked:
-                ids.append(checked[0])
-                rotations.append(checked[1])
-                translations.append(checked[2])
+                ident, place, pose = checked
+                if pose is not None:
+                    posed.append((len(ids), *pose))
+                ids.append(ident)
+                places.append(place)
         self.stop()
-        rotation = np.array(rotations, dtype=np.float64)
-        for row in bad_rotations(rotation)[:MAX_PROBLEMS]:
-            self.problem(
-                "E315",
-                f"keypose `{ids[row]}` has an `R` that is not a rotation",
-                keyposes[row].get("R"),
-                "not orthonormal with determinant 1",
-            )
+        positions = np.array(
+            [p if p is not None else (0.0, 0.0, 0.0) for p in places], dtype=np.float64
+        ).reshape(-1, 3)
+        if posed:
+            rows = [row for row, _, _ in posed]
+            rotation = np.array([r for _, r, _ in posed], dtype=np.float64)
+            for bad in bad_rotations(rotation)[:MAX_PROBLEMS]:
+                self.problem(
+                    "E315",
+                    f"keypose `{ids[rows[bad]]}` has an `R` that is not a rotation",
+                    keyposes[rows[bad]].get("R"),
+                    "not orthonormal with determinant 1",
+                )
+            translation = np.array([t for _, _, t in posed], dtype=np.float64)
+            positions[rows] = -np.einsum("nji,nj->ni", rotation, translation)
         id_array = np.array(ids, dtype=np.int64)
         self._duplicates(id_array, keyposes)
         edges = self._edges(data.get("edges", []), set(ids))
         self.stop()
-        translation = np.array(translations, dtype=np.float64)
-        positions = -np.einsum("nji,nj->ni", rotation, translation)
         return PoseGraph(
             source=self.path, ids=id_array, positions=positions, edges=edges, format="navlang-json"
         )
 
-    def _keypose(self, keyposes: list[Any], index: int) -> tuple[int, Any, Any] | None:
+    def _keypose(
+        self, keyposes: list[Any], index: int
+    ) -> tuple[int, tuple[float, float, float] | None, tuple[Any, Any] | None] | None:
+        """(id, position, None) for a keypose given by `position`, (id, None, (R, t)) for
+        one given by `R` and `t`; None when it has problems (reported)."""
         keypose = keyposes[index]
         if not isinstance(keypose, dict):
             self.problem("E317", f"keypose {index} must be an object", self.at(keyposes, index))
@@ -294,6 +307,8 @@ class _Reader:
                 "E317", f"keypose {index} needs a whole-number `id`", self.at(keypose, "id")
             )
             ok = False
+        if "position" in keypose:
+            return self._placed(keypose, index, ident, ok)
         checks: list[tuple[str, Callable[[Any], bool], str]] = [
             ("R", _matrix3, "a 3x3 list of numbers"),
             ("t", _vector3, "a list of 3 numbers"),
@@ -309,7 +324,64 @@ class _Reader:
             elif not np.isfinite(np.asarray(value, dtype=np.float64)).all():
                 self.problem("E312", f"`{key}` of keypose `{ident}` is not finite", value)
                 ok = False
-        return (int(ident), keypose["R"], keypose["t"]) if ok else None
+        return (int(ident), None, (keypose["R"], keypose["t"])) if ok else None
+
+    def _placed(
+        self, keypose: dict[str, Any], index: int, ident: Any, ok: bool
+    ) -> tuple[int, tuple[float, float, float], None] | None:
+        """A keypose given by `position` and at most one of `yaw`, `quaternion`."""
+        name = f"`{ident}`" if _is_int(ident) else str(index)
+        both = [key for key in ("R", "t") if key in keypose]
+        if both:
+            self.problem(
+                "E317",
+                f"keypose {name} gives both `position` and `{both[0]}`",
+                self.at(keypose, both[0], key=True),
+                "one way of giving the pose",
+                help="give either `position` (world coordinates) or the world-to-camera "
+                "`R` and `t`",
+            )
+            ok = False
+        if "yaw" in keypose and "quaternion" in keypose:
+            self.problem(
+                "E317",
+                f"keypose {name} gives both `yaw` and `quaternion`",
+                self.at(keypose, "quaternion", key=True),
+                "a second orientation",
+                help="keep one of them",
+            )
+            ok = False
+        shapes: list[tuple[str, Callable[[Any], bool], str]] = [
+            ("position", _point, "a list of 2 or 3 numbers (x, y[, z])"),
+            ("yaw", _is_number, "a number (radians)"),
+            ("quaternion", _vector4, "a list of 4 numbers (qx, qy, qz, qw)"),
+        ]
+        for key, check, shape in shapes:
+            if key not in keypose:
+                continue
+            value = keypose[key]
+            if not check(value):
+                self.problem(
+                    "E317", f"`{key}` of keypose {name} must be {shape}", self.at(keypose, key)
+                )
+                ok = False
+            elif not np.isfinite(np.asarray(value, dtype=np.float64)).all():
+                self.problem("E312", f"`{key}` of keypose {name} is not finite", value)
+                ok = False
+            elif key == "quaternion" and abs(float(np.linalg.norm(value)) - 1.0) > UNIT_TOLERANCE:
+                length = float(np.linalg.norm(value))
+                self.problem(
+                    "E315",
+                    f"keypose {name} has a quaternion of length {length:.6g}, not 1",
+                    self.at(keypose, key),
+                    "not a unit quaternion",
+                    help="write the rotation as a unit quaternion [qx, qy, qz, qw]",
+                )
+                ok = False
+        if not ok:
+            return None
+        x, y, *z = (float(v) for v in keypose["position"])
+        return int(ident), (x, y, z[0] if z else 0.0), None
 
     def _duplicates(self, ids: Any, keyposes: list[Any]) -> None:
         first: dict[int, int] = {}
@@ -351,6 +423,14 @@ class _Reader:
 
 def _vector3(value: Any) -> bool:
     return isinstance(value, list) and len(value) == 3 and all(map(_is_number, value))
+
+
+def _point(value: Any) -> bool:
+    return isinstance(value, list) and len(value) in (2, 3) and all(map(_is_number, value))
+
+
+def _vector4(value: Any) -> bool:
+    return isinstance(value, list) and len(value) == 4 and all(map(_is_number, value))
 
 
 def _matrix3(value: Any) -> bool:
