@@ -3,10 +3,10 @@
 `{"keyposes": [{"id": 0, "R": [[...], [...], [...]], "t": [x, y, z]}, ...], "edges": [[0, 1]]}`
 with R, t the world-to-camera pose of the reference camera, so the position is -R^T t (paper
 Sec. III-D). A hand-written keypose may give its `position` instead (x, y[, z] in world
-coordinates), with an optional `yaw` (radians) or `quaternion` ([qx, qy, qz, qw]) that is checked
-but, like R, not otherwise used. Other keys inside a keypose are ignored. The file is read with the fast C parser;
-only when something is wrong is it read again with a parser that remembers where each object
-and list starts, so the error can name its line.
+coordinates), with an optional `yaw` (radians) or `quaternion` ([qx, qy, qz, qw]) that is
+checked but, like R, not otherwise used. Other keys inside a keypose are ignored. The file is
+read with the fast C parser; only when something is wrong is it read again with a parser that
+remembers where each object and list starts, so the error can name its line.
 """
 
 from __future__ import annotations
