@@ -25,7 +25,24 @@ def make_server(
     engine = Workspace(world, max_steps=max_steps, max_waypoints=max_waypoints)
     studio = Studio(world, program, engine, token)
     server = StudioServer(host, port, token, studio)
+    warm(studio)
     return server
+
+
+def warm(studio: Studio) -> None:
+    """Load the world, build its roadmap and analyse the program once before the URL is
+    printed, so the page's first requests find the stages loaded (the first compile in a
+    process also imports the compiler)."""
+    studio.engine.loaded_world(studio.world)
+    if studio.program is None:
+        return
+    path = studio.folder / studio.program
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        return  # the page reports it when it opens the program
+    studio.engine.open(path, text, 0)
+    studio.engine.analyse(path)
 
 
 def url(server: StudioServer) -> str:

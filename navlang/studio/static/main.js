@@ -6,6 +6,7 @@
   const $ = id => document.getElementById(id);
   const status = $("status");
   const timings = window.studioTimings = [];
+  window.studioVersion = () => version;
   let program = null, hash = null, version = 0, lastAnalysis = null, session = null;
 
   function say(text, kind) { status.textContent = text; status.className = kind || ""; }
@@ -99,8 +100,8 @@
     await analyse(file.text, false);
   }
 
-  async function loadWorld() {
-    const payload = await api.get("/api/map");
+  async function loadWorld(pending) {
+    const payload = await (pending || api.get("/api/map"));
     await map.load(payload, api.imageUrl("/api/map.png"));
     const select = $("palette-landmark");
     select.replaceChildren();
@@ -156,6 +157,8 @@
   }
 
   async function start() {
+    // The three first requests go together: the page is ready when the slowest is in.
+    const world = api.get("/api/map");
     session = await api.get("/api/session");
     $("world-name").textContent = session.folder + "/" + session.world;
     const programs = $("program-select");
@@ -164,8 +167,7 @@
     programs.value = chosen;
     programs.addEventListener("change", () => openProgram(programs.value));
     for (const s of session.statements) option($("palette-command"), s.template, s.title);
-    await loadWorld();
-    await openProgram(chosen);
+    await Promise.all([loadWorld(world), openProgram(chosen)]);
     performance.mark("ready");
     document.body.dataset.ready = "1";
   }
