@@ -7,6 +7,10 @@ avoided sets and turn angles are computed from scratch in plain Python. The diff
 compares it with the compiler; the benchmark uses it as the baseline.
 
 It stops at the first error and returns its code (the compiler continues and reports more).
+
+Round 2: `wait` and `do` record their seconds at the current waypoint; `visit` tries every
+permutation of its names (so only small lists are practical) and takes the first shortest one
+in the listed order; `duration` applies the time model to the whole waypoint list at once.
 """
 
 from __future__ import annotations
@@ -48,11 +52,28 @@ class RefResult:
     nodes: list[int] = field(default_factory=list)
     segments: list[RefSegment] = field(default_factory=list)
     turns: list[RefTurn] = field(default_factory=list)
+    # (waypoint index, seconds) of each `wait` and `do`, in the order they ran.
+    actions: list[tuple[int, float]] = field(default_factory=list)
+    # The order each `visit` chose, one list of names per execution.
+    visits: list[list[str]] = field(default_factory=list)
     error: str | None = None
+    # Seconds of the whole path under the time model (filled in by `run`).
+    duration: float = 0.0
 
     @property
     def length(self) -> float:
         return sum(s.length for s in self.segments)
+
+
+_ROUND_2 = (Kind.WAIT, Kind.DO, Kind.VISIT)
+
+
+@dataclass(frozen=True)
+class _Command:
+    """What a search needs to know of the command it runs for."""
+
+    text: str
+    kind: Kind
 
 
 class _Failed(Exception):
@@ -82,15 +103,21 @@ def run(
     max_angle: float = 150.0,
     start_from: int | None = None,
     max_steps: int = 100_000,
+    actions: Mapping[str, float] | None = None,
+    speed: float = 0.5,
+    turn_rate: float = 90.0,
 ) -> RefResult:
     walker = _Walker(graph, roadmap, landmarks, up, min_angle, max_angle, start_from)
+    walker.actions = dict(actions or {})
     try:
         walker.walk(max_steps)
         if not walker.result.nodes:
             raise _Failed("E512")
     except _Failed as failed:
         walker.result.error = failed.code
-    return walker.result
+    result = walker.result
+    result.duration = walker.driving_time(speed, turn_rate) + sum(t for _, t in result.actions)
+    return result
 
 
 class _Walker:
@@ -117,6 +144,7 @@ class _Walker:
         self.pending_avoided: list[set[int]] = []
         self.scopes: list[tuple[set[Edge], set[int]]] = []
         self.visits: dict[int, int] = {}
+        self.actions: dict[str, float] = {}
 
     def walk(self, max_steps: int) -> None:
         by_id = {n.id: n for n in self.m.nodes}
@@ -128,7 +156,7 @@ class _Walker:
         while now is not None:
             node = by_id[now]
             self.visits[now] = self.visits.get(now, 0) + 1
-            if node.kind.is_search or node.kind.is_edit:
+            if node.kind.is_search or node.kind.is_edit or node.kind in _ROUND_2:
                 commands, idle = commands + 1, 0
             else:
                 idle += 1
@@ -171,6 +199,56 @@ class _Walker:
             self.scopes.pop()
         elif kind in (Kind.LEFT, Kind.RIGHT):
             self.turn(node, "left" if kind is Kind.LEFT else "right")
+        elif kind in (Kind.WAIT, Kind.DO):
+            seconds = node.duration if kind is Kind.WAIT else self.actions.get(node.action)
+            if seconds is None:
+                raise _Failed("E530")
+            if self.current is None:
+                raise _Failed("E511")
+            self.result.actions.append((len(self.result.nodes) - 1, float(seconds)))
+        elif kind is Kind.VISIT:
+            self.visit(node)
+
+    def visit(self, node) -> None:  # type: ignore[no-untyped-def]
+        """Every permutation, lengths from plain Dijkstra runs; then the legs as searches."""
+        targets = [self.node_of(name) for name in node.targets]
+        if self.current is None:
+            raise _Failed("E511")
+        scoped_edges: set[Edge] = set()
+        for edges, nodes in self.scopes:
+            scoped_edges |= edges
+            if any(t in nodes for t in targets):
+                raise _Failed("E507")
+        first_edges = self.pending | scoped_edges
+        first_avoided = [a for a in self.pending_avoided]
+
+        def lengths(source: int, blocked: set[Edge]) -> dict[int, float]:
+            def weight(a: int, b: int, data: dict[str, float]) -> float | None:
+                return None if frozenset((a, b)) in blocked else data["weight"]
+
+            return nx.single_source_dijkstra_path_length(self.g, source, weight=weight)
+
+        first = lengths(self.current, first_edges)
+        later = {t: lengths(t, scoped_edges) for t in set(targets)}
+        best: tuple[float, tuple[int, ...]] | None = None
+        tours = []
+        for order in itertools.permutations(range(len(targets))):
+            head = targets[order[0]]
+            if head not in first or any(head in a for a in first_avoided):
+                continue
+            total = first[head]
+            for i, j in itertools.pairwise(order):
+                total += later[targets[i]].get(targets[j], math.inf)
+            tours.append((total, order))
+            if best is None or total < best[0]:
+                best = (total, order)
+        if best is None or not math.isfinite(best[0]):
+            raise _Failed("E532")
+        limit = best[0] + 1e-9 * max(1.0, best[0])
+        chosen = next(order for total, order in tours if total <= limit)
+        self.result.visits.append([node.targets[j] for j in chosen])
+        for j in chosen:
+            self.go(node.text, targets[j])
 
     def avoided(self, node) -> set[int]:  # type: ignore[no-untyped-def]
         centre = self.node_of(node.landmark)
@@ -186,6 +264,11 @@ class _Walker:
 
     def search(self, node) -> None:  # type: ignore[no-untyped-def]
         target = self.node_of(node.landmark)
+        self.go(node.text, target, node.kind)
+
+    def go(self, text: str, target: int, kind: Kind = Kind.VISIT) -> None:
+        """One search from the current node to `target` under the edits in force."""
+        node = _Command(text, kind)
         result = self.result
         if self.current is None and node.kind is Kind.START:
             if self.start_from is None:
@@ -234,6 +317,30 @@ class _Walker:
         )
         self.current = target
 
+    def driving_time(self, speed: float, turn_rate: float) -> float:
+        """Edge lengths over `speed`, plus |heading change| over `turn_rate` at each waypoint
+        after the first move that has a direction."""
+        pos = self.g.nodes
+        seconds = 0.0
+        heading = None
+        for a, b in itertools.pairwise(self.result.nodes):
+            seconds += self.g.edges[a, b]["weight"] / speed
+            move = self.flat(pos[a]["pos"], pos[b]["pos"])
+            if math.hypot(*move) <= MIN_MOVE:
+                continue
+            if heading is not None:
+                seconds += abs(self.angle(heading, move)) / turn_rate
+            heading = move
+        return seconds
+
+    def angle(self, h: Sequence[float], v: Sequence[float]) -> float:
+        """Signed angle from h to v about `up`, in degrees."""
+        u = self.up
+        cross = (h[1] * v[2] - h[2] * v[1], h[2] * v[0] - h[0] * v[2], h[0] * v[1] - h[1] * v[0])
+        sin = sum(cross[i] * u[i] for i in range(3))
+        cos = sum(h[i] * v[i] for i in range(3))
+        return math.degrees(math.atan2(sin, cos))
+
     def flat(self, a: Sequence[float], b: Sequence[float]) -> tuple[float, float, float]:
         d = [b[i] - a[i] for i in range(3)]
         along = sum(d[i] * self.up[i] for i in range(3))
@@ -258,17 +365,7 @@ class _Walker:
         keep, drop = [], []
         for n in self.g.neighbors(at):
             v = self.flat(pos[at]["pos"], pos[n]["pos"])
-            angle = None
-            if math.hypot(*v) > MIN_MOVE:
-                h, u = heading, self.up
-                cross = (
-                    h[1] * v[2] - h[2] * v[1],
-                    h[2] * v[0] - h[0] * v[2],
-                    h[0] * v[1] - h[1] * v[0],
-                )
-                sin = sum(cross[i] * u[i] for i in range(3))
-                cos = sum(h[i] * v[i] for i in range(3))
-                angle = math.degrees(math.atan2(sin, cos))
+            angle = self.angle(heading, v) if math.hypot(*v) > MIN_MOVE else None
             ok = angle is not None and (
                 self.min_angle <= angle <= self.max_angle
                 if side == "left"

@@ -20,6 +20,7 @@ COMMANDS = (
     "fmt",
     "graph",
     "compile",
+    "explain",
     "test",
     "roadmap",
     "pano",

@@ -7,6 +7,7 @@ No numpy here: `navlang check` reads the config.
 
 from __future__ import annotations
 
+import json
 import math
 import re
 import tomllib
@@ -62,8 +63,11 @@ class _Place:
 class _Locator:
     """Where each `table.key` sits in the text (key and value spans)."""
 
-    _HEADER = re.compile(r"\s*\[\s*([A-Za-z0-9_.\-]+)\s*\]\s*(#.*)?$")
-    _KEY = re.compile(r"\s*([A-Za-z0-9_\-]+(?:\s*\.\s*[A-Za-z0-9_\-]+)*)\s*=\s*")
+    # A dotted key whose parts are bare or "quoted" (`[actions."open door"]`).
+    _PART = r'(?:[A-Za-z0-9_\-]+|"(?:[^"\\]|\\.)*")'
+    _DOTTED = rf"{_PART}(?:\s*\.\s*{_PART})*"
+    _HEADER = re.compile(rf"\s*\[\s*({_DOTTED})\s*\]\s*(#.*)?$")
+    _KEY = re.compile(rf"\s*({_DOTTED})\s*=\s*")
 
     def __init__(self, source: SourceFile) -> None:
         self.source = source
@@ -79,13 +83,13 @@ class _Locator:
                 continue
             header = self._HEADER.match(text)
             if header:
-                table = tuple(p.strip() for p in header.group(1).split("."))
+                table = _key_parts(header.group(1))
                 self.tables.setdefault(".".join(table), self._span(start, header.span(1)))
                 continue
             key = self._KEY.match(text)
             if not key:
                 continue
-            path = table + tuple(p.strip() for p in key.group(1).split("."))
+            path = table + _key_parts(key.group(1))
             value_text = _strip_comment(text[key.end() :])
             value = (start + key.end(), start + key.end() + max(1, len(value_text)))
             self.places.setdefault(
@@ -105,6 +109,23 @@ class _Locator:
     def value(self, path: tuple[str, ...]) -> Span | None:
         place = self.places.get(path)
         return place.value if place else self.key(path)
+
+
+_KEY_PART = re.compile(r'\s*([A-Za-z0-9_\-]+|"(?:[^"\\]|\\.)*")\s*(?:\.|$)')
+
+
+def _key_parts(dotted: str) -> tuple[str, ...]:
+    """The parts of a dotted TOML key as tomllib names them (quotes removed, escapes read)."""
+    parts = []
+    for match in _KEY_PART.finditer(dotted):
+        part = match.group(1)
+        if part.startswith('"'):
+            try:
+                part = json.loads(part)
+            except ValueError:  # a TOML escape JSON lacks: keep the text, only spans suffer
+                part = part[1:-1]
+        parts.append(part)
+    return tuple(parts)
 
 
 def _strip_comment(text: str) -> str:

@@ -13,7 +13,7 @@ from navlang.lang.motion import Condition, Edge, Kind, MotionGraph, Node, Op
 from navlang.roadmap.model import Roadmap
 from navlang.source import Span
 from navlang.world.model import Landmark, PoseGraph, World
-from navlang.world.settings import TurnParams, WorldConfig
+from navlang.world.settings import ActionSpec, TurnParams, WorldConfig
 
 PROGRAM = "prog.nav"
 
@@ -52,13 +52,16 @@ def make_world(
     up: tuple[float, float, float] = (0.0, 0.0, 1.0),
     turns: TurnParams | None = None,
     frame: str = "map",
+    actions: Mapping[str, float] | None = None,
 ) -> World:
-    """A world whose landmarks sit on the given vertex ids (no files behind it)."""
+    """A world whose landmarks sit on the given vertex ids (no files behind it); `actions`
+    maps action names to their durations in seconds."""
     config = WorldConfig(
         path=Path("world/world.toml"),
         posegraph=Path("world/poses.g2o"),
         frame=frame,
         turns=turns or TurnParams(),
+        actions=tuple(ActionSpec(n, d) for n, d in (actions or {}).items()),
     )
     empty = np.zeros(0, dtype=np.int64)
     posegraph = PoseGraph(Path("world/poses.g2o"), empty, np.zeros((0, 3)), np.zeros((0, 2)))
@@ -71,13 +74,16 @@ def make_world(
 
 @dataclass(frozen=True)
 class S:
-    """A statement: kind is a Kind (or "loop"/"scope"), with landmark/radius/count/body."""
+    """A statement: kind is a Kind (or "loop"/"scope"), with landmark/radius/count/body;
+    `seconds` for `wait`, `landmark` is the action of `do`, `targets` the names of `visit`."""
 
     kind: str
     landmark: str | None = None
     radius: float | None = None
     count: int | None = None
     body: tuple[S, ...] = ()
+    seconds: float | None = None
+    targets: tuple[str, ...] = ()
 
 
 def start(landmark: str) -> S:
@@ -108,6 +114,18 @@ def loop(n: int, body: Sequence[S]) -> S:
     return S("loop", count=n, body=tuple(body))
 
 
+def wait(seconds: float) -> S:
+    return S("wait", seconds=seconds)
+
+
+def do(action: str) -> S:
+    return S("do", action)
+
+
+def visit(*targets: str) -> S:
+    return S("visit", targets=tuple(targets))
+
+
 def source_text(stmts: Sequence[S], indent: str = "") -> str:
     """The program as navlang text, one statement per line (blocks open on their line)."""
     out = []
@@ -121,8 +139,19 @@ def source_text(stmts: Sequence[S], indent: str = "") -> str:
             out.append(source_text(s.body, indent + "  ").rstrip("\n"))
             out.append(f"{indent}>")
         else:
-            out.append(indent + (_avoid_text(s) if s.kind == "avoid" else f"{s.kind} {s.landmark}"))
+            out.append(indent + _text(s))
     return "\n".join(line for line in out if line) + "\n"
+
+
+def _text(s: S) -> str:
+    """A statement without a block as navlang writes it."""
+    if s.kind == "avoid":
+        return _avoid_text(s)
+    if s.kind == "wait":
+        return f"wait {s.seconds:g} s"
+    if s.kind == "visit":
+        return "visit " + ", ".join(s.targets)
+    return f"{s.kind} {s.landmark}"
 
 
 def _avoid_text(s: S) -> str:
@@ -187,8 +216,14 @@ class _Lowering:
                 exits = [(end, None, ())]
             else:
                 kind = Kind(s.kind)
-                text = _avoid_text(s) if kind is Kind.AVOID else f"{s.kind} {s.landmark}"
-                nid = self.node(kind, text, indent, loops, landmark=s.landmark, radius=s.radius)
+                fields: dict[str, object] = {"landmark": s.landmark, "radius": s.radius}
+                if kind is Kind.WAIT:
+                    fields = {"duration": s.seconds}
+                elif kind is Kind.DO:
+                    fields = {"action": s.landmark}
+                elif kind is Kind.VISIT:
+                    fields = {"targets": s.targets}
+                nid = self.node(kind, _text(s), indent, loops, **fields)
                 enter(nid)
                 exits = [(nid, None, ())]
         return first, exits

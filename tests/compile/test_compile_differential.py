@@ -1,5 +1,6 @@
 """Differential property: the compiler and the networkx reference agree on random roadmaps and
-random programs that use every statement."""
+random programs that use every statement (round 2's `wait`, `do` and `visit` included), on the
+path, its length, its duration and the order each `visit` chose."""
 
 from __future__ import annotations
 
@@ -11,6 +12,7 @@ import nx_reference as ref
 from compile_fixtures import (
     S,
     avoid,
+    do,
     go,
     left,
     lower,
@@ -20,17 +22,21 @@ from compile_fixtures import (
     source_text,
     start,
     stop,
+    visit,
+    wait,
 )
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 from navlang.compile.execute import StartFrom, execute
+from navlang.compile.explain import visit_orders
 from navlang.compile.turns import turn_angle
 from navlang.lang.pipeline import front_end
 from navlang.source import SourceFile
 from navlang.world.settings import TurnParams
 
 NAMES = ("a", "b", "c", "d")
+ACTIONS = {"photo": 3.0, "beep": 0.25}
 name = st.sampled_from(NAMES)
 radius = st.sampled_from([None, 0.0, 0.5, 1.5, 3.0])
 
@@ -50,6 +56,9 @@ simple = st.one_of(
     _turn_after_go(),
     name.map(lambda n: [left(n)]),
     name.map(lambda n: [right(n)]),
+    st.sampled_from([0.0, 1.5, 60.0]).map(lambda t: [wait(t)]),
+    st.sampled_from(sorted(ACTIONS)).map(lambda a: [do(a)]),
+    st.lists(name, min_size=1, max_size=4, unique=True).map(lambda ns: [visit(*ns)]),
 )
 
 
@@ -95,7 +104,7 @@ def test_compiler_matches_networkx_reference(world_data, program, use_from, fron
     pos, edges, ids, landmarks, up = world_data
     roadmap = make_roadmap(pos, edges, ids)
     turns = TurnParams(30.0, 150.0)
-    world = make_world(landmarks, up=up, turns=turns)
+    world = make_world(landmarks, up=up, turns=turns, actions=ACTIONS)
     # The program lowered by the real front end from its text, or by the fixtures' lowering.
     graph = front_end(SourceFile("p.nav", source_text(program))).graph if front else lower(program)
     assert graph is not None
@@ -106,7 +115,9 @@ def test_compiler_matches_networkx_reference(world_data, program, use_from, fron
         ref_from = ids[0]
     got = execute(graph, world, roadmap, start_from=start_from, max_steps=10_000)
     g = ref.roadmap_graph(ids, pos.tolist(), [(ids[a], ids[b]) for a, b in edges])
-    want = ref.run(graph, g, landmarks, up=up, start_from=ref_from, max_steps=10_000)
+    want = ref.run(
+        graph, g, landmarks, up=up, start_from=ref_from, max_steps=10_000, actions=ACTIONS
+    )
 
     event(f"outcome: {want.error or 'path'}")
     errors = [d.code for d in got.diagnostics if d.severity.value == "error"]
@@ -117,7 +128,10 @@ def test_compiler_matches_networkx_reference(world_data, program, use_from, fron
     path = got.path
     assert path is not None
     assert math.isclose(path.length, want.length, rel_tol=1e-9, abs_tol=1e-12)
+    assert math.isclose(path.duration, want.duration, rel_tol=1e-9, abs_tol=1e-9)
     assert len(path.segments) == len(want.segments)
+    assert [list(v.order) for v in visit_orders(path)] == want.visits
+    assert [(a.waypoint, a.duration) for a in path.actions] == want.actions
     edge_set = {frozenset((ids[a], ids[b])) for a, b in edges}
     nodes = [w.node for w in path.waypoints]
     for a, b in itertools.pairwise(nodes):
