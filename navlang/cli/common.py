@@ -142,6 +142,17 @@ def existing_path(text: str) -> Path:
     return path
 
 
+def output_file(text: str) -> Path:
+    """A file `-o` names: its folder must exist. Only `--out-dir` creates folders, so a typo in
+    `-o` does not scatter new folders about (even at the file-system root)."""
+    path = Path(text)
+    folder = path.parent
+    if not folder.is_dir():
+        what = "is not a folder" if folder.exists() else "does not exist"
+        raise UsageError(f"-o {text}: the folder {folder.as_posix()} {what}; create it first")
+    return path
+
+
 def internal_error(debug: bool) -> int:
     if debug:
         import traceback

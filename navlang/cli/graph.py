@@ -9,7 +9,14 @@ import sys
 from pathlib import Path
 
 from navlang.cli.check import Landmarks, add_program_options, read_program
-from navlang.cli.common import EXIT_OK, add_common, claim_stdout, emit, existing_path
+from navlang.cli.common import (
+    EXIT_OK,
+    add_common,
+    claim_stdout,
+    emit,
+    existing_path,
+    output_file,
+)
 from navlang.cli.render import SUFFIXES as PICTURES
 from navlang.cli.render import write_graph_picture
 from navlang.diagnostics import DiagnosticError
@@ -46,7 +53,9 @@ def run(args: argparse.Namespace) -> int:
     from navlang.lang.pipeline import front_end
 
     path = existing_path(args.program)
-    if not args.output:
+    if args.output:
+        output_file(args.output)
+    else:
         claim_stdout(args, "the graph", "write it to a file with -o FILE")
     landmarks = Landmarks(args)
     sources = Sources()

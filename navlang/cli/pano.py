@@ -6,7 +6,7 @@ import argparse
 import math
 from pathlib import Path
 
-from navlang.cli.common import EXIT_OK, UsageError, add_common, emit
+from navlang.cli.common import EXIT_OK, UsageError, add_common, emit, output_file
 from navlang.cli.worlds import add_world_option, world_near
 from navlang.diagnostics import DiagnosticError
 from navlang.files import write_atomic
@@ -34,7 +34,10 @@ def output_path(text: str) -> Path:
     path = Path(text)
     if path.suffix.lower() not in IMAGE_SUFFIXES:
         raise argparse.ArgumentTypeError(f"{text}: the output must be a .png or .jpg file")
-    return path
+    try:
+        return output_file(text)
+    except UsageError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
 def panorama_width(text: str) -> int:

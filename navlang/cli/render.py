@@ -18,6 +18,7 @@ from navlang.cli.common import (
     add_common,
     emit,
     existing_path,
+    output_file,
     say,
 )
 from navlang.cli.worlds import add_world_option
@@ -48,6 +49,11 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         action="store_true",
         help="draw only the roadmap and landmarks (the program may then be omitted)",
     )
+    parser.add_argument(
+        "--ids",
+        action="store_true",
+        help="label nodes with their ids (where a label fits without overlapping another)",
+    )
     add_budgets(parser, waypoints=True)
     add_common(parser)
     parser.set_defaults(run=run)
@@ -60,6 +66,7 @@ def run(args: argparse.Namespace) -> int:
     suffix = output.suffix.lower()
     if suffix not in SUFFIXES:
         raise UsageError(f"-o {args.output}: the picture must end in .png or .svg")
+    output_file(args.output)
     if args.program is None and not args.roadmap_only:
         raise UsageError("no program given (or use --roadmap-only)")
     program = existing_path(args.program) if args.program is not None else None
@@ -67,10 +74,10 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"{args.program} is not a file")
     session = Session(args.world, None, args.max_steps, args.max_waypoints)
     if args.roadmap_only:
-        scene, diagnostics = _roadmap(session, program)
+        scene, diagnostics = _roadmap(session, program, args.ids)
     else:
         assert program is not None
-        scene, diagnostics = _path(session, program)
+        scene, diagnostics = _path(session, program, args.ids)
     if scene is None or any(d.severity is Severity.ERROR for d in diagnostics):
         return max(emit(args, diagnostics, session.sources), EXIT_INPUT)
     write_picture(scene, output, args)
@@ -100,7 +107,9 @@ def write_graph_picture(
     return EXIT_OK
 
 
-def _roadmap(session: Session, program: Path | None) -> tuple[Scene | None, list[Diagnostic]]:
+def _roadmap(
+    session: Session, program: Path | None, ids: bool
+) -> tuple[Scene | None, list[Diagnostic]]:
     from navlang.render.picture import roadmap_scene
 
     entry = session.world_of(program if program is not None else Path.cwd())
@@ -110,10 +119,10 @@ def _roadmap(session: Session, program: Path | None) -> tuple[Scene | None, list
     if entry.world is None or entry.roadmap is None:
         return None, entry.diagnostics
     title = f"{_world_name(entry.path)} roadmap"
-    return roadmap_scene(entry.world, entry.roadmap, title=title), entry.diagnostics
+    return roadmap_scene(entry.world, entry.roadmap, title=title, ids=ids), entry.diagnostics
 
 
-def _path(session: Session, program: Path) -> tuple[Scene | None, list[Diagnostic]]:
+def _path(session: Session, program: Path, ids: bool) -> tuple[Scene | None, list[Diagnostic]]:
     from navlang.render.picture import path_scene
 
     outcome = session.compile(program, program.as_posix())
@@ -121,7 +130,9 @@ def _path(session: Session, program: Path) -> tuple[Scene | None, list[Diagnosti
     if outcome.path is None or entry is None or entry.world is None or entry.roadmap is None:
         return None, outcome.diagnostics
     title = f"{program.name} in {_world_name(entry.path)}"
-    scene = path_scene(entry.world, entry.roadmap, outcome.path, title=title, graph=outcome.graph)
+    scene = path_scene(
+        entry.world, entry.roadmap, outcome.path, title=title, graph=outcome.graph, ids=ids
+    )
     return scene, outcome.diagnostics
 
 

@@ -8,7 +8,6 @@ current folder or its parents (DECISIONS: World discovery).
 from __future__ import annotations
 
 import argparse
-import contextlib
 import json
 import os
 import sys
@@ -23,14 +22,16 @@ from navlang.cli.common import (
     claim_stdout,
     emit,
     human_stream,
+    positive_int,
 )
 from navlang.cli.lookup import add_lookup_options, lookup_listing
 from navlang.cli.worlds import add_world_option, world_near
 from navlang.diagnostics import Diagnostic, DiagnosticError, error
-from navlang.files import WriteError, write_atomic
+from navlang.files import write_atomic
 
 if TYPE_CHECKING:
     from navlang.roadmap.model import Roadmap
+    from navlang.roadmap.store import RoadmapCache
     from navlang.world.model import World
 
 EXPORT_SUFFIXES = (".geojson", ".dot")
@@ -61,6 +62,7 @@ def register(subparsers: Any) -> None:
     )
     parser.add_argument(
         "--cache-dir",
+    add_cache_options(parser)
         metavar="DIR",
         default=os.environ.get(CACHE_ENV) or None,
         help=f"keep built roadmaps in DIR, keyed by the content of every input (default: "
@@ -94,8 +96,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         world = load_world(load_config(world_file))
         diagnostics.extend(world.warnings)
-        cache = Path(args.cache_dir) if args.cache_dir else None
-        roadmap = roadmap_for(world, cache, Progress(sys.stderr))
+        roadmap = roadmap_for(world, cache_option(args), Progress(sys.stderr))
     except DiagnosticError as exc:
         return max(emit(args, [*diagnostics, *exc.diagnostics]), EXIT_INPUT)
 
@@ -127,32 +128,18 @@ def run(args: argparse.Namespace) -> int:
     return emit(args, diagnostics)
 
 
-def roadmap_for(world: World, cache: Path | None, progress: Progress | None = None) -> Roadmap:
+def roadmap_for(
+    world: World, cache: RoadmapCache | None, progress: Progress | None = None
+) -> Roadmap:
     """The world's roadmap: from the cache folder when it holds the entry for exactly these
-    inputs (`navlang.roadmap.cache`), else built (and then stored there). The cache is best
-    effort: an unreadable or unwritable cache only means building."""
-    from navlang.roadmap.build import build_roadmap
-    from navlang.roadmap.cache import cache_key, decode, encode
+    inputs, else built (and then stored there); see `navlang.roadmap.store`."""
+    from navlang.roadmap.store import cached_roadmap
 
-    entry = None
-    if cache is not None:
-        key = cache_key(world)
-        entry = cache / f"roadmap-{key}.npz"
-        try:
-            cached = decode(entry.read_bytes(), world, key)
-        except OSError:
-            cached = None
-        if cached is not None:
-            return cached
     try:
-        roadmap = build_roadmap(world, progress=progress)
+        return cached_roadmap(world, cache, progress)
     finally:
         if progress is not None:
             progress.close()
-    if entry is not None:
-        with contextlib.suppress(WriteError):  # a cache that cannot be written is no cache
-            write_atomic(entry, encode(roadmap, key))
-    return roadmap
 
 
 def _display(path: Path) -> str:
@@ -180,6 +167,33 @@ def _export_text(roadmap: Any, world: World, export: Path) -> str:
 
 class Progress:
     """A one-line progress bar on `stream`, only when it is a terminal and the build has
+def add_cache_options(parser: argparse.ArgumentParser) -> None:
+    """`--cache-dir` and `--cache-max-mb`, on every command that builds roadmaps."""
+    from navlang.roadmap.store import DEFAULT_MAX_MB
+
+    parser.add_argument(
+        "--cache-dir",
+        metavar="DIR",
+        default=os.environ.get(CACHE_ENV) or None,
+        help=f"keep built roadmaps in DIR, keyed by the content of every input (default: "
+        f"${CACHE_ENV}, else no cache)",
+    )
+    parser.add_argument(
+        "--cache-max-mb",
+        type=positive_int,
+        default=DEFAULT_MAX_MB,
+        metavar="MB",
+        help=f"largest size of the --cache-dir folder; the least recently used roadmaps are "
+        f"removed past it (default: {DEFAULT_MAX_MB})",
+    )
+
+
+def cache_option(args: argparse.Namespace) -> RoadmapCache | None:
+    from navlang.roadmap.store import RoadmapCache
+
+    return RoadmapCache(Path(args.cache_dir), args.cache_max_mb) if args.cache_dir else None
+
+
     run for over a second (short builds print nothing)."""
 
     DELAY = 1.0

@@ -251,17 +251,52 @@ class Labels:
         ]
 
     def place(self, at: Point, text: str, size: float, colour: RGB) -> Text:
+        """The label beside `at` where it overlaps nothing placed before, else at the first
+        place tried: a landmark's name is always drawn."""
+        label = self.place_if_room(at, text, size, colour, bold=True, role="label")
+        if label is not None:
+            return label
+        dx, dy, anchor = self._TRIES[0]
         px = self.page.view.to_px(at)
-        width = text_width(text, size)
-        height = size * 0.8
-        choice = self._TRIES[0]
+        self.taken.append(self._box(px, dx, dy, anchor, text_width(text, size), size * 0.8))
+        return self._text(at, text, size, colour, (dx, dy, anchor), bold=True, role="label")
+
+    def place_if_room(
+        self,
+        at: Point,
+        text: str,
+        size: float,
+        colour: RGB,
+        *,
+        bold: bool,
+        role: str,
+        spacing: float = 0.0,
+    ) -> Text | None:
+        """The label beside `at` where it overlaps nothing placed before (and keeps `spacing`
+        pixels from it); None when there is no such place (so dense labels, such as node ids,
+        thin themselves out)."""
+        px = self.page.view.to_px(at)
+        width = text_width(text, size) + 2 * spacing
+        height = size * 0.8 + 2 * spacing
         for dx, dy, anchor in self._TRIES:
-            box = self._box(px, dx, dy, anchor, width, height)
+            box = self._box(px, dx, dy + spacing, anchor, width, height)
             if self._inside(box) and not any(_overlap(box, other) for other in self.taken):
-                choice = (dx, dy, anchor)
-                break
+                self.taken.append(box)
+                return self._text(at, text, size, colour, (dx, dy, anchor), bold=bold, role=role)
+        return None
+
+    @staticmethod
+    def _text(
+        at: Point,
+        text: str,
+        size: float,
+        colour: RGB,
+        choice: tuple[float, float, Anchor],
+        *,
+        bold: bool,
+        role: str,
+    ) -> Text:
         dx, dy, anchor = choice
-        self.taken.append(self._box(px, dx, dy, anchor, width, height))
         return Text(
             at,
             text,
@@ -270,8 +305,8 @@ class Labels:
             offset=(dx, dy),
             anchor=anchor,
             halo=palette.BACKGROUND,
-            bold=True,
-            role="label",
+            bold=bold,
+            role=role,
         )
 
     @staticmethod

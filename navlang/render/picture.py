@@ -36,6 +36,8 @@ STOP = Swatch(palette.TEXT, shape=Shape.SQUARE, fill=palette.TEXT, size=6.5)
 LANDMARK = Swatch(palette.BACKGROUND, shape=Shape.DIAMOND, fill=palette.LANDMARK, size=5.0)
 AVOID = Swatch(palette.AVOIDED, width=2.0, dash=(6.0, 4.0))
 MIN_AVOID_RADIUS = 0.4  # metres: an `avoid` without `within` still gets a visible ring
+ID_SIZE = 11.0  # px: node ids (`render --ids`), smaller than landmark names
+ID_SPACING = 2.0  # px kept free around an id: digits are wider than the average letter
 
 
 @dataclass(frozen=True)
@@ -71,9 +73,9 @@ class Avoided:
     commands: tuple[tuple[Key, str], ...]  # position and legend text of each avoid it draws
 
 
-def roadmap_scene(world: World, roadmap: Roadmap, *, title: str) -> Scene:
-    """Fig. 6: the roadmap over the map, with the landmarks."""
-    return _scene(world, roadmap, None, None, title)
+def roadmap_scene(world: World, roadmap: Roadmap, *, title: str, ids: bool = False) -> Scene:
+    """Fig. 6: the roadmap over the map, with the landmarks (and node ids with `ids`)."""
+    return _scene(world, roadmap, None, None, title, ids)
 
 
 def path_scene(
@@ -83,11 +85,12 @@ def path_scene(
     *,
     title: str,
     graph: MotionGraph | None = None,
+    ids: bool = False,
 ) -> Scene:
     """Fig. 8: the compiled path over the roadmap, one colour per command. With the program's
     `graph`, colours follow source order (as in the motion-graph picture) and the regions its
-    `avoid`s keep the path out of are drawn."""
-    return _scene(world, roadmap, path, graph, title)
+    `avoid`s keep the path out of are drawn. With `ids`, nodes are labelled with their ids."""
+    return _scene(world, roadmap, path, graph, title, ids)
 
 
 def command_colours(graph: MotionGraph | None, path: CompiledPath | None) -> dict[Key, RGB]:
@@ -122,6 +125,7 @@ def _scene(
     path: CompiledPath | None,
     graph: MotionGraph | None,
     title: str,
+    ids: bool = False,
 ) -> Scene:
     plane = Plane.facing(world.up)
     nodes = plane.project(roadmap.positions)
@@ -152,9 +156,31 @@ def _scene(
         page, [view.to_px(p) for _, p in landmarks] + [view.to_px(p) for p in ends]
     )
     items.extend(labels.place(p, name, layout.TEXT_SIZE, palette.LANDMARK) for name, p in landmarks)
+    if ids:
+        items.extend(_id_labels(labels, roadmap, nodes))
     items.extend(layout.scale_bar(page))
     items.extend(layout.legend(page, rows))
     return Scene(view, palette.BACKGROUND, tuple(items), title)
+
+
+def _id_labels(labels: layout.Labels, roadmap: Roadmap, nodes: Array) -> list[Item]:
+    """Node ids where they fit beside their node, lowest id first; the rest are left out so
+    no two labels overlap (landmark names, placed before, keep their places)."""
+    found: list[Item] = []
+    for index in np.argsort(roadmap.ids, kind="stable").tolist():
+        text = str(int(roadmap.ids[index]))
+        label = labels.place_if_room(
+            _pt(nodes[index]),
+            text,
+            ID_SIZE,
+            palette.NODE,
+            bold=False,
+            role="node-id",
+            spacing=ID_SPACING,
+        )
+        if label is not None:
+            found.append(label)
+    return found
 
 
 def _pt(p: Array) -> Point:

@@ -258,7 +258,10 @@ class _Reader:
         elif not keyposes:
             self.problem("E316", "pose graph has no keyposes", keyposes, "empty list")
         self.stop()
-        ids, places, posed = [], [], []  # posed: (row, R, t) of the keyposes given by R and t
+        # posed: (row, R, t) of the keyposes given by R and t
+        ids: list[int] = []
+        places: list[tuple[float, float, float] | None] = []
+        posed: list[tuple[int, Any, Any]] = []
         for index in range(len(keyposes)):
             checked = self._keypose(keyposes, index)
             if checked:
