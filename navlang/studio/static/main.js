@@ -212,10 +212,11 @@
       hash = result.hash;
       say("saved " + program, "ok");
     } catch (e) {
-      say(e.status === 409 ? "not saved: " + e.message : e.message, "error");
+      say(e.status === 409 ? "not saved: " + e.message + " (Reload, or copy your text first)" : e.message, "error");
     }
   }
   $("save").addEventListener("click", save);
+  $("reload").addEventListener("click", () => openProgram(program).then(() => say("read " + program, "ok")));
   window.addEventListener("keydown", e => { if ((e.ctrlKey || e.metaKey) && e.key === "s") { e.preventDefault(); save(); } });
 
   start().catch(e => say(e.message, "error"));
