@@ -8,6 +8,7 @@ from pathlib import Path
 
 from navlang.diagnostics import Diagnostic, Label, Severity
 from navlang.files import ReadError, read_regular
+from navlang.sarif import Tool, render_sarif, repository_root
 from navlang.source import SourceFile
 
 FORMATS = ("text", "json", "github", "sarif")
@@ -61,14 +62,19 @@ def render(
     *,
     colour: bool = False,
     omitted: int = 0,
+    tool: Tool | None = None,
 ) -> str:
+    """`tool` is SARIF's view of navlang (version, repository root, rule docs); without it,
+    SARIF rules carry no docs and URIs are relative to the current folder's repository."""
     sources = sources or Sources()
     if fmt == "json":
         return render_json(diagnostics)
     if fmt == "github":
         return render_github(diagnostics)
     if fmt == "sarif":
-        return render_sarif(diagnostics)
+        if tool is None:
+            tool = Tool(version="0", root=repository_root(Path.cwd()), rules={})
+        return render_sarif(diagnostics, tool, sources)
     return render_text(diagnostics, sources, colour=colour, omitted=omitted)
 
 
@@ -115,11 +121,18 @@ def _text_one(d: Diagnostic, sources: Sources, colour: bool) -> str:
         start = min(max(span.column, 1), len(shown) + 1)
         carets = max(1, min(end, len(shown) + 1) - start)
         shown, start, carets = _window(shown, start, carets)
-        mark = ("^" if primary else "-") * carets
+        # Spans count code points; a terminal draws wide characters in two columns and
+        # combining marks in none, so the marks are placed by drawn width.
+        indent = terminal_width(shown[: start - 1])
+        covered = shown[start - 1 : start - 1 + carets]
+        drawn = terminal_width(covered)
+        if covered and drawn == 0 and indent > 0:
+            indent -= 1  # a lone combining mark is drawn on the character before it
+        mark = ("^" if primary else "-") * max(1, drawn)
         style = _COLOURS[d.severity] if primary else _BLUE
         lines.append(f"{gutter} {bar}")
         lines.append(f"{_paint(str(span.line).rjust(width), _BLUE, colour)} {bar} {shown}")
-        pointer = " " * (start - 1) + mark + (f" {label.message}" if label.message else "")
+        pointer = " " * indent + mark + (f" {label.message}" if label.message else "")
         lines.append(f"{gutter} {bar} {_paint(pointer, style, colour)}")
     for note in d.notes:
         lines.append(f"{gutter} = note: {note}")
@@ -133,6 +146,24 @@ def _text_one(d: Diagnostic, sources: Sources, colour: bool) -> str:
 _VISIBLE = {c: 0x2400 + c for c in range(0x20)} | {0x7F: 0x2421}
 _MAX_SHOWN = 120
 _CONTEXT = 40
+
+
+def terminal_width(text: str) -> int:
+    """Columns `text` takes on a terminal: East Asian wide and fullwidth characters two,
+    combining marks and zero-width format characters (ZWJ, ZWNJ, BOM) none, others one."""
+    import unicodedata  # only on the text path, and only when a line is shown
+
+    total = 0
+    for c in text:
+        if c.isascii():
+            total += 1
+        elif unicodedata.combining(c) or unicodedata.category(c) in ("Mn", "Me", "Cf"):
+            continue
+        elif unicodedata.east_asian_width(c) in ("W", "F"):
+            total += 2
+        else:
+            total += 1
+    return total
 
 
 def _window(text: str, start: int, carets: int) -> tuple[str, int, int]:
@@ -204,85 +235,31 @@ def _gh_property(text: str) -> str:
     return _gh_data(text).replace(":", "%3A").replace(",", "%2C")
 
 
+def github_properties(d: Diagnostic) -> list[tuple[str, str]]:
+    """The annotation's properties, unescaped. GitHub's columns are 1-based and both ends
+    inclusive (like the checks API's `start_column`/`end_column`), so the last column is the
+    span's exclusive end minus one; a span over several lines gives `line`/`endLine` only,
+    since the runner would apply the columns to both lines."""
+    props = []
+    if d.path:
+        props.append(("file", d.path))
+    if d.primary:
+        s = d.primary.span
+        props.append(("line", str(s.line)))
+        if s.end_line == s.line:
+            props += [("col", str(s.column)), ("endColumn", str(max(s.column, s.end_column - 1)))]
+        props.append(("endLine", str(s.end_line)))
+    props.append(("title", f"navlang {d.code}"))
+    return props
+
+
 def render_github(diagnostics: Sequence[Diagnostic]) -> str:
     out = []
     for d in diagnostics:
         kind = {"error": "error", "warning": "warning", "note": "notice"}[d.severity.value]
-        props = []
-        if d.path:
-            props.append(f"file={_gh_property(d.path)}")
-        if d.primary:
-            s = d.primary.span
-            props += [f"line={s.line}", f"col={s.column}", f"endLine={s.end_line}"]
-            if s.end_line == s.line:
-                props.append(f"endColumn={s.end_column}")
-        props.append(f"title={_gh_property(f'navlang {d.code}')}")
+        props = ",".join(f"{key}={_gh_property(value)}" for key, value in github_properties(d))
         body = d.message
         if d.help:
             body += f"\nhelp: {d.help}"
-        out.append(f"::{kind} {','.join(props)}::{_gh_data(body)}")
+        out.append(f"::{kind} {props}::{_gh_data(body)}")
     return "".join(line + "\n" for line in out)
-
-
-# --- sarif -----------------------------------------------------------------------------
-
-
-def _sarif_location(label: Label) -> dict[str, object]:
-    s = label.span
-    location: dict[str, object] = {
-        "physicalLocation": {
-            "artifactLocation": {"uri": Path(s.file).as_posix()},
-            "region": {
-                "startLine": s.line,
-                "startColumn": s.column,
-                "endLine": s.end_line,
-                "endColumn": s.end_column,
-            },
-        }
-    }
-    if label.message:
-        location["message"] = {"text": label.message}
-    return location
-
-
-def render_sarif(diagnostics: Sequence[Diagnostic]) -> str:
-    import json
-
-    rule_ids = sorted({d.code for d in diagnostics})
-    results = []
-    for d in diagnostics:
-        text = d.message + (f"\nhelp: {d.help}" if d.help else "")
-        result: dict[str, object] = {
-            "ruleId": d.code,
-            "ruleIndex": rule_ids.index(d.code),
-            "level": d.severity.value,
-            "message": {"text": text},
-        }
-        if d.primary:
-            result["locations"] = [_sarif_location(d.primary)]
-        elif d.file:
-            result["locations"] = [
-                {"physicalLocation": {"artifactLocation": {"uri": Path(d.file).as_posix()}}}
-            ]
-        if d.secondary:
-            result["relatedLocations"] = [
-                {"id": i, **_sarif_location(label)} for i, label in enumerate(d.secondary)
-            ]
-        results.append(result)
-    log = {
-        "$schema": "https://json.schemastore.org/sarif-2.1.0.json",
-        "version": "2.1.0",
-        "runs": [
-            {
-                "tool": {
-                    "driver": {
-                        "name": "navlang",
-                        "rules": [{"id": code} for code in rule_ids],
-                    }
-                },
-                "columnKind": "unicodeCodePoints",
-                "results": results,
-            }
-        ],
-    }
-    return json.dumps(log, indent=2, ensure_ascii=False) + "\n"

@@ -10,6 +10,7 @@ from typing import TextIO
 
 from navlang.diagnostics import Diagnostic, Severity, Sink
 from navlang.report import FORMATS, Sources, render, summary_line, use_colour
+from navlang.sarif import Tool, repository_root
 
 EXIT_OK = 0
 EXIT_INPUT = 1
@@ -114,7 +115,8 @@ def emit(
     stream = sys.stdout if fmt != "text" else sys.stderr
     if shown or fmt != "text":
         colour = fmt == "text" and use_colour(stream.isatty())
-        text = render(shown, fmt, sources, colour=colour, omitted=omitted)
+        tool = sarif_tool() if fmt == "sarif" else None
+        text = render(shown, fmt, sources, colour=colour, omitted=omitted, tool=tool)
         if text:
             stream.write(text)
     if summary and fmt == "text":
@@ -123,6 +125,21 @@ def emit(
             stream.write(f"{line}\n")
     stream.flush()
     return EXIT_INPUT if sink.has_errors else EXIT_OK
+
+
+def sarif_tool() -> Tool:
+    """navlang as SARIF names it: the installed version, the repository root of the current
+    folder, and every registered code's docs (only the codes used are written)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    from navlang.codes import all_codes
+
+    try:
+        installed = version("navlang")
+    except PackageNotFoundError:  # run from a source tree that was never installed
+        installed = "0.0.0"
+    rules = {code: doc for code, (_, doc) in all_codes().items()}
+    return Tool(version=installed, root=repository_root(Path.cwd()), rules=rules)
 
 
 def _sink(diagnostics: Iterable[Diagnostic]) -> Sink:

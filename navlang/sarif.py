@@ -1,0 +1,208 @@
+"""SARIF 2.1.0 for GitHub code scanning (DECISIONS Round 2: SARIF locations).
+
+- Artifact URIs are relative to the repository root (the nearest folder upward from the
+  current one holding `.git`, else the current folder), percent-encoded as RFC 3986
+  `uri-reference`s, with `uriBaseId: "%SRCROOT%"` and the root in `originalUriBaseIds`, so a
+  result lands on the right file whatever folder the command ran in. A file outside the root
+  gets an absolute `file:` URI.
+- Columns are code points (`columnKind: unicodeCodePoints`); `endColumn` is exclusive, as
+  SARIF defines it.
+- Each rule carries its `docs/errors.md` entry (short and full description, help, an anchor
+  into that page) and its default level.
+- `partialFingerprints["navlang/v1"]` is a hash of the code, the file and the text the
+  diagnostic points at (its message when there is no source), then `:N` for the N-th result
+  with that hash: inserting or removing lines elsewhere leaves it unchanged, so code scanning
+  keeps an alert open across unrelated edits instead of closing and reopening it.
+
+Standard library only, like the other renderers: the front end stays light.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import unicodedata
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Protocol
+from urllib.parse import quote
+
+from navlang.diagnostics import CodeDoc, Diagnostic, Label, Severity
+from navlang.source import SourceFile
+
+SCHEMA = "https://json.schemastore.org/sarif-2.1.0.json"
+ROOT_ID = "%SRCROOT%"
+FINGERPRINT = "navlang/v1"
+# Where the project and its diagnostic reference live: `informationUri` and every rule's
+# `helpUri` (an anchor into the page generated from the code registries).
+HOMEPAGE = "https://github.com/navlang/navlang"
+ERRORS_PAGE = f"{HOMEPAGE}/blob/main/docs/errors.md"
+
+
+class Texts(Protocol):
+    """Source text by file name (`navlang.report.Sources`, or a plain dict)."""
+
+    def get(self, name: str, /) -> SourceFile | None: ...
+
+
+@dataclass(frozen=True)
+class Tool:
+    """What SARIF says about navlang itself, and the repository root URIs are relative to."""
+
+    version: str
+    root: Path
+    rules: Mapping[str, CodeDoc]
+
+
+def repository_root(start: Path) -> Path:
+    """The nearest folder from `start` upward holding `.git` (a folder, or a file in a
+    worktree or submodule), else `start`."""
+    start = Path(os.path.abspath(start))
+    for folder in (start, *start.parents):
+        if (folder / ".git").exists():
+            return folder
+    return start
+
+
+def github_anchor(heading: str) -> str:
+    """The fragment GitHub gives a Markdown heading: lower case, punctuation other than `-`
+    and `_` dropped, spaces turned into `-`."""
+    kept = (
+        c
+        for c in heading.lower()
+        if c.isalnum() or c in " -_" or unicodedata.category(c) in ("Mn", "Mc", "Me", "Pc")
+    )
+    return "".join(kept).replace(" ", "-")
+
+
+def rule_uri(code: str, doc: CodeDoc) -> str:
+    """The `docs/errors.md` entry of `code` (its heading is `### CODE: title`)."""
+    return f"{ERRORS_PAGE}#{quote(github_anchor(f'{code}: {doc.title}'))}"
+
+
+def artifact_location(file: str, root: Path) -> dict[str, object]:
+    """`file` (as a diagnostic names it: relative to the current folder, or absolute)."""
+    absolute = Path(os.path.abspath(file))
+    try:
+        inside = absolute.relative_to(root)
+    except ValueError:
+        return {"uri": absolute.as_uri()}
+    return {"uri": quote(inside.as_posix(), safe="/"), "uriBaseId": ROOT_ID}
+
+
+def _location(label: Label, root: Path) -> dict[str, object]:
+    s = label.span
+    location: dict[str, object] = {
+        "physicalLocation": {
+            "artifactLocation": artifact_location(s.file, root),
+            "region": {
+                "startLine": s.line,
+                "startColumn": s.column,
+                "endLine": s.end_line,
+                "endColumn": max(s.end_column, 1),
+            },
+        }
+    }
+    if label.message:
+        location["message"] = {"text": label.message}
+    return location
+
+
+def _rule(code: str, doc: CodeDoc | None) -> dict[str, object]:
+    level = "error" if code.startswith("E") else "warning"
+    if doc is None:  # every emitted code is registered (a test checks); stay valid anyway
+        return {"id": code, "defaultConfiguration": {"level": level}}
+    example = doc.example.strip("\n")
+    help_text = doc.explanation.strip() + (f"\n\nExample:\n{example}" if example else "")
+    help_markdown = doc.explanation.strip() + (
+        f"\n\nExample:\n\n```\n{example}\n```" if example else ""
+    )
+    return {
+        "id": code,
+        "shortDescription": {"text": doc.title},
+        "fullDescription": {"text": doc.explanation.strip()},
+        "help": {"text": help_text, "markdown": help_markdown},
+        "helpUri": rule_uri(code, doc),
+        "defaultConfiguration": {"level": level},
+    }
+
+
+def _pointed_text(d: Diagnostic, sources: Texts) -> str:
+    """What the diagnostic points at, as written (without its position), for fingerprints."""
+    if d.primary is None:
+        return d.message
+    span = d.primary.span
+    source = sources.get(span.file)
+    text = source.line_text(span.line) if source is not None else ""
+    if not text:
+        return d.message
+    end = span.end_column if span.end_line == span.line else len(text) + 1
+    return text[span.column - 1 : end - 1].strip() or text.strip()
+
+
+def _fingerprints(diagnostics: Sequence[Diagnostic], sources: Texts, root: Path) -> list[str]:
+    seen: dict[str, int] = {}
+    out = []
+    for d in diagnostics:
+        where = str(artifact_location(d.path, root)["uri"]) if d.path else ""
+        key = "\0".join((d.code, where, " ".join(_pointed_text(d, sources).split())))
+        digest = hashlib.sha256(key.encode("utf-8")).hexdigest()[:32]
+        out.append(f"{digest}:{seen.get(digest, 0)}")
+        seen[digest] = seen.get(digest, 0) + 1
+    return out
+
+
+def render_sarif(diagnostics: Sequence[Diagnostic], tool: Tool, sources: Texts) -> str:
+    """One SARIF log with one run. `sources` maps file names to their text (None for files
+    whose text is not shown)."""
+    root = tool.root
+    rule_ids = sorted({d.code for d in diagnostics})
+    results = []
+    for d, fingerprint in zip(diagnostics, _fingerprints(diagnostics, sources, root), strict=True):
+        text = d.message + (f"\nhelp: {d.help}" if d.help else "")
+        result: dict[str, object] = {
+            "ruleId": d.code,
+            "ruleIndex": rule_ids.index(d.code),
+            "level": "note" if d.severity is Severity.NOTE else d.severity.value,
+            "message": {"text": text},
+        }
+        if d.primary:
+            result["locations"] = [_location(d.primary, root)]
+        elif d.file:
+            result["locations"] = [
+                {"physicalLocation": {"artifactLocation": artifact_location(d.file, root)}}
+            ]
+        if d.secondary:
+            result["relatedLocations"] = [
+                {"id": i, **_location(label, root)} for i, label in enumerate(d.secondary)
+            ]
+        result["partialFingerprints"] = {FINGERPRINT: fingerprint}
+        results.append(result)
+    log = {
+        "$schema": SCHEMA,
+        "version": "2.1.0",
+        "runs": [
+            {
+                "tool": {
+                    "driver": {
+                        "name": "navlang",
+                        "version": tool.version,
+                        "semanticVersion": tool.version,
+                        "informationUri": HOMEPAGE,
+                        "rules": [_rule(code, tool.rules.get(code)) for code in rule_ids],
+                    }
+                },
+                "originalUriBaseIds": {
+                    ROOT_ID: {
+                        "uri": root.as_uri() + ("" if root.as_uri().endswith("/") else "/"),
+                        "description": {"text": "the repository root"},
+                    }
+                },
+                "columnKind": "unicodeCodePoints",
+                "results": results,
+            }
+        ],
+    }
+    return json.dumps(log, indent=2, ensure_ascii=False) + "\n"
