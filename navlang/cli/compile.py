@@ -36,7 +36,7 @@ if TYPE_CHECKING:
     from navlang.roadmap.model import Roadmap
     from navlang.world.model import World
 
-FORMATS = ("json", "csv", "geojson", "nav2-yaml", "ros-path")
+FORMATS = ("json", "csv", "geojson", "nav2-yaml", "ros-path", "rmf-task")
 
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -108,6 +108,15 @@ class Session:
     def load(self, entry: LoadedWorld) -> None:
         """Pose graph, map and roadmap: only once a program of this world needs them."""
         load_parts(entry)
+
+    def places(self, world: Path) -> dict[int, str]:
+        """The RMF place names of a loaded world's roadmap vertices (as its nav graph names
+        them)."""
+        from navlang.roadmap.rmf import place_names
+
+        entry = self.worlds[world.resolve()]
+        assert entry.world is not None and entry.roadmap is not None
+        return place_names(entry.roadmap.ids.tolist(), entry.world.landmarks)
 
     def compile(
         self, program: Path, display: str, *, graph_input: bool = False, path_format: str = "json"
@@ -195,7 +204,11 @@ def run(args: argparse.Namespace) -> int:
         if outcome.path is None or outcome.world is None:
             continue
         folder = Path.cwd() if target is None else target.parent
-        context = WriteContext(relative(program, folder), relative(outcome.world, folder))
+        context = WriteContext(
+            relative(program, folder),
+            relative(outcome.world, folder),
+            session.places(outcome.world) if args.path_format == "rmf-task" else None,
+        )
         text = WRITERS[args.path_format](outcome.path, context)
         diagnostics += dropped_actions(outcome.path, args.path_format)
         if target is None:

@@ -34,7 +34,7 @@ if TYPE_CHECKING:
     from navlang.roadmap.store import RoadmapCache
     from navlang.world.model import World
 
-EXPORT_SUFFIXES = (".geojson", ".dot")
+EXPORT_SUFFIXES = (".geojson", ".dot", ".nav_graph.yaml")
 CACHE_ENV = "NAVLANG_CACHE_DIR"
 
 
@@ -58,7 +58,8 @@ def register(subparsers: Any) -> None:
     parser.add_argument(
         "--export",
         metavar="FILE",
-        help="also write the roadmap: FILE.geojson (Nav2 route graph) or FILE.dot (Graphviz)",
+        help="also write the roadmap: FILE.geojson (Nav2 route graph), FILE.nav_graph.yaml "
+        "(Open-RMF navigation graph) or FILE.dot (Graphviz)",
     )
     parser.add_argument(
         "--cache-dir",
@@ -77,8 +78,10 @@ def run(args: argparse.Namespace) -> int:
     export = Path(args.export) if args.export else None
     if args.report_format == "json":
         claim_stdout(args, "the JSON report", "use --format text, whose report then goes to stderr")
-    if export is not None and export.suffix.lower() not in EXPORT_SUFFIXES:
-        raise UsageError(f"--export writes .geojson or .dot files, not `{export.name}`")
+    if export is not None and not export.name.lower().endswith(EXPORT_SUFFIXES):
+        raise UsageError(
+            f"--export writes .geojson, .nav_graph.yaml or .dot files, not `{export.name}`"
+        )
     world_file = world_near(args.world, Path.cwd())
     if world_file is None:
         missing = error(
@@ -157,6 +160,12 @@ def _export_text(roadmap: Any, world: World, export: Path) -> str:
     if export.suffix.lower() == ".geojson":
         require_map_plane(world, "the route graph export (`--export FILE.geojson`)")
         return nav2_geojson(roadmap, world.config.frame)
+    if export.name.lower().endswith(".nav_graph.yaml"):
+        from navlang.roadmap.rmf import nav_graph_yaml, place_names
+
+        require_map_plane(world, "the RMF navigation graph (`--export FILE.nav_graph.yaml`)")
+        names = place_names(roadmap.ids.tolist(), world.landmarks)
+        return nav_graph_yaml(roadmap, names, world.config.frame)
     if too_big_for_dot(roadmap):
         raise UsageError(
             f"the roadmap has {roadmap.node_count} nodes; DOT export is for up to "

@@ -474,7 +474,7 @@ class _Run:
     def timed(self, node: Node) -> None:
         """`wait D` and `do ACTION` take their time at the waypoint where the robot stands."""
         state = self.state
-        name: str | None = None
+        name = category = description = None
         if node.kind is Kind.WAIT:
             seconds = float(node.duration or 0.0)
         else:
@@ -483,6 +483,7 @@ class _Run:
                 self.unknown_action(node)
                 return
             name, seconds = spec.name, spec.duration
+            category, description = spec.rmf_category or spec.name, spec.description
         if not self.has_position(node):
             return
         state.actions.append(
@@ -497,6 +498,8 @@ class _Run:
                 self.iterations(node),
                 step=len(state.segments) + len(state.actions),
                 span=node.span,
+                category=category,
+                description=description,
             )
         )
 

@@ -13,7 +13,7 @@ from navlang.world.model import World
 from navlang.world.plane import map_plane_problem
 
 # The path formats whose coordinates are (x, y) in the map plane.
-PLANAR_FORMATS = frozenset({"geojson", "nav2-yaml", "ros-path"})
+PLANAR_FORMATS = frozenset({"geojson", "nav2-yaml", "ros-path", "rmf-task"})
 # The frame every pose of a nav2-yaml waypoints file is read in by the RViz Nav2 panel.
 RVIZ_FRAME = "map"
 

@@ -41,7 +41,9 @@ class Segment:
 
 @dataclass(frozen=True, slots=True)
 class Action:
-    """A `wait` (name None) or a `do` (the action's name) run at waypoint `waypoint`."""
+    """A `wait` (name None) or a `do` (the action's name) run at waypoint `waypoint`.
+    `category` and `description` are the world's `rmf_category` and description of the
+    action, for the RMF task (not written to path files)."""
 
     kind: str
     name: str | None
@@ -53,6 +55,8 @@ class Action:
     iterations: tuple[int, ...]
     step: int = 0
     span: Span | None = field(default=None, compare=False)
+    category: str | None = None
+    description: str | None = None
 
 
 @dataclass(frozen=True)

@@ -11,10 +11,11 @@ import csv
 import io
 import json
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 from navlang.compile.path import Action, CompiledPath, Waypoint
+from navlang.compile.rmf_task import write_rmf_task
 
 FORMAT = "navlang.path/2"
 
@@ -22,10 +23,12 @@ FORMAT = "navlang.path/2"
 @dataclass(frozen=True)
 class WriteContext:
     """`program` and `world` as they appear in the file: POSIX paths relative to the output
-    file's folder (DECISIONS: Positions, spans, ids)."""
+    file's folder (DECISIONS: Positions, spans, ids). `places` names roadmap vertex ids as the
+    RMF navigation graph does (`navlang.roadmap.rmf.place_names`); only `rmf-task` reads it."""
 
     program: str
     world: str
+    places: Mapping[int, str] | None = None
 
 
 def num(x: float) -> float:
@@ -302,6 +305,7 @@ WRITERS: dict[str, Writer] = {
     "geojson": write_geojson,
     "nav2-yaml": write_nav2_yaml,
     "ros-path": write_ros_path,
+    "rmf-task": write_rmf_task,
 }
 
 # Formats that hold poses only: a path's `wait` and `do` are dropped from them (W530).
@@ -314,4 +318,5 @@ SUFFIXES: dict[str, str] = {
     "geojson": ".path.geojson",
     "nav2-yaml": ".waypoints.yaml",
     "ros-path": ".ros-path.json",
+    "rmf-task": ".rmf-task.json",
 }
