@@ -61,14 +61,7 @@ def register(subparsers: Any) -> None:
         help="also write the roadmap: FILE.geojson (Nav2 route graph), FILE.nav_graph.yaml "
         "(Open-RMF navigation graph) or FILE.dot (Graphviz)",
     )
-    parser.add_argument(
-        "--cache-dir",
     add_cache_options(parser)
-        metavar="DIR",
-        default=os.environ.get(CACHE_ENV) or None,
-        help=f"keep built roadmaps in DIR, keyed by the content of every input (default: "
-        f"${CACHE_ENV}, else no cache)",
-    )
     add_lookup_options(parser)
     add_common(parser)
     parser.set_defaults(run=run)
@@ -174,8 +167,6 @@ def _export_text(roadmap: Any, world: World, export: Path) -> str:
     return dot(roadmap)
 
 
-class Progress:
-    """A one-line progress bar on `stream`, only when it is a terminal and the build has
 def add_cache_options(parser: argparse.ArgumentParser) -> None:
     """`--cache-dir` and `--cache-max-mb`, on every command that builds roadmaps."""
     from navlang.roadmap.store import DEFAULT_MAX_MB
@@ -203,6 +194,8 @@ def cache_option(args: argparse.Namespace) -> RoadmapCache | None:
     return RoadmapCache(Path(args.cache_dir), args.cache_max_mb) if args.cache_dir else None
 
 
+class Progress:
+    """A one-line progress bar on `stream`, only when it is a terminal and the build has
     run for over a second (short builds print nothing)."""
 
     DELAY = 1.0
