@@ -37,6 +37,8 @@ if TYPE_CHECKING:
     from navlang.world.model import World
 
 FORMATS = ("json", "csv", "geojson", "nav2-yaml", "ros-path", "rmf-task")
+# A graph JSON runs to a few hundred bytes per command of its program (4 MB at most).
+GRAPH_LIMIT = 256 * 2**20
 
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -125,8 +127,9 @@ class Session:
         from navlang.compile.execute import execute
         from navlang.compile.formats import format_diagnostics
         from navlang.lang.graph_json import load_graph
+        from navlang.lang.graph_source import graph_source
         from navlang.lang.pipeline import front_end
-        from navlang.lang.reader import decode, read_source
+        from navlang.lang.reader import read_source
 
         found: list[Diagnostic] = []
         graph: MotionGraph | None
@@ -142,7 +145,12 @@ class Session:
             )
         try:
             if graph_input:
-                graph = load_graph(decode(program.read_bytes(), display).text, display)
+                graph = load_graph(read_source(program, display, GRAPH_LIMIT).text, display)
+                shown = graph_source(graph)
+                if shown is None:
+                    self.sources.withhold(graph.program)
+                else:
+                    self.sources.add(shown)
             else:
                 source = read_source(program, display)
                 self.sources.add(source)
@@ -257,7 +265,7 @@ def _jobs(args: argparse.Namespace) -> list[tuple[Path, str, Path | None]]:
         if args.programs:
             raise UsageError("give programs or --graph, not both")
         graph = Path(args.graph)
-        if not graph.is_file():
+        if not graph.exists():
             raise UsageError(f"no such file: {args.graph}")
         return [(graph, graph.as_posix(), None)]
     if not args.programs:
@@ -303,6 +311,7 @@ def _start_from(text: str | None, world: World, roadmap: Roadmap) -> StartFrom |
             f"--from: no landmark `{text}` in the world" + (f" ({hint})" if hint else "")
         )
     return StartFrom(roadmap.index(landmark.node), f"`{text}`", text)
+
 
 def _actions(entry: LoadedWorld | None) -> ActionTable | None:
     """The actions the world declares, for the front end's `do` checks."""

@@ -238,7 +238,9 @@ def _landmark_world(args: argparse.Namespace) -> tuple[WorldConfig, str | None]:
     config = world_config(args, new_landmark_file=True)
     if config.landmarks is not None:
         return config, None
-    text = config.path.read_text(encoding="utf-8")
+    from navlang.world.files import CONFIG_LIMIT, read_text
+
+    text = read_text(config.path, limit=CONFIG_LIMIT)
     new_text = with_world_key(text, "landmarks", DEFAULT_LANDMARK_FILE)
     return replace(config, landmarks=config.path.parent / DEFAULT_LANDMARK_FILE), new_text
 

@@ -23,6 +23,7 @@ from navlang.lang.ast import (
 )
 from navlang.lang.motion import Kind
 from navlang.source import Span
+from navlang.textlimits import quoted
 
 # More digits than this and a count is certainly beyond any budget (and `int()` may refuse it).
 _MAX_COUNT_DIGITS = 18
@@ -217,12 +218,15 @@ def _values(program: Program) -> Iterator[Diagnostic]:
         if isinstance(statement, Avoid | AvoidBlock) and statement.radius is not None:
             radius = statement.radius
             if radius.text.startswith("-") or not math.isfinite(radius.value):
+                too_large = not radius.text.startswith("-")
                 yield error(
                     "E108",
-                    f"avoid distance must be a non-negative number of metres, found "
-                    f"`{radius.text}`",
+                    "avoid distance is too large to be a number of metres"
+                    if too_large
+                    else f"avoid distance must be a non-negative number of metres, found "
+                    f"`{quoted(radius.text)}`",
                     radius.span,
-                    "not a usable distance",
+                    "beyond the largest number" if too_large else "not a usable distance",
                 )
         if isinstance(statement, Wait | Budget):
             what = "`wait`" if isinstance(statement, Wait) else "`budget`"

@@ -17,6 +17,7 @@ from ruamel.yaml.tokens import CommentToken
 from navlang.diagnostics import DiagnosticError, error, suggestion_help
 from navlang.names import normal_name
 from navlang.source import Span
+from navlang.world.files import read_text
 from navlang.world.settings import WorldConfig
 from navlang.world.yaml_bounds import bounded_yaml
 
@@ -34,7 +35,7 @@ def world_for_edit(config: WorldConfig) -> tuple[World, str]:
     path = config.landmarks
     if path is None or not path.exists():
         return load_world(replace(config, landmarks=None)), ""
-    return load_world(config), path.read_text(encoding="utf-8").removeprefix("\ufeff")
+    return load_world(config), read_text(path)
 
 
 def _yaml() -> YAML:
@@ -70,18 +71,7 @@ def set_landmark(
     has and `entry` does not mention are kept, except `node` when the keyframe changes (it
     would point at the old keyframe's node). Raises DiagnosticError: E613 when the name
     exists and `replace` is false, E614 when the file is not an editable landmark file."""
-    yaml = _yaml()
-    try:
-        data = yaml.load(text)
-    except MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        reason = exc.problem or exc.context or "invalid YAML"
-        raise _cannot(
-            display,
-            text,
-            f"the landmark file is not valid YAML: {reason}",
-            mark.line + 1 if mark else None,
-        ) from None
+    yaml, data = _load(text, display)
     prefix = ""
     if data is None:
         # Empty or only comments: ruamel would drop those comments, so keep the text as is.
@@ -100,39 +90,21 @@ def set_landmark(
             "`landmarks` must map names to entries",
             int(data.lc.key("landmarks")[0]) + 1,
         )
-    indent = 2
-    if len(table):
-        indent = max(1, int(table.lc.key(next(iter(table)))[1]))
-    # The entry as the file spells it: names are equal after NFC (`navlang.names`).
-    spelled = next((k for k in table if str(k) == name), None) or next(
-        (k for k in table if normal_name(str(k)) == normal_name(name)), name
-    )
+    # The indentation of the file's entries, taken before the new one is added.
+    indent = _indent(table)
+    spelled = _spelled(table, name)
     if spelled in table:
         name = spelled
         existing = table[name]
         if not replace:
-            line = int(table.lc.key(name)[0]) + 1
-            raise DiagnosticError(
-                [
-                    error(
-                        "E613",
-                        f"landmark `{name}` already exists",
-                        _line_span(display, text, line),
-                        "defined here",
-                        help="pass `--replace` to replace it",
-                    )
-                ]
-            )
+            raise _taken(table, text, display, name, "pass `--replace` to replace it")
         if isinstance(existing, CommentedMap):
             _update(existing, entry)
         else:
             table[name] = _fresh(entry, table)
     else:
         table[name] = _fresh(entry, table)
-    yaml.indent(mapping=indent, sequence=indent + 2, offset=indent)
-    out = io.StringIO()
-    yaml.dump(data, out)
-    return prefix + out.getvalue()
+    return prefix + _dump(yaml, data, indent)
 
 
 def _update(existing: CommentedMap, entry: Mapping[str, Value]) -> None:
@@ -172,59 +144,83 @@ def _fresh(entry: Mapping[str, Value], table: CommentedMap) -> CommentedMap:
     return node
 
 
+def _load(text: str, display: str) -> tuple[YAML, object]:
+    yaml = _yaml()
+    try:
+        return yaml, yaml.load(text)
+    except MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        reason = exc.problem or exc.context or "invalid YAML"
+        raise _cannot(
+            display,
+            text,
+            f"the landmark file is not valid YAML: {reason}",
+            mark.line + 1 if mark else None,
+        ) from None
+
+
+def _spelled(table: CommentedMap, name: str) -> str:
+    """The entry's key as the file spells it: names are equal after NFC (`navlang.names`)."""
+    exact = next((str(k) for k in table if str(k) == name), None)
+    return exact or next((str(k) for k in table if normal_name(str(k)) == normal_name(name)), name)
+
+
+def _taken(table: CommentedMap, text: str, display: str, name: str, help: str) -> DiagnosticError:
+    line = int(table.lc.key(name)[0]) + 1
+    return DiagnosticError(
+        [
+            error(
+                "E613",
+                f"landmark `{name}` already exists",
+                _line_span(display, text, line),
+                "defined here",
+                help=help,
+            )
+        ]
+    )
+
+
+def _dump(yaml: YAML, data: object, indent: int) -> str:
+    yaml.indent(mapping=indent, sequence=indent + 2, offset=indent)
+    out = io.StringIO()
+    yaml.dump(data, out)
+    return out.getvalue()
+
+
 def rename_landmark(text: str, display: str, old: str, new: str) -> str:
     """The landmark file text with entry `old` renamed `new` where it stands (its keys and the
     comments around it kept). E615 when `old` is not there, E613 when `new` already is."""
     yaml, data, table = _table(text, display)
-    _require(table, text, display, old)
-    if new in table:
-        line = int(table.lc.key(new)[0]) + 1
-        raise DiagnosticError(
-            [
-                error(
-                    "E613",
-                    f"landmark `{new}` already exists",
-                    _line_span(display, text, line),
-                    "defined here",
-                    help="pick another name, or delete that landmark first",
-                )
-            ]
-        )
+    old = _require(table, display, old)
+    taken = _spelled(table, new)
+    if taken in table:
+        raise _taken(table, text, display, taken, "pick another name, or delete that one first")
     position = list(table).index(old)
     entry = table.pop(old)
     table.insert(position, new, entry)
-    return _dump(yaml, data, table)
+    return _dump(yaml, data, _indent(table))
 
 
 def remove_landmark(text: str, display: str, name: str) -> str:
     """The landmark file text without entry `name` (the comments of other entries kept); its
     thumbnail file stays. E615 when `name` is not there."""
     yaml, data, table = _table(text, display)
-    _require(table, text, display, name)
-    table.pop(name)
-    return _dump(yaml, data, table)
+    table.pop(_require(table, display, name))
+    return _dump(yaml, data, _indent(table))
 
 
 def _table(text: str, display: str) -> tuple[YAML, CommentedMap, CommentedMap]:
-    yaml = _yaml()
-    try:
-        data = yaml.load(text)
-    except MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        raise _cannot(
-            display,
-            text,
-            f"the landmark file is not valid YAML: {exc.problem or exc.context or 'invalid'}",
-            mark.line + 1 if mark else None,
-        ) from None
+    yaml, data = _load(text, display)
     table = data.get("landmarks") if isinstance(data, CommentedMap) else None
-    if not isinstance(table, CommentedMap):
+    if not isinstance(data, CommentedMap) or not isinstance(table, CommentedMap):
         raise _cannot(display, text, "the landmark file must map `landmarks:` to entries", 1)
     return yaml, data, table
 
 
-def _require(table: CommentedMap, text: str, display: str, name: str) -> None:
-    if name not in table:
+def _require(table: CommentedMap, display: str, name: str) -> str:
+    """The key of entry `name`; E615 when there is none."""
+    spelled = _spelled(table, name)
+    if spelled not in table:
         raise DiagnosticError(
             [
                 error(
@@ -235,11 +231,8 @@ def _require(table: CommentedMap, text: str, display: str, name: str) -> None:
                 )
             ]
         )
+    return spelled
 
 
-def _dump(yaml: YAML, data: CommentedMap, table: CommentedMap) -> str:
-    indent = max(1, int(table.lc.key(next(iter(table)))[1])) if len(table) else 2
-    yaml.indent(mapping=indent, sequence=indent + 2, offset=indent)
-    out = io.StringIO()
-    yaml.dump(data, out)
-    return out.getvalue()
+def _indent(table: CommentedMap) -> int:
+    return max(1, int(table.lc.key(next(iter(table)))[1])) if len(table) else 2

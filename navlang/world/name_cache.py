@@ -19,8 +19,9 @@ import zlib
 from pathlib import Path
 from typing import Any
 
+from navlang.files import ReadError, read_regular
 from navlang.source import Span
-from navlang.world.files import display_name, read_text
+from navlang.world.files import TEXT_LIMIT, display_name, read_text
 
 FORMAT = "navlang.landmark-names/1"
 # The modules whose code decides the names and spans of a clean read (paths from this folder).
@@ -82,7 +83,8 @@ def _code_digest() -> str:
 
 def _load(entry: Path, key: dict[str, str], display: str) -> dict[str, Span] | None:
     try:
-        data = json.loads(entry.read_text(encoding="utf-8"))
+        # Only a regular file: a FIFO or device placed as an entry must not hang `check`.
+        data = json.loads(read_regular(entry, TEXT_LIMIT).decode("utf-8"))
         if not isinstance(data, dict) or any(data.get(k) != v for k, v in key.items()):
             return None
         spans = {}
@@ -95,7 +97,7 @@ def _load(entry: Path, key: dict[str, str], display: str) -> dict[str, Span] | N
                 return None
             spans[name] = Span(display, *where)
         return spans
-    except (OSError, ValueError, TypeError, KeyError):  # missing or damaged: read the file
+    except (ReadError, ValueError, TypeError, KeyError, RecursionError):  # missing or damaged
         return None
 
 

@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 from navlang.diagnostics import Diagnostic, DiagnosticError, Sink, error, suggestion_help, warning
 from navlang.source import SourceFile, Span
 from navlang.textlimits import quoted
-from navlang.world.files import display_name, read_bytes, read_text
+from navlang.world.files import IMAGE_LIMIT, display_name, read_bytes, read_text
 from navlang.world.imagecodec import decode
 from navlang.world.imagesize import declared_size
 from navlang.world.model import OccupancyMap
@@ -261,7 +261,7 @@ def _grid(
             )
         raise fail(f"map image `{shown}` does not exist", help=help)
     try:
-        data = read_bytes(image, shown)
+        data = read_bytes(image, shown, IMAGE_LIMIT)
     except DiagnosticError as exc:
         raise fail(exc.diagnostics[0].message) from None
     size = declared_size(data[:HEADER_BYTES])

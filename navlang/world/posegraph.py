@@ -11,7 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from navlang.diagnostics import DiagnosticError, error
-from navlang.world.files import display_name, read_bytes
+from navlang.world.files import POSEGRAPH_LIMIT, display_name, read_bytes
 from navlang.world.model import PoseGraph
 
 FORMATS = ("g2o", "tum", "kitti", "navlang-json")
@@ -21,7 +21,7 @@ _BY_SUFFIX = {".g2o": "g2o", ".json": "navlang-json"}
 def read_posegraph(path: Path, fmt: str = "auto") -> PoseGraph:
     """Read a pose graph. Raises `DiagnosticError` naming file and line for bad input."""
     display = display_name(path)
-    data = read_bytes(path, display)
+    data = read_bytes(path, display, POSEGRAPH_LIMIT)
     chosen = detect_format(path, data) if fmt == "auto" else fmt
     if chosen == "navlang-json":
         from navlang.world.posejson import read_navlang_json

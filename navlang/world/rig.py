@@ -18,7 +18,7 @@ from ruamel.yaml.error import MarkedYAMLError
 from navlang.diagnostics import Diagnostic, DiagnosticError, error, suggestion_help
 from navlang.source import Span
 from navlang.textlimits import quoted
-from navlang.world.files import display_name
+from navlang.world.files import display_name, read_text
 from navlang.world.model import Camera, Rig
 from navlang.world.yaml_bounds import bounded_yaml
 
@@ -260,13 +260,9 @@ def load_rig(path: Path, display: str | None = None) -> Rig:
     """Read and validate `rig.yaml`; raises DiagnosticError (E600 unreadable, E601 content)."""
     shown = display or display_name(path)
     try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise DiagnosticError(
-            [error("E600", f"rig file `{shown}` does not exist", file=shown)]
-        ) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise DiagnosticError(
-            [error("E600", f"cannot read rig file `{shown}`: {exc}", file=shown)]
-        ) from None
+        text = read_text(path, shown)
+    except DiagnosticError as exc:
+        # The reader's words (missing, a folder, a FIFO, not UTF-8) under the rig's code.
+        message = exc.diagnostics[0].message.removeprefix("file ")
+        raise DiagnosticError([error("E600", f"rig file {message}", file=shown)]) from None
     return parse_rig(text, shown, path)
