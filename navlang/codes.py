@@ -15,6 +15,7 @@ REGISTRIES = (
     ("World files", "navlang.world.codes"),
     ("Roadmap", "navlang.roadmap.codes"),
     ("Compiling paths", "navlang.compile.codes"),
+    ("Golden tests (`navlang test`, the pytest plugin)", "navlang.goldens.codes"),
     ("Panorama and landmark tools", "navlang.pano.codes"),
 )
 

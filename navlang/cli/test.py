@@ -1,167 +1,195 @@
 """`navlang test`: golden-output runner for users' CI.
 
-Every `X.nav` with an expected file beside it is compiled and compared: `X.path.json` (the
-canonical path file) or `X.stderr` (a program expected to fail with exactly those text-format
-diagnostics). File names inside both are relative to the program's folder, so the expected
-files do not depend on where the command runs. `--bless` rewrites them from the actual output.
+Every `X.nav` found is compiled and compared with its expected file beside it: `X.path.json`
+(the canonical path file) or `X.stderr` (a program expected to fail with exactly those
+diagnostics); the test logic is `navlang.goldens`, shared with the pytest plugin. A program with
+no expected file is counted (an error when it was named on the command line); `--bless` writes
+or rewrites expected files. `--shard K/N` runs one of N CI jobs' share, `--junit-xml` writes a
+report for CI systems.
 """
 
 from __future__ import annotations
 
 import argparse
-import difflib
-from collections.abc import Sequence
-from dataclasses import replace
+import os
+import sys
+from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING, TextIO
 
 from navlang.cli.common import (
     EXIT_INPUT,
     EXIT_OK,
+    UsageError,
     add_budgets,
     add_common,
+    emit,
+    error_format,
 )
-from navlang.cli.compile import Session, find_programs, relative
-from navlang.cli.worlds import add_world_option
-from navlang.diagnostics import Diagnostic, Label, Sink
+from navlang.cli.compile import find_programs
+from navlang.cli.roadmap import add_cache_options, cache_option
+from navlang.cli.worlds import add_world_option, world_argument
+from navlang.diagnostics import Diagnostic, error
 from navlang.files import write_atomic
-from navlang.report import Sources, render, summary_line
-from navlang.source import SourceFile
 
-PATH_SUFFIX = ".path.json"
-STDERR_SUFFIX = ".stderr"
+if TYPE_CHECKING:
+    from navlang.goldens.case import Result
+    from navlang.goldens.junit import Case
 
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser = subparsers.add_parser(
         "test",
         help="check that committed path files and expected errors are current",
-        description="Compile every X.nav that has X.path.json or X.stderr beside it and compare "
-        "with that file; print a unified diff for each mismatch.",
+        description="Compile every X.nav and compare it with X.path.json or X.stderr beside "
+        "it; print a unified diff for each mismatch and count the programs with no expected "
+        "file.",
     )
     parser.add_argument(
         "paths", nargs="*", default=["."], metavar="PATH", help=".nav files or folders (default: .)"
     )
-    parser.add_argument("--bless", action="store_true", help="rewrite the expected files")
+    parser.add_argument(
+        "--bless", action="store_true", help="write the expected files from the current output"
+    )
+    parser.add_argument(
+        "--shard",
+        metavar="K/N",
+        help="run only the K-th of N equal shares of the programs (a CI matrix of N jobs)",
+    )
+    parser.add_argument(
+        "--junit-xml", metavar="FILE", help="also write the results as a JUnit XML report"
+    )
     add_world_option(parser)
+    add_cache_options(parser)
     add_budgets(parser, waypoints=True)
     add_common(parser)
     parser.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    session = Session(args.world, None, args.max_steps, args.max_waypoints)
-    passed = failed = blessed = 0
-    for program, _, _ in find_programs(args.paths):
-        expected = expected_files(program)
-        if not any(p.is_file() for p in expected):
-            continue
-        target, actual = actual_output(session, program)
-        old = target.read_text(encoding="utf-8") if target.is_file() else None
-        if old == actual:
-            passed += 1
-            continue
-        if args.bless:
-            write_atomic(target, actual)
-            for other in expected:
-                if other != target and other.is_file():
-                    other.unlink()
-            print(f"blessed {target.as_posix()}")
-            blessed += 1
-            continue
-        failed += 1
-        print(f"FAIL {program.as_posix()}")
-        before = old if old is not None else _other(expected, target)
-        print(
-            "".join(
-                difflib.unified_diff(
-                    before.splitlines(keepends=True),
-                    actual.splitlines(keepends=True),
-                    fromfile=f"{_existing(expected, target).as_posix()} (expected)",
-                    tofile=f"{target.as_posix()} (actual)",
-                )
-            ),
-            end="",
-        )
-    parts = [f"{passed} passed", f"{failed} failed"] + ([f"{blessed} blessed"] if blessed else [])
-    print(", ".join(parts))
-    return EXIT_INPUT if failed else EXIT_OK
+    from navlang.goldens.case import run_case
+    from navlang.goldens.outputs import GoldenCompiler
+
+    world = world_argument(args.world) if args.world else None
+    compiler = GoldenCompiler(
+        world,
+        max_steps=args.max_steps,
+        max_waypoints=args.max_waypoints,
+        cache=cache_option(args),
+    )
+    found = find_programs(args.paths)
+    named = {program for program, _, base in found if base is None}
+    programs = _my_share(args.shard, [program for program, _, _ in found], compiler.world_of)
+    # Machine-readable diagnostics own stdout (DECISIONS: where diagnostics go).
+    out = sys.stdout if error_format(args) == "text" else sys.stderr
+    problems: list[Diagnostic] = []
+    cases: list[Case] = []
+    counts = {"passed": 0, "failed": 0, "missing": 0, "blessed": 0}
+    for program in programs:
+        result = run_case(compiler, program, bless_it=args.bless)
+        problem = _report(result, program in named, out, counts)
+        if problem is not None:
+            problems.append(problem)
+        cases.append(_junit_case(result, problem))
+    if args.junit_xml:
+        from navlang.goldens.junit import junit_xml
+
+        write_atomic(Path(args.junit_xml), junit_xml(cases))
+    print(_summary(counts, args.shard, len(programs), len(found)), file=out, flush=True)
+    code = emit(args, problems, summary=False)
+    return EXIT_INPUT if counts["failed"] or code else EXIT_OK
 
 
-def expected_files(program: Path) -> list[Path]:
-    """`X.path.json` and `X.stderr` beside `X.nav`."""
-    stem = program.name.removesuffix(".nav")
-    return [program.with_name(stem + suffix) for suffix in (PATH_SUFFIX, STDERR_SUFFIX)]
+def _my_share(
+    text: str | None, programs: list[Path], world_of: Callable[[Path], Path | None]
+) -> list[Path]:
+    if text is None:
+        return programs
+    from navlang.goldens.shard import ShardError, parse_shard, shard
+
+    try:
+        k, n = parse_shard(text)
+    except ShardError as exc:
+        raise UsageError(f"--shard: {exc}") from None
+    keys = [(_posix(world_of(p)), _posix(p)) for p in programs]
+    return shard(programs, keys, k, n)
 
 
-def actual_output(session: Session, program: Path) -> tuple[Path, str]:
-    """Compile `program` (named by its file name alone) and return the expected file its
-    outcome is compared with and the actual text: the path file, or the diagnostics."""
-    from navlang.compile.writers import WriteContext, write_json
-
-    expected = expected_files(program)
-    outcome = session.compile(program, program.name)
-    if outcome.path is not None and outcome.world is not None:
-        folder = program.parent
-        context = WriteContext(program.name, relative(outcome.world, folder))
-        return expected[0], write_json(outcome.path, context)
-    sink = Sink()
-    sink.extend(outcome.diagnostics)
-    shown, omitted = sink.capped()
-    shown, sources = _relocated(shown, program, session.sources)
-    text = render(shown, "text", sources, colour=False, omitted=omitted)
-    line = summary_line(sink.error_count(), sink.warning_count())
-    return expected[1], text + (f"{line}\n" if line else "")
+def _posix(path: Path | None) -> str:
+    """A path as every CI job spells it: relative to the folder the job runs in."""
+    if path is None:
+        return ""
+    try:
+        return Path(os.path.relpath(path)).as_posix()
+    except ValueError:  # another drive on Windows
+        return path.as_posix()
 
 
-def _relocated(
-    diagnostics: Sequence[Diagnostic], program: Path, sources: Sources
-) -> tuple[list[Diagnostic], Sources]:
-    """The diagnostics with every other file (the world's) named relative to the program's
-    folder, in spans and in backticked names in the text, and the sources under those names."""
-    names: dict[str, str] = {program.name: program.name}
-    moved = Sources()
+def _report(result: Result, named: bool, out: TextIO, counts: dict[str, int]) -> Diagnostic | None:
+    """Print one program's outcome and count it; the diagnostic it is an error with, if any."""
+    from navlang.goldens.expected import Status, accept_hint
 
-    def name(old: str) -> str:
-        if old not in names:
-            names[old] = relative(Path(old), program.parent)
-            found = sources.get(old)
-            if found is not None:
-                moved.add(SourceFile(names[old], found.text))
-        return names[old]
-
-    def words(text: str) -> str:
-        for old, new in names.items():
-            text = text.replace(f"`{old}`", f"`{new}`")
-        return text
-
-    def label(old: Label) -> Label:
-        span = replace(old.span, file=name(old.span.file))
-        return Label(span, words(old.message))
-
-    out = []
-    for d in diagnostics:
-        primary = label(d.primary) if d.primary else None
-        secondary = tuple(label(s) for s in d.secondary)
-        file = name(d.file) if d.file else None
-        out.append(
-            replace(
-                d,
-                message=words(d.message),
-                primary=primary,
-                secondary=secondary,
-                notes=tuple(words(n) for n in d.notes),
-                help=words(d.help) if d.help else None,
-                file=file,
-            )
-        )
-    if (own := sources.get(program.name)) is not None:
-        moved.add(own)
-    return out, moved
+    program = result.program.as_posix()
+    verdict = result.verdict
+    if result.blessed:
+        assert result.target is not None
+        print(f"blessed {result.target.as_posix()}", file=out)
+        counts["blessed"] += 1
+        return None
+    if verdict.status is Status.PASSED:
+        counts["passed"] += 1
+        return None
+    if verdict.status is Status.MISSING:
+        counts["missing"] += 1
+        print(f"no expected file: {program}", file=out)
+        if not named:
+            return None
+        counts["failed"] += 1
+        return _no_expected(program)
+    counts["failed"] += 1
+    print(f"FAIL {program}", file=out)
+    if verdict.status is Status.BROKEN:
+        return verdict.problem
+    print(verdict.diff, end="", file=out)
+    print(f"= help: {accept_hint(program)}", file=out)
+    return None
 
 
-def _existing(expected: list[Path], target: Path) -> Path:
-    return target if target.is_file() else next(p for p in expected if p.is_file())
+def _no_expected(program: str) -> Diagnostic:
+    return error(
+        "E092",
+        f"`{program}` has no expected file (`.path.json` or `.stderr`) to test it against",
+        file=program,
+        help=f"write one from the current output with `navlang test --bless {program}`",
+    )
 
 
-def _other(expected: list[Path], target: Path) -> str:
-    return _existing(expected, target).read_text(encoding="utf-8")
+def _summary(counts: dict[str, int], shard: str | None, share: int, total: int) -> str:
+    parts = [f"{counts['passed']} passed", f"{counts['failed']} failed"]
+    if counts["missing"]:
+        parts.append(f"{counts['missing']} without expected file")
+    if counts["blessed"]:
+        parts.append(f"{counts['blessed']} blessed")
+    line = ", ".join(parts)
+    if shard is not None:
+        line += f" (shard {shard}: {share} of {total} programs)"
+    return line
+
+
+def _junit_case(result: Result, problem: Diagnostic | None) -> Case:
+    from navlang.goldens.expected import Status, accept_hint
+    from navlang.goldens.junit import Case
+    from navlang.report import render
+
+    program = result.program.as_posix()
+    folder, name = result.program.parent.as_posix(), result.program.name
+    status = result.verdict.status
+    if result.blessed or status is Status.PASSED:
+        return Case(name, folder, "passed")
+    if problem is not None:
+        kind = "failed" if problem.code == "E092" else "error"
+        return Case(name, folder, kind, problem.message, render([problem], "text"))
+    if status is Status.MISSING:
+        return Case(name, folder, "skipped", "no expected file")
+    text = result.verdict.diff + f"help: {accept_hint(program)}\n"
+    return Case(name, folder, "failed", "the output differs from the expected file", text)

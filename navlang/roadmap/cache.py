@@ -3,11 +3,12 @@
 The key is a SHA-256 over everything the roadmap depends on, by content: the pose graph as
 loaded (vertex ids, frame positions, edges — so any change of a file, of `map_from_world` or
 of the reader shows), the `[roadmap]` parameters, the map's grid, resolution and origin, the
-source code of the roadmap build and the numpy and scipy versions. Equal keys mean equal
-inputs to a deterministic build, so a cached roadmap is the one a fresh build would give.
+source code of the roadmap build, navlang's version and the numpy and scipy versions. Equal
+keys mean equal inputs to a deterministic build, so a cached roadmap is the one a fresh build
+would give.
 The entry repeats its key and carries a digest of its arrays; anything that does not match
 (another key, a damaged or truncated file, arrays that do not form a valid roadmap) is a
-miss, never an error. Reading and writing files is the CLI's job.
+miss, never an error. The folder of entries is `navlang.roadmap.store`.
 """
 
 from __future__ import annotations
@@ -53,12 +54,22 @@ def _add_array(digest: Any, array: Any) -> None:
     digest.update(data.tobytes())
 
 
+def _navlang_version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("navlang")
+    except PackageNotFoundError:  # run from a source tree that was never installed
+        return "unknown"
+
+
 def cache_key(world: World) -> str:
     import scipy
 
     digest = hashlib.sha256()
     digest.update(FORMAT.encode())
     digest.update(_code_digest())
+    digest.update(f"navlang {_navlang_version()}".encode())
     digest.update(f"numpy {np.__version__} scipy {scipy.__version__}".encode())
     params = dataclasses.asdict(world.config.roadmap)
     digest.update(json.dumps({k: repr(v) for k, v in sorted(params.items())}).encode())

@@ -10,8 +10,8 @@ from test_roadmap_cli import make_world
 
 import navlang.roadmap.build as build_module
 from navlang.cli import main
-from navlang.cli.roadmap import roadmap_for
 from navlang.roadmap.cache import cache_key, decode, encode
+from navlang.roadmap.store import RoadmapCache, cached_roadmap
 from navlang.world.load import load_world_file
 
 ARRAYS = ("ids", "positions", "indptr", "indices", "weights", "kinds")
@@ -27,15 +27,15 @@ def world(tmp_path):
 
 
 def test_round_trip_and_hit(world, tmp_path, monkeypatch) -> None:
-    cache = tmp_path / "cache"
-    built = roadmap_for(world, cache)
-    assert len(list(cache.iterdir())) == 1
+    cache = RoadmapCache(tmp_path / "cache")
+    built = cached_roadmap(world, cache)
+    assert len(list(cache.folder.iterdir())) == 1
 
     def no_build(*args, **kwargs):
         raise AssertionError("the cache should have been used")
 
     monkeypatch.setattr(build_module, "build_roadmap", no_build)
-    assert same(roadmap_for(world, cache), built)
+    assert same(cached_roadmap(world, cache), built)
 
 
 def test_every_input_is_in_the_key(world) -> None:
