@@ -17,7 +17,6 @@ from ruamel.yaml.tokens import CommentToken
 from navlang.diagnostics import DiagnosticError, error, suggestion_help
 from navlang.names import normal_name
 from navlang.source import Span
-from navlang.world.files import read_text
 from navlang.world.settings import WorldConfig
 from navlang.world.yaml_bounds import bounded_yaml
 
@@ -35,7 +34,7 @@ def world_for_edit(config: WorldConfig) -> tuple[World, str]:
     path = config.landmarks
     if path is None or not path.exists():
         return load_world(replace(config, landmarks=None)), ""
-    return load_world(config), read_text(path)
+    return load_world(config), path.read_text(encoding="utf-8").removeprefix("\ufeff")
 
 
 def _yaml() -> YAML:
