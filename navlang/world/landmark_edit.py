@@ -17,6 +17,7 @@ from ruamel.yaml.tokens import CommentToken
 from navlang.diagnostics import DiagnosticError, error, suggestion_help
 from navlang.names import normal_name
 from navlang.source import Span
+from navlang.world.files import read_text
 from navlang.world.settings import WorldConfig
 from navlang.world.yaml_bounds import bounded_yaml
 
@@ -34,7 +35,7 @@ def world_for_edit(config: WorldConfig) -> tuple[World, str]:
     path = config.landmarks
     if path is None or not path.exists():
         return load_world(replace(config, landmarks=None)), ""
-    return load_world(config), path.read_text(encoding="utf-8").removeprefix("\ufeff")
+    return load_world(config), read_text(path)
 
 
 def _yaml() -> YAML:
