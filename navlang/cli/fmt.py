@@ -81,11 +81,26 @@ def _diff(display: str, before: str, after: str) -> str:
 def _not_formatted(name: str, before: str, after: str) -> Diagnostic:
     from navlang.source import SourceFile
 
+    source = SourceFile(name, before)
+    help = f"run `navlang fmt {name}`"
+    # The formatter writes LF: a CRLF file differs on every line, which says nothing useful.
+    crlf = "\r\n" in before and "\r\n" not in after
+    if crlf:
+        number = before.count("\n", 0, before.index("\r\n")) + 1
+        before = before.replace("\r\n", "\n")
+        if before == after:
+            start = source.line_starts[number - 1]
+            return error(
+                "E050",
+                "file is not formatted: line endings would change from CRLF to LF",
+                source.span(start, start + len(source.line_text(number))),
+                "this line ends in CRLF (`\\r\\n`)",
+                help=help,
+            )
     old, new = before.splitlines(), after.splitlines()
     line = next((i for i, (a, b) in enumerate(zip(old, new, strict=False)) if a != b), None)
     if line is None:
         line = min(len(old), len(new))
-    source = SourceFile(name, before)
     number = min(line + 1, source.line_count)
     text = source.line_text(number)
     start = source.line_starts[number - 1]
@@ -94,5 +109,6 @@ def _not_formatted(name: str, before: str, after: str) -> Diagnostic:
         "file is not formatted",
         source.span(start, start + len(text)),
         "formatting changes this line" if line < len(old) else "formatting changes the end",
-        help=f"run `navlang fmt {name}`",
+        notes=["line endings would also change from CRLF to LF"] if crlf else [],
+        help=help,
     )

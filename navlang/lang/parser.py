@@ -432,9 +432,7 @@ class _Recovery:
                 f"unexpected character {shown}",
                 self.source.span(span.start, span.start + 1),
                 "not part of any word of the language",
-                help=f'write a name with other characters in double quotes: `"{word}"`'
-                if char.isalpha() or mark
-                else None,
+                help=_character_help(char, mark, word),
             )
         found = _describe(token)
         if not partial:
@@ -544,7 +542,19 @@ def _expected_words(expected: set[str], previous: Token) -> str:
     return ", ".join(words[:-1]) + " or " + words[-1]
 
 
+def _character_help(char: str, mark: bool, word: str) -> str | None:
+    if char in "{}":
+        return "blocks are written between `<` and `>`: `loop 2 < … >`"
+    if char.isalpha() or mark:
+        return f'write a name with other characters in double quotes: `"{word}"`'
+    return None
+
+
 def _statement_help(token: Token) -> str:
+    # `Go to`, `START AT`: the words are right, only their case is not.
+    typed = [s for s in _STATEMENT_STARTS if s.split()[0] == str(token).lower()]
+    if token.type == "NAME" and typed:
+        return f"keywords are lower case: `{typed[0]}`"
     close = suggestion_help(str(token), _STATEMENT_STARTS) if token.type == "NAME" else None
     listed = ", ".join(f"`{s}`" for s in _STATEMENT_STARTS[:-1])
     return close or f"a statement begins with {listed} or `{_STATEMENT_STARTS[-1]}`"
@@ -552,6 +562,9 @@ def _statement_help(token: Token) -> str:
 
 def _help(expected: set[str], token: Token, partial: list[Token]) -> str | None:
     previous = partial[-1]
+    keyword = str(token).upper()
+    if token.type == "NAME" and keyword in expected and keyword in _KEYWORD_TERMINALS:
+        return f"keywords are lower case: `{str(token).lower()}`"
     if "NAME" in expected and token.type == "NUMBER":
         return f'quote a name that starts with a digit: `"{token}"`'
     if (

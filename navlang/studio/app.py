@@ -12,7 +12,8 @@ from pathlib import Path
 from typing import Any
 
 from navlang.diagnostics import Diagnostic, DiagnosticError
-from navlang.files import WriteError, write_atomic
+from navlang.files import ReadError, WriteError, read_regular, write_atomic
+from navlang.lang.reader import MAX_BYTES as PROGRAM_BYTES
 from navlang.report import diagnostic_json
 from navlang.studio import looking, mapdata
 from navlang.studio.http import ApiError, Request, Response
@@ -32,6 +33,18 @@ STATIC_TYPES = {
 }
 IMAGE_TYPES = {".png": "image/png", ".jpg": "image/jpeg", ".jpeg": "image/jpeg"}
 MAX_PROGRAMS = 2000
+MAX_READ = 64 * 2**20  # a thumbnail or a landmark file; programs have the front end's limit
+
+
+def read_file(path: Path, what: str, limit: int = MAX_READ) -> bytes | None:
+    """The bytes of a regular file, None when there is none; a FIFO, a device or a file over
+    the limit is a 422, so no request can hang a server thread on it."""
+    try:
+        return read_regular(path, limit)
+    except ReadError as exc:
+        if exc.missing:
+            return None
+        raise ApiError(422, f"{what} {exc.reason}") from None
 
 
 def digest(data: bytes) -> str:
@@ -192,9 +205,10 @@ class Studio:
         if relative.is_relative_to(self.folder):
             path = inside(self.folder, relative.relative_to(self.folder).as_posix())
         suffix = Path(mark.thumbnail).suffix.lower()
-        if path is None or suffix not in IMAGE_TYPES or not path.is_file():
+        data = None if path is None or suffix not in IMAGE_TYPES else read_file(path, "the image")
+        if data is None:
             raise ApiError(404, f"the thumbnail of `{name}` is not a file in the world folder")
-        return Response(200, path.read_bytes(), IMAGE_TYPES[suffix])
+        return Response(200, data, IMAGE_TYPES[suffix])
 
     # --- programs ---------------------------------------------------------------------------
 
@@ -208,12 +222,9 @@ class Studio:
 
     def read_program(self, request: Request) -> Response:
         path = self._program_path(request.query.get("path"))
-        try:
-            data = path.read_bytes()
-        except FileNotFoundError:
+        data = read_file(path, "the program", PROGRAM_BYTES)
+        if data is None:
             return Response.of_json({"path": request.query["path"], "text": "", "hash": None})
-        except OSError as exc:
-            raise ApiError(404, f"cannot read the program: {exc.strerror}") from None
         try:
             text = data.decode("utf-8").removeprefix("\ufeff")
         except UnicodeDecodeError:
@@ -239,10 +250,8 @@ class Studio:
         text, base = body.get("text"), body.get("hash")
         if not isinstance(text, str) or not (base is None or isinstance(base, str)):
             raise ApiError(400, "`text` must be a string and `hash` a string or null")
-        try:
-            current = digest(path.read_bytes())
-        except FileNotFoundError:
-            current = None
+        on_disk = read_file(path, "the program", PROGRAM_BYTES)
+        current = None if on_disk is None else digest(on_disk)
         if current != base:
             raise ApiError(409, "the file changed on disk since it was opened: reload it first")
         data = text.encode("utf-8")
@@ -320,7 +329,7 @@ class Studio:
 
     def _edit_landmarks(self, edit: Any) -> None:
         from navlang.pano.declare import landmark_file
-        from navlang.world.files import display_name
+        from navlang.world.files import display_name, read_text
 
         config = self._state(loaded=False).config
         if config is None:
@@ -328,12 +337,9 @@ class Studio:
         with self._landmark_lock:
             try:
                 path = landmark_file(config)
-                text = path.read_text(encoding="utf-8").removeprefix("\ufeff")
-                new_text = edit(text, display_name(path))
+                new_text = edit(read_text(path), display_name(path))
             except DiagnosticError as exc:
                 raise _refused(422, exc) from None
-            except OSError as exc:
-                raise ApiError(422, f"cannot read the landmark file: {exc.strerror}") from None
             self._write_landmarks(lambda: write_atomic(path, new_text), path)
 
     def _write_landmarks(self, write: Any, *paths: Path) -> None:

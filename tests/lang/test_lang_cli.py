@@ -144,6 +144,9 @@ def test_graph_outputs(
     monkeypatch.chdir(tmp_path)
     code, out, _ = run(["graph", "progs/p.nav"], capsys)
     assert code == 0 and json.loads(out)["program"] == "progs/p.nav"
+    code, _, err = run(["graph", "progs/p.nav", "-o", "out/g.json"], capsys)
+    assert code == 2 and "does not exist" in err  # -o creates no folders
+    (tmp_path / "out").mkdir()
     assert run(["graph", "progs/p.nav", "-o", "out/g.json"], capsys)[0] == 0
     assert json.loads((tmp_path / "out/g.json").read_text())["program"] == "../progs/p.nav"
     assert run(["graph", "progs/p.nav", "-o", "g.dot"], capsys)[0] == 0

@@ -365,3 +365,15 @@ def test_the_server_survives_an_internal_error(client: Client, world: Path) -> N
     finally:
         os.chmod(world / "mcs2.nav", 0o644)
     assert client.request("GET", "/api/session")[0] == 200
+
+
+def test_a_fifo_named_like_a_program_never_hangs_the_server(client: Client, world: Path) -> None:
+    fifo = world / "pipe.nav"
+    os.mkfifo(fifo)
+    try:
+        status, reply = client.json("GET", "/api/file?path=pipe.nav")
+        assert status == 422 and "not a regular file" in reply["error"]
+        body = {"path": "pipe.nav", "text": "start at door\n", "hash": None}
+        assert client.request("POST", "/api/save", body)[0] == 422
+    finally:
+        fifo.unlink()
