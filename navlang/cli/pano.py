@@ -6,7 +6,7 @@ import argparse
 import math
 from pathlib import Path
 
-from navlang.cli.common import EXIT_OK, UsageError, add_common, emit, output_file
+from navlang.cli.common import EXIT_OK, UsageError, add_common, emit, output_file, say
 from navlang.cli.worlds import add_world_option, world_near
 from navlang.diagnostics import DiagnosticError
 from navlang.files import write_atomic
@@ -117,6 +117,8 @@ def run_build(args: argparse.Namespace) -> int:
     except DiagnosticError as exc:
         return emit(args, exc.diagnostics)
     write_atomic(args.output, encode(panorama, args.output))
+    height, width = panorama.shape[:2]
+    say(args, f"wrote {args.output.as_posix()}: keyframe {args.keyframe}, {width}×{height}")
     return EXIT_OK
 
 
@@ -142,4 +144,10 @@ def run_view(args: argparse.Namespace) -> int:
     except DiagnosticError as exc:
         return emit(args, exc.diagnostics)
     write_atomic(args.output, encode(image, args.output))
+    origin = f"keyframe {args.keyframe}" if args.pano is None else args.pano.as_posix()
+    say(
+        args,
+        f"wrote {args.output.as_posix()}: {origin}, looking {args.yaw:g}° right, "
+        f"{args.pitch:g}° up, {args.fov:g}° wide, {width}×{height}",
+    )
     return EXIT_OK

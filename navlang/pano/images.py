@@ -72,22 +72,16 @@ def read_image(path: Path, camera: Camera | None = None, rig: Rig | None = None)
 
 
 def camera_images(folder: Path, rig: Rig, keyframe: int) -> list[Image]:
-    """One image per rig camera, in rig order; every problem reported in one go."""
+    """One image per rig camera, in rig order; every problem reported in one go (the missing
+    images in one diagnostic: a keyframe without its folder would repeat it per camera)."""
     problems: list[Diagnostic] = []
+    missing: list[str] = []
     images: list[Image] = []
     base = folder / str(keyframe)
     for camera in rig.cameras:
         path = find_image(base / camera.name)
         if path is None:
-            expected = shown(base / f"{camera.name}.png")
-            problems.append(
-                error(
-                    "E602",
-                    f"keyframe {keyframe} has no image for camera `{camera.name}`",
-                    file=expected,
-                    notes=(f"expected `{expected}` (or `.jpg`)",),
-                )
-            )
+            missing.append(camera.name)
             continue
         try:
             image = read_image(path, camera, rig)
@@ -97,9 +91,29 @@ def camera_images(folder: Path, rig: Rig, keyframe: int) -> list[Image]:
             problems.extend(exc.diagnostics)
             continue
         images.append(image)
+    if missing:
+        problems.insert(0, _missing_cameras(base, keyframe, missing, len(rig.cameras)))
     if problems:
         raise DiagnosticError(problems)
     return images
+
+
+def _missing_cameras(base: Path, keyframe: int, missing: list[str], cameras: int) -> Diagnostic:
+    names = ", ".join(f"`{name}`" for name in missing)
+    if len(missing) == cameras:
+        what = f"no camera image ({names})"
+    else:
+        what = f"no image for camera{'s' if len(missing) > 1 else ''} {names}"
+    expected = shown(base / f"{missing[0]}.png")
+    return error(
+        "E602",
+        f"keyframe {keyframe} has {what}",
+        file=shown(base) if len(missing) > 1 else expected,
+        notes=(
+            f"expected `{shown(base)}/<camera name>.png` (or `.jpg`) for each camera, "
+            f"e.g. `{expected}`",
+        ),
+    )
 
 
 def _check_size(path: Path, size: tuple[int, int], camera: Camera, rig: Rig) -> None:
