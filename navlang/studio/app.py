@@ -240,7 +240,7 @@ class Studio:
         self.engine.change(path, text, version)
         analysis = self.engine.analyse(path)
         assert analysis is not None  # just opened
-        return Response.of_json(analysis_payload(analysis))
+        return Response.of_json(analysis_payload(analysis, self.folder))
 
     def save(self, request: Request) -> Response:
         """Refuses (409) when the file on disk is not the one the page opened: `hash` is the

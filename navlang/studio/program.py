@@ -5,12 +5,13 @@ and the motion-command graph. The analysis itself is the workspace engine's."""
 from __future__ import annotations
 
 import re
+from pathlib import Path
 from typing import Any
 
 from navlang.compile.path import CompiledPath
 from navlang.diagnostics import Diagnostic
 from navlang.lang.motion import MotionGraph
-from navlang.render.picture import command_colours, commands
+from navlang.render.picture import _avoided, command_colours, commands
 from navlang.report import diagnostic_json
 from navlang.studio.mapdata import colour, plane_of
 from navlang.workspace.engine import Analysis
@@ -41,16 +42,32 @@ def _quoted(name: str) -> str:
     return quote(name)
 
 
-def diagnostics_payload(diagnostics: tuple[Diagnostic, ...], program: str) -> list[dict[str, Any]]:
+def diagnostics_payload(
+    diagnostics: tuple[Diagnostic, ...], program: str, folder: Path
+) -> list[dict[str, Any]]:
     """Every diagnostic, those of the program itself marked `here` (others are about the
-    world's files); fixes replace the name with its spelling in a program."""
+    world's files), files named relative to the world's folder; fixes replace the name with
+    its spelling in a program."""
     out = []
     for d in diagnostics:
-        item = diagnostic_json(d)
+        item = _relative(diagnostic_json(d), folder)
         item["here"] = d.path == program
         item["fixes"] = [dict(f, text=_quoted(f["text"])) for f in fixes(d)] if item["here"] else []
         out.append(item)
     return out
+
+
+def _relative(item: dict[str, Any], folder: Path) -> dict[str, Any]:
+    def shown(name: object) -> object:
+        if isinstance(name, str) and Path(name).is_absolute() and Path(name).is_relative_to(folder):
+            return Path(name).relative_to(folder).as_posix()
+        return name
+
+    item["file"] = shown(item["file"])
+    for label in [item["primary"], *item["secondary"]]:
+        if label is not None:
+            label["file"] = shown(label["file"])
+    return item
 
 
 def path_payload(analysis: Analysis, compiled: CompiledPath) -> dict[str, Any]:
@@ -78,7 +95,21 @@ def path_payload(analysis: Analysis, compiled: CompiledPath) -> dict[str, Any]:
                 "colour": colour(rgb) if rgb else None,
             }
         )
+    assert analysis.world is not None and analysis.world.roadmap is not None
+    roadmap = analysis.world.roadmap
+    # The rings `navlang render` draws around what the program avoids (its own helper, so
+    # both pictures agree on which ring and how big).
+    rings = _avoided(world, roadmap, analysis.graph, plane.project(roadmap.positions))
     return {
+        "avoided": [
+            {
+                "name": r.name,
+                "at": [round(r.centre[0], 3), round(r.centre[1], 3)],
+                "radius": r.radius,
+                "commands": [text for _, text in r.commands],
+            }
+            for r in rings
+        ],
         "points": points,
         "nodes": [w.node for w in compiled.waypoints],
         "segments": segments,
@@ -120,12 +151,12 @@ def graph_payload(graph: MotionGraph) -> dict[str, Any]:
     }
 
 
-def analysis_payload(analysis: Analysis) -> dict[str, Any]:
+def analysis_payload(analysis: Analysis, folder: Path) -> dict[str, Any]:
     program = str(analysis.path)
     return {
         "version": analysis.version,
         "superseded": analysis.superseded,
-        "diagnostics": diagnostics_payload(analysis.diagnostics, program),
+        "diagnostics": diagnostics_payload(analysis.diagnostics, program, folder),
         "errors": sum(1 for d in analysis.diagnostics if d.severity.value == "error"),
         "path": None if analysis.compiled is None else path_payload(analysis, analysis.compiled),
         "graph": None if analysis.graph is None else graph_payload(analysis.graph),

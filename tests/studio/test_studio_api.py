@@ -216,6 +216,8 @@ def test_analyse_gives_the_engines_diagnostics_with_fixes(client: Client) -> Non
     assert status == 200 and body["path"] is None and body["errors"] == 1
     (d,) = body["diagnostics"]
     assert d["code"] == "E201" and d["here"]
+    # Files are named relative to the world's folder.
+    assert d["primary"]["file"] == "mcs1.nav" and d["secondary"][0]["file"] == "landmarks.yaml"
     assert d["fixes"] == [
         {
             "title": "change to `pillar`",
@@ -377,3 +379,14 @@ def test_a_fifo_named_like_a_program_never_hangs_the_server(client: Client, worl
         assert client.request("POST", "/api/save", body)[0] == 422
     finally:
         fifo.unlink()
+
+
+def test_the_path_carries_the_rings_of_what_it_avoids(client: Client) -> None:
+    text = "start at door\ngo to pillar\navoid sign within 2 m\ngo to exit\n"
+    status, body = client.json(
+        "POST", "/api/analyse", {"path": "mcs2.nav", "text": text, "version": 7}
+    )
+    assert status == 200 and body["errors"] == 0
+    (ring,) = body["path"]["avoided"]
+    assert ring["name"] == "sign" and ring["radius"] == 2.0
+    assert ring["commands"] == ["3:1 avoid sign within 2 m (next move)"]

@@ -112,13 +112,29 @@ Studio.map = (function () {
       }
     }
     if (!path) return;
+    // What the program avoids: render's dashed rings.
+    ctx.setLineDash([6, 4]); ctx.lineWidth = 2; ctx.strokeStyle = data.colours.avoided;
+    for (const ring of path.avoided) {
+      const [x, y] = toPx(ring.at[0], ring.at[1]);
+      ctx.beginPath(); ctx.arc(x, y, ring.radius * scale, 0, 2 * Math.PI); ctx.stroke();
+    }
+    ctx.setLineDash([]);
     ctx.lineCap = "round"; ctx.lineJoin = "round"; ctx.lineWidth = 4.5;
+    // An edge driven again is drawn beside the earlier passes (render's lanes, 6 px apart, to
+    // the left of the way it is driven), so a later command does not hide an earlier one.
+    const lanes = new Map();
     for (const s of path.segments) {
       if (s.end === s.start || !s.colour) continue;
       ctx.beginPath();
-      for (let k = s.start; k <= s.end; k++) {
-        const [x, y] = toPx(path.points[k][0], path.points[k][1]);
-        if (k === s.start) ctx.moveTo(x, y); else ctx.lineTo(x, y);
+      for (let k = s.start; k < s.end; k++) {
+        const a = path.nodes[k], b = path.nodes[k + 1], key = a < b ? a + ":" + b : b + ":" + a;
+        const lane = lanes.get(key) || 0;
+        lanes.set(key, lane + 1);
+        const [x0, y0] = toPx(path.points[k][0], path.points[k][1]);
+        const [x1, y1] = toPx(path.points[k + 1][0], path.points[k + 1][1]);
+        const length = Math.hypot(x1 - x0, y1 - y0) || 1, side = 6 * lane;
+        const dx = (y1 - y0) / length * side, dy = -(x1 - x0) / length * side;
+        ctx.moveTo(x0 + dx, y0 + dy); ctx.lineTo(x1 + dx, y1 + dy);
       }
       ctx.strokeStyle = s.colour;
       ctx.stroke();
