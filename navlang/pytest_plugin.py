@@ -111,7 +111,7 @@ def _compiler(config: pytest.Config) -> GoldenCompiler:
 
         folder = config.getoption("navlang_cache_dir") or os.environ.get(CACHE_ENV)
         max_mb = config.getoption("navlang_cache_max_mb") or DEFAULT_MAX_MB
-        cache = RoadmapCache(Path(folder), max_mb) if folder else None
+        cache = RoadmapCache(Path(folder), max_mb * 1024 * 1024) if folder else None
         config.stash[_COMPILER] = GoldenCompiler(cache=cache)
     return config.stash[_COMPILER]
 

@@ -191,7 +191,9 @@ def add_cache_options(parser: argparse.ArgumentParser) -> None:
 def cache_option(args: argparse.Namespace) -> RoadmapCache | None:
     from navlang.roadmap.store import RoadmapCache
 
-    return RoadmapCache(Path(args.cache_dir), args.cache_max_mb) if args.cache_dir else None
+    if not args.cache_dir:
+        return None
+    return RoadmapCache(Path(args.cache_dir), args.cache_max_mb * 1024 * 1024)
 
 
 class Progress:

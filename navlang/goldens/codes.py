@@ -15,8 +15,9 @@ CODES: dict[str, CodeDoc] = {
     ),
     "E091": CodeDoc(
         "expected file cannot be read",
-        "An expected file beside a program is a folder, or the file cannot be opened (no read "
-        "permission, a broken link). That program's test fails; remove or fix what stands at the "
+        "What stands at an expected file's name beside a program is a folder, a FIFO or another "
+        "non-regular file, or the file cannot be opened (no read permission, a broken link). "
+        "That program's test fails; remove or fix what stands at the "
         "expected file's name, then `navlang test --bless X.nav` writes it.",
         "mkdir mcs1.path.json && navlang test mcs1.nav",
     ),

@@ -14,10 +14,12 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from navlang.diagnostics import Diagnostic, error
-from navlang.files import write_atomic
+from navlang.files import ReadError, read_regular, write_atomic
 
 PATH_SUFFIX = ".path.json"
 STDERR_SUFFIX = ".stderr"
+# Far above any real path file (a 100000-waypoint path is about 15 MB).
+MAX_BYTES = 256 * 1024 * 1024
 
 
 class Status(enum.StrEnum):
@@ -72,16 +74,14 @@ def compare(program: Path, target: Path, actual: str) -> Verdict:
 
 
 def _read(path: Path) -> bytes | Diagnostic:
-    if path.is_dir():
-        reason = "it is a folder"
-    else:
-        try:
-            return path.read_bytes()
-        except OSError as exc:
-            reason = exc.strerror or str(exc)
+    try:
+        # Regular files only: a FIFO at the name would block a plain read.
+        return read_regular(path, MAX_BYTES)
+    except ReadError as exc:
+        reason = exc.reason
     return error(
         "E091",
-        f"cannot read the expected file `{path.as_posix()}`: {reason}",
+        f"the expected file `{path.as_posix()}` {reason}",
         file=path.as_posix(),
         help=f"remove it, then `navlang test --bless {_program_of(path)}` writes a new one",
     )

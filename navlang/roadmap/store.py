@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import contextlib
 import os
-import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -30,8 +29,6 @@ PREFIX = "roadmap-"
 SUFFIX = ".npz"
 # An entry is a few arrays per node and edge; past this it cannot be one of ours.
 ENTRY_LIMIT = 2**31
-# A temporary file this old was left by a writer that died; younger ones may still be written.
-STALE_TEMP_SECONDS = 3600
 
 
 @dataclass(frozen=True)
@@ -39,11 +36,7 @@ class RoadmapCache:
     """A cache folder and the most its entries may take."""
 
     folder: Path
-    max_mb: int = DEFAULT_MAX_MB
-
-    @property
-    def max_bytes(self) -> int:
-        return self.max_mb * 1024 * 1024
+    max_bytes: int = DEFAULT_MAX_MB * 1024 * 1024
 
 
 def cached_roadmap(
@@ -78,25 +71,23 @@ def cached_roadmap(
 
 
 def evict(folder: Path, max_bytes: int, keep: Path | None = None) -> None:
-    """Remove least-recently-used entries until the folder's entries fit `max_bytes` (`keep`,
-    the entry just stored, stays), and temporary files of writers that died. Other processes
-    may remove the same files at the same time: a file already gone is no error."""
+    """Remove least-recently-used entries until the folder's entries fit `max_bytes`; `keep`,
+    the entry just stored, stays. Other processes may remove the same files at the same time:
+    a file already gone is no error. (Temporary files of writers that died are removed by
+    `write_atomic`.)"""
     entries: list[tuple[int, str, int, Path]] = []
-    now = time.time()
     try:
         names = list(folder.iterdir())
     except OSError:
         return
     for path in names:
+        if not (path.name.startswith(PREFIX) and path.name.endswith(SUFFIX)) or path == keep:
+            continue
         try:
             info = path.stat()
         except OSError:
             continue
-        if path.name.startswith(f".{PREFIX}") and now - info.st_mtime > STALE_TEMP_SECONDS:
-            with contextlib.suppress(OSError):
-                path.unlink()
-        elif path.name.startswith(PREFIX) and path.name.endswith(SUFFIX) and path != keep:
-            entries.append((info.st_mtime_ns, path.name, info.st_size, path))
+        entries.append((info.st_mtime_ns, path.name, info.st_size, path))
     total = sum(size for _, _, size, _ in entries)
     if keep is not None:
         with contextlib.suppress(OSError):

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 
 import pytest
@@ -109,8 +110,10 @@ def test_an_expected_file_that_is_a_folder_fails(
     assert main(["test", "world/programs/tour.nav"]) == 1
     captured = capsys.readouterr()
     assert captured.out.endswith("0 passed, 1 failed\n")
-    assert "error[E091]: cannot read the expected file" in captured.err
-    assert "it is a folder" in captured.err
+    assert (
+        "error[E091]: the expected file `world/programs/tour.path.json` is a folder, not a file"
+        in captured.err
+    )
     # --bless does not remove a folder; the test stays failed.
     assert main(["test", "world/programs/tour.nav", "--bless"]) == 1
     assert expected.is_dir()
@@ -180,3 +183,17 @@ def test_machine_readable_diagnostics_keep_stdout_to_themselves(
     document = json.loads(captured.out)
     assert [d["code"] for d in document["diagnostics"]] == ["E090"]
     assert "FAIL world/programs/E503_turn.nav" in captured.err
+
+
+def test_a_fifo_as_expected_file_fails_without_hanging(
+    tree: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    expected = programs_of(tree) / "tour.path.json"
+    expected.unlink()
+    os.mkfifo(expected)
+    assert main(["test", "world/programs"]) == 1
+    captured = capsys.readouterr()
+    assert captured.out.endswith(f"{count(tree) - 1} passed, 1 failed\n")
+    assert "`world/programs/tour.path.json` is a FIFO (named pipe), not a regular file" in (
+        captured.err
+    )
