@@ -28,6 +28,7 @@ COMMANDS = (
     "world",
     "render",
     "lsp",
+    "lsp",
     "studio",
 )
 

@@ -24,7 +24,6 @@ if TYPE_CHECKING:
     from navlang.compile.path import CompiledPath
     from navlang.lang.ast import Program
     from navlang.lang.motion import MotionGraph
-    from navlang.roadmap.store import RoadmapCache
     from navlang.source import SourceFile
 
 BUDGET = 100_000
@@ -78,10 +77,8 @@ class Workspace:
         *,
         max_steps: int = BUDGET,
         max_waypoints: int = BUDGET,
-        roadmap_cache: RoadmapCache | None = None,
     ) -> None:
         self.world_override = _world_file(world) if world is not None else None
-        self.roadmap_cache = roadmap_cache
         self.max_steps = max_steps
         self.max_waypoints = max_waypoints
         self._lock = threading.RLock()
@@ -141,9 +138,9 @@ class Workspace:
     def loaded_world(self, program: Path) -> WorldState | None:
         """`world_of` with the pose graph, map and roadmap loaded (built once per world)."""
         state = self.world_of(program)
-        if state is not None:
+        if state is not None and not state.loaded:
             with self._compile_lock:
-                load_parts(state, self.roadmap_cache)
+                load_parts(state)
         return state
 
     def files_changed(self, paths: list[Path]) -> set[Path]:
@@ -240,7 +237,7 @@ class Workspace:
             return _with(base, [*front.diagnostics, *(world.diagnostics if world else [])])
         with self._compile_lock:
             checkpoint()
-            load_parts(world, self.roadmap_cache)
+            load_parts(world)
             if world.world is None or world.roadmap is None:
                 return _with(base, [*front.diagnostics, *world.diagnostics])
             ran = execute(

@@ -1,0 +1,71 @@
+"""What every feature of the language server needs: the engine, URIs as paths, the negotiated
+position encoding and the texts diagnostics point into."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from lsprotocol import types
+from pygls.lsp.server import LanguageServer
+from pygls.uris import from_fs_path, to_fs_path
+
+from navlang.lsp.diagnostics import Texts, file_texts
+from navlang.source import SourceFile
+from navlang.workspace.engine import Analysis, Workspace
+
+
+class Context:
+    def __init__(self, server: LanguageServer, engine: Workspace) -> None:
+        self.server = server
+        self.engine = engine
+
+    def log_error(self, doing: str, exc: BaseException) -> None:
+        """An internal error, told to the client's log; the server goes on."""
+        import traceback
+
+        trace = "".join(traceback.format_exception(exc)).rstrip()
+        self.server.window_log_message(
+            types.LogMessageParams(
+                type=types.MessageType.Error,
+                message=f"navlang: internal error while {doing}: {exc!r}\n{trace}",
+            )
+        )
+
+    @property
+    def encoding(self) -> str:
+        chosen = self.server.workspace.position_encoding
+        return str(chosen) if chosen else types.PositionEncodingKind.Utf16
+
+    @staticmethod
+    def path(uri: str) -> Path | None:
+        """The file a `file:` URI names (None for other schemes)."""
+        if not uri.startswith("file:"):
+            return None
+        found = to_fs_path(uri)
+        return Path(found).resolve() if found else None
+
+    @staticmethod
+    def uri(path: Path | str) -> str:
+        return from_fs_path(str(path)) or str(path)
+
+    def analysis(self, uri: str) -> Analysis | None:
+        path = self.path(uri)
+        return self.engine.analyse(path) if path is not None else None
+
+    def source(self, uri: str) -> SourceFile | None:
+        """The open document's text as the project's `SourceFile` (named by its path)."""
+        path = self.path(uri)
+        document = self.engine.document(path) if path is not None else None
+        return SourceFile(str(document.path), document.text) if document else None
+
+    def texts(self) -> Texts:
+        """Open documents as the editor has them, other files from disk."""
+        on_disk = file_texts()
+        documents = {str(d.path): d.text for d in self.engine.documents()}
+
+        def read(name: str) -> SourceFile | None:
+            if name in documents:
+                return SourceFile(name, documents[name])
+            return on_disk(name)
+
+        return read

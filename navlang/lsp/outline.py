@@ -1,0 +1,85 @@
+"""The outline (blocks and loops with the statements inside) and inlay hints (how far each
+search statement drives, and how long it takes once segments carry a time)."""
+
+from __future__ import annotations
+
+from lsprotocol import types
+
+from navlang.compile.path import Segment
+from navlang.lang.ast import AvoidBlock, Command, Loop, Statement, head_text, walk
+from navlang.lsp.context import Context
+from navlang.lsp.positions import position, span_range
+from navlang.source import SourceFile
+
+
+def _kind(statement: Statement) -> types.SymbolKind:
+    if isinstance(statement, Loop):
+        return types.SymbolKind.Namespace
+    if isinstance(statement, AvoidBlock):
+        return types.SymbolKind.Struct
+    if isinstance(statement, Command):
+        return types.SymbolKind.Event
+    return types.SymbolKind.Property
+
+
+def symbols(context: Context, params: types.DocumentSymbolParams) -> list[types.DocumentSymbol]:
+    analysis = context.analysis(params.text_document.uri)
+    if analysis is None or analysis.program is None or analysis.source is None:
+        return []
+    source, encoding = analysis.source, context.encoding
+    top: list[types.DocumentSymbol] = []
+    # `walk` gives each statement with its depth in source order: the last symbol opened at
+    # depth d - 1 is the parent of one at depth d.
+    open_at: list[list[types.DocumentSymbol]] = []  # the children list of each open block
+    for statement, depth in walk(analysis.program.statements):
+        head = statement.head if isinstance(statement, AvoidBlock | Loop) else statement.span
+        children: list[types.DocumentSymbol] = []
+        symbol = types.DocumentSymbol(
+            name=head_text(statement),
+            kind=_kind(statement),
+            range=span_range(source, statement.span, encoding),
+            selection_range=span_range(source, head, encoding),
+            children=children,
+        )
+        del open_at[depth:]
+        (open_at[-1] if open_at else top).append(symbol)
+        open_at.append(children)
+    return top
+
+
+def _label(segments: list[Segment]) -> str:
+    length = sum(s.length for s in segments)
+    text = f"{length:.1f} m"
+    # A segment carries a time once the language has timing (`duration`, seconds).
+    times = [getattr(s, "duration", None) for s in segments]
+    if times and all(isinstance(t, int | float) for t in times):
+        text += f", {sum(float(t) for t in times if t is not None):.1f} s"
+    if len(segments) > 1:
+        text += f" ({len(segments)} runs)"
+    return text
+
+
+def inlay_hints(context: Context, params: types.InlayHintParams) -> list[types.InlayHint]:
+    analysis = context.analysis(params.text_document.uri)
+    if analysis is None or analysis.compiled is None or analysis.source is None:
+        return []
+    source: SourceFile = analysis.source
+    by_start: dict[tuple[int, int], list[Segment]] = {}
+    for segment in analysis.compiled.segments:
+        by_start.setdefault((segment.line, segment.column), []).append(segment)
+    hints = []
+    first, last = params.range.start.line + 1, params.range.end.line + 1
+    for statement, _ in walk(analysis.program.statements if analysis.program else ()):
+        found = by_start.get((statement.span.line, statement.span.column))
+        if not found or not first <= statement.span.end_line <= last:
+            continue
+        end = statement.span
+        hints.append(
+            types.InlayHint(
+                position=position(source, end.end_line, end.end_column, context.encoding),
+                label=_label(found),
+                kind=types.InlayHintKind.Type,
+                padding_left=True,
+            )
+        )
+    return hints

@@ -1,0 +1,217 @@
+"""`navlang lsp`: the language server over stdio, a thin face over the workspace engine.
+
+Every handler runs through `guarded`: an internal error in one request is logged to the client
+(`window/logMessage`) and answered with nothing, and the server keeps running.
+"""
+
+from __future__ import annotations
+
+import functools
+import os
+import sys
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any, BinaryIO, TextIO, TypeVar, cast
+
+from lsprotocol import types
+from pygls.exceptions import JsonRpcException
+from pygls.lsp.server import LanguageServer
+
+from navlang.lsp import completion, edits, hover, navigation, outline
+from navlang.lsp.checker import Checker
+from navlang.lsp.context import Context
+from navlang.workspace.engine import BUDGET, Workspace
+
+PROGRAM_SUFFIX = ".nav"
+# Files whose change on disk may change a program's diagnostics (watched on the client).
+WATCHED = (
+    "**/world.toml",
+    "**/*.yaml",
+    "**/*.yml",
+    "**/*.g2o",
+    "**/*.json",
+    "**/*.txt",
+    "**/*.pgm",
+)
+
+Result = TypeVar("Result")
+
+
+def guarded(
+    context: Context, doing: str, default: Any = None
+) -> Callable[[Callable[..., Result]], Callable[..., Result]]:
+    def wrap(handler: Callable[..., Result]) -> Callable[..., Result]:
+        # pygls passes only `params` to a handler whose one parameter is not the server.
+        @functools.wraps(handler)
+        def run(params: Any) -> Result:
+            try:
+                return handler(params)
+            except JsonRpcException:
+                raise  # a refusal meant for the client (a rename onto a taken name)
+            except Exception as exc:
+                context.log_error(doing, exc)
+                return default
+
+        return run
+
+    return wrap
+
+
+def build(
+    world: Path | None = None, max_steps: int = BUDGET, max_waypoints: int = BUDGET
+) -> LanguageServer:
+    server = LanguageServer(
+        "navlang", "0.1.0", text_document_sync_kind=types.TextDocumentSyncKind.Incremental
+    )
+    context = Context(server, Workspace(world, max_steps=max_steps, max_waypoints=max_waypoints))
+    checker = Checker(context)
+    engine = context.engine
+
+    def program(uri: str) -> Path | None:
+        path = context.path(uri)
+        return path if path is not None and path.suffix == PROGRAM_SUFFIX else None
+
+    def sync(uri: str) -> None:
+        path = program(uri)
+        if path is None:
+            return
+        document = server.workspace.get_text_document(uri)
+        engine.change(path, document.source, document.version or 0)
+        checker.request(path)
+
+    def recheck(paths: list[Path]) -> None:
+        for path in sorted(engine.files_changed(paths)):
+            checker.request(path)
+
+    @server.feature(types.INITIALIZED)
+    @guarded(context, "starting")
+    def initialized(params: types.InitializedParams) -> None:
+        dynamic = server.client_capabilities.workspace
+        watch = dynamic.did_change_watched_files if dynamic else None
+        if watch is not None and watch.dynamic_registration:
+            watchers = [types.FileSystemWatcher(glob_pattern=g) for g in WATCHED]
+            server.client_register_capability(
+                types.RegistrationParams(
+                    registrations=[
+                        types.Registration(
+                            id="navlang-world-files",
+                            method=types.WORKSPACE_DID_CHANGE_WATCHED_FILES,
+                            register_options=types.DidChangeWatchedFilesRegistrationOptions(
+                                watchers
+                            ),
+                        )
+                    ]
+                )
+            )
+
+    @server.feature(types.TEXT_DOCUMENT_DID_OPEN)
+    @guarded(context, "opening a document")
+    def did_open(params: types.DidOpenTextDocumentParams) -> None:
+        sync(params.text_document.uri)
+
+    @server.feature(types.TEXT_DOCUMENT_DID_CHANGE)
+    @guarded(context, "taking an edit")
+    def did_change(params: types.DidChangeTextDocumentParams) -> None:
+        sync(params.text_document.uri)
+
+    @server.feature(types.TEXT_DOCUMENT_DID_CLOSE)
+    @guarded(context, "closing a document")
+    def did_close(params: types.DidCloseTextDocumentParams) -> None:
+        path = program(params.text_document.uri)
+        if path is not None:
+            engine.close(path)
+            checker.clear(path)
+
+    @server.feature(types.TEXT_DOCUMENT_DID_SAVE)
+    @guarded(context, "taking a save")
+    def did_save(params: types.DidSaveTextDocumentParams) -> None:
+        path = context.path(params.text_document.uri)
+        if path is not None and path.suffix != PROGRAM_SUFFIX:
+            recheck([path])  # a world file saved in the editor
+
+    @server.feature(types.WORKSPACE_DID_CHANGE_WATCHED_FILES)
+    @guarded(context, "taking changed files")
+    def files_changed(params: types.DidChangeWatchedFilesParams) -> None:
+        paths = [p for p in (context.path(c.uri) for c in params.changes) if p is not None]
+        recheck(paths)
+
+    @server.feature(
+        types.TEXT_DOCUMENT_COMPLETION, types.CompletionOptions(trigger_characters=['"', " "])
+    )
+    @guarded(context, "completing")
+    def complete(params: types.CompletionParams) -> types.CompletionList | None:
+        return completion.complete(context, params)
+
+    @server.feature(types.TEXT_DOCUMENT_HOVER)
+    @guarded(context, "hovering")
+    def on_hover(params: types.HoverParams) -> types.Hover | None:
+        return hover.hover(context, params)
+
+    @server.feature(types.TEXT_DOCUMENT_DEFINITION)
+    @guarded(context, "finding a definition")
+    def definition(params: types.DefinitionParams) -> types.Location | None:
+        return navigation.definition(context, params.text_document.uri, params.position)
+
+    @server.feature(types.TEXT_DOCUMENT_REFERENCES)
+    @guarded(context, "finding references", [])
+    def references(params: types.ReferenceParams) -> list[types.Location]:
+        return navigation.references(context, params)
+
+    @server.feature(types.TEXT_DOCUMENT_PREPARE_RENAME)
+    @guarded(context, "preparing a rename")
+    def prepare_rename(params: types.PrepareRenameParams) -> types.PrepareRenamePlaceholder | None:
+        return navigation.prepare_rename(context, params)
+
+    @server.feature(types.TEXT_DOCUMENT_RENAME)
+    @guarded(context, "renaming")
+    def rename(params: types.RenameParams) -> types.WorkspaceEdit | None:
+        return navigation.rename(context, params)
+
+    @server.feature(types.TEXT_DOCUMENT_FORMATTING)
+    @guarded(context, "formatting")
+    def formatting(params: types.DocumentFormattingParams) -> list[types.TextEdit] | None:
+        return edits.format_document(context, params.text_document.uri)
+
+    @server.feature(types.TEXT_DOCUMENT_RANGE_FORMATTING)
+    @guarded(context, "formatting a range")
+    def range_formatting(
+        params: types.DocumentRangeFormattingParams,
+    ) -> list[types.TextEdit] | None:
+        return edits.format_document(context, params.text_document.uri, params.range)
+
+    @server.feature(
+        types.TEXT_DOCUMENT_CODE_ACTION,
+        types.CodeActionOptions(code_action_kinds=[types.CodeActionKind.QuickFix]),
+    )
+    @guarded(context, "finding quick fixes", [])
+    def code_action(params: types.CodeActionParams) -> list[types.CodeAction]:
+        return edits.code_actions(context, params)
+
+    @server.feature(types.TEXT_DOCUMENT_DOCUMENT_SYMBOL)
+    @guarded(context, "making the outline", [])
+    def document_symbol(params: types.DocumentSymbolParams) -> list[types.DocumentSymbol]:
+        return outline.symbols(context, params)
+
+    @server.feature(types.TEXT_DOCUMENT_INLAY_HINT)
+    @guarded(context, "making inlay hints", [])
+    def inlay_hint(params: types.InlayHintParams) -> list[types.InlayHint]:
+        return outline.inlay_hints(context, params)
+
+    return server
+
+
+def serve(world: Path | None, max_steps: int, max_waypoints: int) -> None:
+    """Run over stdin/stdout until the client says exit."""
+    server = build(world, max_steps, max_waypoints)
+    # Copies of the descriptors: pygls closes its streams at exit, and the command line still
+    # flushes its own stdout after the command returns.
+    with (
+        os.fdopen(os.dup(sys.stdin.fileno()), "rb") as stdin,
+        os.fdopen(os.dup(_stdout().fileno()), "wb") as stdout,
+    ):
+        server.start_io(cast(BinaryIO, stdin), cast(BinaryIO, stdout))
+
+
+def _stdout() -> TextIO:
+    """The process's real stdout (the command line wraps `sys.stdout`)."""
+    return sys.__stdout__ or sys.stdout

@@ -1,0 +1,218 @@
+"""`navlang lsp` end to end on a world built in the test: names with emoji and CJK characters
+(UTF-16 positions), rename, quick fixes, a world file edited on disk, and a burst of edits."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+import pytest_lsp
+from lsp_client import CONFIG, diagnostics_for, initialise, open_document, replace_text, uri
+from lsprotocol import types
+from pygls.exceptions import JsonRpcException
+from pytest_lsp import LanguageClient
+
+from tests.workspace.workspace_worlds import write_world
+
+PROGRAM = 'start at dock\ngo to "🚀 pad"; go to "倉庫"; go to nowhere\nstop at gate\n'
+
+
+@pytest_lsp.fixture(config=CONFIG)
+async def client(lsp_client: LanguageClient):  # type: ignore[no-untyped-def]
+    await initialise(lsp_client)
+    yield
+    await lsp_client.shutdown_session()
+
+
+def utf16(text: str) -> int:
+    return len(text.encode("utf-16-le")) // 2
+
+
+@pytest.mark.asyncio
+async def test_positions_are_utf16_code_units(client: LanguageClient, tmp_path: Path) -> None:
+    write_world(tmp_path)
+    program = tmp_path / "a.nav"
+    open_document(client, program, PROGRAM)
+    [found] = await diagnostics_for(client, program, 1)
+    assert found.code == "E201"
+    before = 'go to "🚀 pad"; go to "倉庫"; go to '
+    start = utf16(before)
+    assert start == len(before) + 1  # the rocket is two UTF-16 units, 倉 and 庫 one each
+    assert found.range == types.Range(types.Position(1, start), types.Position(1, start + 7))
+    shown = await client.text_document_hover_async(
+        types.HoverParams(
+            text_document=types.TextDocumentIdentifier(uri(program)),
+            position=types.Position(1, utf16('go to "🚀 pad"; go to "倉')),
+        )
+    )
+    assert shown is not None and isinstance(shown.contents, types.MarkupContent)
+    assert shown.contents.value.startswith("**倉庫**") and "node 11" in shown.contents.value
+    assert shown.range == types.Range(
+        types.Position(1, utf16('go to "🚀 pad"; go to ')),
+        types.Position(1, utf16('go to "🚀 pad"; go to "倉庫"')),
+    )
+    # Completion inside an opened quote after the rocket replaces the quote and what follows.
+    text = PROGRAM.replace("go to nowhere", 'go to "🚀')
+    replace_text(client, program, text, 2)
+    await diagnostics_for(client, program, 2)
+    column = utf16('go to "🚀 pad"; go to "倉庫"; go to "🚀')
+    result = await client.text_document_completion_async(
+        types.CompletionParams(
+            text_document=types.TextDocumentIdentifier(uri(program)),
+            position=types.Position(1, column),
+        )
+    )
+    assert isinstance(result, types.CompletionList)
+    [rocket] = [i for i in result.items if i.label == "🚀 pad"]
+    assert isinstance(rocket.text_edit, types.TextEdit)
+    assert rocket.text_edit.new_text == '"🚀 pad"'
+    assert rocket.text_edit.range == types.Range(
+        types.Position(1, column - 3), types.Position(1, column)
+    )
+
+
+@pytest.mark.asyncio
+async def test_rename_across_the_world_and_the_landmark_file(
+    client: LanguageClient, tmp_path: Path
+) -> None:
+    write_world(tmp_path)
+    program = tmp_path / "a.nav"
+    other = tmp_path / "sub" / "b.nav"
+    other.parent.mkdir()
+    other.write_text('start at "倉庫"  # from the store\n', encoding="utf-8")
+    text = 'start at dock\ngo to "倉庫"\n'
+    open_document(client, program, text)
+    assert await diagnostics_for(client, program, 1) == []
+    where = types.Position(1, utf16('go to "倉'))
+    refused = client.text_document_rename_async(
+        types.RenameParams(
+            text_document=types.TextDocumentIdentifier(uri(program)),
+            position=where,
+            new_name="dock",
+        )
+    )
+    with pytest.raises(JsonRpcException, match="a landmark `dock` already exists"):
+        await refused
+    edit = await client.text_document_rename_async(
+        types.RenameParams(
+            text_document=types.TextDocumentIdentifier(uri(program)),
+            position=where,
+            new_name="store room",
+        )
+    )
+    assert edit is not None and edit.document_changes is not None
+    changes = {
+        c.text_document.uri: c
+        for c in edit.document_changes
+        if isinstance(c, types.TextDocumentEdit)
+    }
+    assert sorted(changes) == sorted(uri(p) for p in (program, other, tmp_path / "landmarks.yaml"))
+    assert changes[uri(program)].text_document.version == 1
+    assert changes[uri(other)].text_document.version is None
+    [mine] = changes[uri(program)].edits
+    assert isinstance(mine, types.TextEdit) and mine.new_text == '"store room"'
+    assert mine.range == types.Range(types.Position(1, 6), types.Position(1, 10))
+    [key] = changes[uri(tmp_path / "landmarks.yaml")].edits
+    assert isinstance(key, types.TextEdit) and key.new_text == '"store room"'
+    lines = (tmp_path / "landmarks.yaml").read_text(encoding="utf-8").splitlines()
+    row = lines.index("  倉庫:  # 倉庫")
+    assert key.range == types.Range(types.Position(row, 2), types.Position(row, 4))
+
+
+@pytest.mark.asyncio
+async def test_quick_fixes(client: LanguageClient, tmp_path: Path) -> None:
+    write_world(tmp_path)
+    program = tmp_path / "a.nav"
+    titles = []
+    for version, text in enumerate(
+        ["start at dock\ngo to cafe\n", "start at dock\ngo to café\n"], 1
+    ):
+        if version == 1:
+            open_document(client, program, text)
+        else:
+            replace_text(client, program, text, version)
+        [diagnostic] = await diagnostics_for(client, program, version)
+        actions = await client.text_document_code_action_async(
+            types.CodeActionParams(
+                text_document=types.TextDocumentIdentifier(uri(program)),
+                range=diagnostic.range,
+                context=types.CodeActionContext(diagnostics=[diagnostic]),
+            )
+        )
+        assert actions is not None
+        for action in actions:
+            assert isinstance(action, types.CodeAction) and action.edit is not None
+            assert action.edit.changes is not None
+            [edit] = action.edit.changes[uri(program)]
+            titles.append((diagnostic.code, action.title, edit.new_text, edit.range.start.line))
+    assert titles == [
+        ("E201", "change to `café`", '"café"', 1),
+        ("E004", 'quote the name: "café"', '"café"', 1),
+    ]
+    fixed = 'start at dock\ngo to "café"\n    left at gate\nstop at dock\n'
+    replace_text(client, program, fixed, 3)
+    [turn] = await diagnostics_for(client, program, 3)
+    assert turn.code == "E504"
+    actions = await client.text_document_code_action_async(
+        types.CodeActionParams(
+            text_document=types.TextDocumentIdentifier(uri(program)),
+            range=turn.range,
+            context=types.CodeActionContext(diagnostics=[turn]),
+        )
+    )
+    assert actions is not None
+    [action] = actions
+    assert isinstance(action, types.CodeAction) and action.edit and action.edit.changes
+    [insert] = action.edit.changes[uri(program)]
+    assert action.title == "add `go to gate` before it"
+    assert insert.new_text == "    go to gate\n"
+    assert insert.range == types.Range(types.Position(2, 0), types.Position(2, 0))
+
+
+@pytest.mark.asyncio
+async def test_a_world_file_edited_on_disk_rechecks_its_programs(
+    client: LanguageClient, tmp_path: Path
+) -> None:
+    write_world(tmp_path)
+    program = tmp_path / "a.nav"
+    open_document(client, program, "start at dock\nstop at gate\n")
+    assert await diagnostics_for(client, program, 1) == []
+    landmarks = tmp_path / "landmarks.yaml"
+    landmarks.write_text(
+        landmarks.read_text(encoding="utf-8").replace("gate:", "exit:"), encoding="utf-8"
+    )
+    stat = landmarks.stat()
+    os.utime(landmarks, ns=(stat.st_atime_ns, stat.st_mtime_ns + 10**9))
+    published = len(client.published)  # type: ignore[attr-defined]
+    client.workspace_did_change_watched_files(
+        types.DidChangeWatchedFilesParams(
+            changes=[types.FileEvent(uri=uri(landmarks), type=types.FileChangeType.Changed)]
+        )
+    )
+    [found] = await diagnostics_for(client, program, 1, after=published)
+    assert found.code == "E201" and found.message.startswith("unknown landmark `gate`")
+
+
+@pytest.mark.asyncio
+async def test_a_burst_of_edits_ends_with_the_last_version_only(
+    client: LanguageClient, tmp_path: Path
+) -> None:
+    write_world(tmp_path)
+    program = tmp_path / "a.nav"
+
+    # Each version compiles a long loop, so a check is still running when the next edit comes;
+    # only the last one also drives to where the robot already is (W501, a compile warning).
+    def text(version: int) -> str:
+        again = "go to dock\n" if version == 50 else ""
+        return f"start at dock\n{again}loop {2000 + version} <\n  go to gate\n  go to dock\n>\n"
+
+    open_document(client, program, text(1))
+    for version in range(2, 51):
+        replace_text(client, program, text(version), version)
+    [found] = await diagnostics_for(client, program, 50)
+    assert found.code == "W501" and found.range.start.line == 1
+    versions = [p.version for p in client.published if p.uri == uri(program)]  # type: ignore[attr-defined]
+    assert versions[-1] == 50
+    assert len(versions) < 50  # stale versions were dropped, not all published
+    assert versions == sorted(versions)
