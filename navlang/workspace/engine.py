@@ -24,6 +24,7 @@ if TYPE_CHECKING:
     from navlang.compile.path import CompiledPath
     from navlang.lang.ast import Program
     from navlang.lang.motion import MotionGraph
+    from navlang.roadmap.store import RoadmapCache
     from navlang.source import SourceFile
 
 BUDGET = 100_000
@@ -77,8 +78,10 @@ class Workspace:
         *,
         max_steps: int = BUDGET,
         max_waypoints: int = BUDGET,
+        roadmap_cache: RoadmapCache | None = None,
     ) -> None:
         self.world_override = _world_file(world) if world is not None else None
+        self.roadmap_cache = roadmap_cache
         self.max_steps = max_steps
         self.max_waypoints = max_waypoints
         self._lock = threading.RLock()
@@ -140,7 +143,7 @@ class Workspace:
         state = self.world_of(program)
         if state is not None and not state.loaded:
             with self._compile_lock:
-                load_parts(state)
+                load_parts(state, self.roadmap_cache)
         return state
 
     def files_changed(self, paths: list[Path]) -> set[Path]:
@@ -237,7 +240,7 @@ class Workspace:
             return _with(base, [*front.diagnostics, *(world.diagnostics if world else [])])
         with self._compile_lock:
             checkpoint()
-            load_parts(world)
+            load_parts(world, self.roadmap_cache)
             if world.world is None or world.roadmap is None:
                 return _with(base, [*front.diagnostics, *world.diagnostics])
             ran = execute(

@@ -15,6 +15,7 @@ from navlang.diagnostics import Diagnostic, DiagnosticError
 if TYPE_CHECKING:
     from navlang.lang.names import LandmarkTable
     from navlang.roadmap.model import Roadmap
+    from navlang.roadmap.store import RoadmapCache
     from navlang.world.model import World
     from navlang.world.settings import WorldConfig
 
@@ -92,18 +93,19 @@ def read_world(path: Path) -> WorldState:
     return state
 
 
-def load_parts(state: WorldState) -> None:
-    """Pose graph, map and roadmap, once: only when a program of this world is compiled."""
+def load_parts(state: WorldState, cache: RoadmapCache | None = None) -> None:
+    """Pose graph, map and roadmap, once: only when a program of this world is compiled. The
+    roadmap comes from `cache` when it holds this world's (`navlang.roadmap.store`)."""
     if state.loaded or state.config is None:
         return
-    from navlang.roadmap.build import build_roadmap
+    from navlang.roadmap.store import cached_roadmap
     from navlang.world.load import load_world
 
     state.loaded = True
     try:
         state.world = load_world(state.config)
         state.diagnostics.extend(state.world.warnings)
-        state.roadmap = build_roadmap(state.world)
+        state.roadmap = cached_roadmap(state.world, cache)
     except DiagnosticError as exc:
         state.diagnostics.extend(exc.diagnostics)
 
