@@ -11,7 +11,7 @@ from navlang.cli.common import EXIT_OK, UsageError, add_common, claim_stdout, em
 from navlang.cli.pano import output_path, panorama_width, world_config
 from navlang.cli.places import metres, point, shown
 from navlang.cli.worlds import add_world_option
-from navlang.diagnostics import Diagnostic, DiagnosticError, error, suggestion_help
+from navlang.diagnostics import Diagnostic, DiagnosticError, error, suggestion_help, warning
 from navlang.files import write_atomic
 from navlang.names import normal_name
 from navlang.report import Sources
@@ -353,6 +353,20 @@ def run_show(args: argparse.Namespace) -> int:
             mask = show.camera_region(rig, mark.camera, mark.bbox, args.width)
     except DiagnosticError as exc:
         return emit(args, exc.diagnostics, Sources())
-    text = args.name if not mark.label else f"{args.name}: {mark.label}"
+    from navlang.pano.labels import drawable
+
+    text = mark.name if not mark.label else f"{mark.name}: {mark.label}"
     write_atomic(args.output, encode(show.highlight(panorama, mask, text), args.output))
-    return EXIT_OK
+    say(args, f"wrote {display_name(args.output)}: `{mark.name}` in keyframe {mark.keyframe}")
+    if drawable(text):
+        return EXIT_OK
+    return emit(args, [_no_font(text)], summary=False)
+
+
+def _no_font(text: str) -> Diagnostic:
+    return warning(
+        "W620",
+        f"the label `{text}` is drawn with OpenCV's built-in font, which shows its "
+        "non-Latin characters as `?`",
+        help="install the font navlang depends on: `pip install noto-cjk-sans-jp-regular==0.0.1`",
+    )

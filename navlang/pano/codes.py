@@ -103,6 +103,14 @@ CODES: dict[str, CodeDoc] = {
         "the nodes nearest a place and `navlang render --roadmap-only --ids` draws their ids.",
         "navlang landmark add dock --node 9999   # the pose graph's ids end at 1227",
     ),
+    "W620": CodeDoc(
+        "label font missing",
+        "`navlang landmark show` draws labels with Noto Sans CJK from the package "
+        "`noto-cjk-sans-jp-regular` (a dependency of navlang): Latin, Greek, Cyrillic, kana, "
+        "Han and Hangul. Without that package it falls back to OpenCV's built-in font, which "
+        "draws only Latin letters and shows the others as `?`.",
+        "navlang landmark show ロボット -o robot.png   # in an install without the font",
+    ),
     "W610": CodeDoc(
         "box clipped to the image",
         "Part of the box lies outside the camera image that sees the rest, and no other "

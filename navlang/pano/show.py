@@ -15,6 +15,7 @@ import numpy.typing as npt
 
 from navlang.pano import camera as cam
 from navlang.pano import sphere
+from navlang.pano.labels import label_font
 from navlang.world.model import Rig
 
 Mask = npt.NDArray[np.bool_]
@@ -22,6 +23,7 @@ Image = npt.NDArray[Any]
 Region = tuple[float, float, float, float]
 TINT = (0, 200, 255)  # BGR amber: stands out on indoor greys, walls and sky alike
 ALPHA = 0.45
+LABEL_SIZE = 40  # px of the label's font on a 2048-wide panorama (scaled with the width)
 
 
 def camera_region(rig: Rig, camera: int, bbox: Region, width: int) -> Mask:
@@ -72,14 +74,14 @@ def highlight(panorama: Image, mask: Mask, text: str) -> Image:
     out[mask] = np.rint(region * (1 - ALPHA) + tint * ALPHA).astype(np.uint8)
     contours, _ = cv2.findContours(mask.astype(np.uint8), cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
     cv2.drawContours(out, contours, -1, TINT, thickness=2)
-    scale = max(0.5, panorama.shape[1] / 2048)
-    thickness = max(1, round(2 * scale))
-    (tw, th), base = cv2.getTextSize(text, cv2.FONT_HERSHEY_SIMPLEX, scale, thickness)
+    font, _ = label_font()
+    size = max(14, round(LABEL_SIZE * panorama.shape[1] / 2048))
+    height, width = out.shape[:2]
+    # (x, y, w, h) of the inked box relative to the baseline origin; y is above it (< 0).
+    _, rise, tw, th = cv2.getTextSize((width, height), text, (0, 0), font, size)
     left, top = _label_anchor(mask)
-    left = max(0, min(left, panorama.shape[1] - tw - 4))
-    y = top - 6 if top - th - base - 6 >= 0 else top + th + 6
-    cv2.rectangle(out, (left, y - th - 4), (left + tw + 4, y + base), (0, 0, 0), thickness=-1)
-    cv2.putText(
-        out, text, (left + 2, y), cv2.FONT_HERSHEY_SIMPLEX, scale, TINT, thickness, cv2.LINE_AA
-    )
+    left = max(0, min(left, width - tw - 4))
+    y = top - 6 - (th + rise) if top - th - 6 >= 0 else top + 6 - rise
+    cv2.rectangle(out, (left, y + rise - 2), (left + tw + 4, y + rise + th + 2), (0, 0, 0), -1)
+    cv2.putText(out, text, (left + 2, y), TINT, font, size)
     return out
