@@ -28,7 +28,6 @@ COMMANDS = (
     "world",
     "render",
     "lsp",
-    "lsp",
     "studio",
 )
 
