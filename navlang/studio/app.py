@@ -51,6 +51,11 @@ def digest(data: bytes) -> str:
     return hashlib.sha256(data).hexdigest()
 
 
+def world_stamp(state: WorldState) -> str:
+    """Names the version of the world's files (sizes and modification times)."""
+    return digest(repr(state.stamp).encode("utf-8"))[:16]
+
+
 def _diagnostics(items: tuple[Diagnostic, ...] | list[Diagnostic]) -> list[dict[str, object]]:
     return [diagnostic_json(d) for d in items]
 
@@ -156,6 +161,7 @@ class Studio:
         with_images = looking.keyframes_with_images(state.config)
         payload = mapdata.map_payload(state.world, state.roadmap, with_images)
         payload["diagnostics"] = _diagnostics(state.diagnostics)
+        payload["stamp"] = world_stamp(state)
         return Response.of_json(payload)
 
     def map_image(self, request: Request) -> Response:
@@ -240,7 +246,10 @@ class Studio:
         self.engine.change(path, text, version)
         analysis = self.engine.analyse(path)
         assert analysis is not None  # just opened
-        return Response.of_json(analysis_payload(analysis, self.folder))
+        payload = analysis_payload(analysis, self.folder)
+        # The page reloads the map when the world's files changed since it drew it.
+        payload["world_stamp"] = world_stamp(self._state(loaded=False))
+        return Response.of_json(payload)
 
     def save(self, request: Request) -> Response:
         """Refuses (409) when the file on disk is not the one the page opened: `hash` is the

@@ -390,3 +390,21 @@ def test_the_path_carries_the_rings_of_what_it_avoids(client: Client) -> None:
     (ring,) = body["path"]["avoided"]
     assert ring["name"] == "sign" and ring["radius"] == 2.0
     assert ring["commands"] == ["3:1 avoid sign within 2 m (next move)"]
+
+
+def test_a_world_file_changed_on_disk_shows_in_the_next_analysis(
+    client: Client, world: Path
+) -> None:
+    stamp = client.json("GET", "/api/map")[1]["stamp"]
+    body = {"path": "mcs2.nav", "text": "start at door\n", "version": 20}
+    assert client.json("POST", "/api/analyse", body)[1]["world_stamp"] == stamp
+    landmarks = world / "landmarks.yaml"
+    text = landmarks.read_text(encoding="utf-8")
+    landmarks.write_text(text + "  lobby:\n    node: 3\n", encoding="utf-8")
+    try:
+        body = {"path": "mcs2.nav", "text": "start at lobby\n", "version": 21}
+        status, reply = client.json("POST", "/api/analyse", body)
+        assert status == 200 and reply["errors"] == 0 and reply["world_stamp"] != stamp
+        assert "lobby" in {m["name"] for m in client.json("GET", "/api/map")[1]["landmarks"]}
+    finally:
+        landmarks.write_text(text, encoding="utf-8")

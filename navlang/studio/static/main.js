@@ -7,7 +7,7 @@
   const status = $("status");
   const timings = window.studioTimings = [];
   window.studioVersion = () => version;
-  let program = null, hash = null, version = 0, lastAnalysis = null, session = null;
+  let program = null, hash = null, version = 0, session = null, worldStamp = null;
 
   function say(text, kind) { status.textContent = text; status.className = kind || ""; }
 
@@ -71,7 +71,11 @@
     if (mark) performance.mark("edit-" + v);
     const result = await api.post("/api/analyse", { path: program, text, version: v });
     if (v !== version || result.superseded) return null;
-    lastAnalysis = result;
+    if (worldStamp !== null && result.world_stamp !== worldStamp) {
+      // The world's files changed on disk (a landmark added elsewhere): draw them anew.
+      worldStamp = result.world_stamp;
+      loadWorld().catch(e => say(e.message, "error"));
+    }
     showDiagnostics(result.diagnostics);
     // A program with errors keeps the last good path on the map until it compiles again.
     if (result.path || result.errors === 0) {
@@ -102,6 +106,7 @@
 
   async function loadWorld(pending) {
     const payload = await (pending || api.get("/api/map"));
+    worldStamp = payload.stamp;
     await map.load(payload, api.imageUrl("/api/map.png"));
     const select = $("palette-landmark");
     select.replaceChildren();
