@@ -316,18 +316,25 @@ class _Reader:
             ("R", _matrix3, "a 3x3 list of numbers"),
             ("t", _vector3, "a list of 3 numbers"),
         ]
+        name = f"`{ident}`" if _is_int(ident) else str(index)
         for key, check, shape in checks:
-            value = keypose.get(key)
-            if not check(value):
-                name = f"`{ident}`" if _is_int(ident) else str(index)
-                self.problem(
-                    "E317", f"`{key}` of keypose {name} must be {shape}", self.at(keypose, key)
-                )
-                ok = False
-            elif not np.isfinite(np.asarray(value, dtype=np.float64)).all():
-                self.problem("E312", f"`{key}` of keypose `{ident}` is not finite", value)
-                ok = False
+            ok = self._shaped(keypose, name, key, check, shape) and ok
         return (int(ident), None, (keypose["R"], keypose["t"])) if ok else None
+
+    def _shaped(
+        self, keypose: dict[str, Any], name: str, key: str, check: Callable[[Any], bool], shape: str
+    ) -> bool:
+        """Whether `keypose[key]` has the shape `check` wants and finite numbers (else say so)."""
+        value = keypose.get(key)
+        if not check(value):
+            self.problem(
+                "E317", f"`{key}` of keypose {name} must be {shape}", self.at(keypose, key)
+            )
+            return False
+        if not np.isfinite(np.asarray(value, dtype=np.float64)).all():
+            self.problem("E312", f"`{key}` of keypose {name} is not finite", value)
+            return False
+        return True
 
     def _placed(
         self, keypose: dict[str, Any], index: int, ident: Any, ok: bool
@@ -362,17 +369,11 @@ class _Reader:
         for key, check, shape in shapes:
             if key not in keypose:
                 continue
-            value = keypose[key]
-            if not check(value):
-                self.problem(
-                    "E317", f"`{key}` of keypose {name} must be {shape}", self.at(keypose, key)
-                )
+            if not self._shaped(keypose, name, key, check, shape):
                 ok = False
-            elif not np.isfinite(np.asarray(value, dtype=np.float64)).all():
-                self.problem("E312", f"`{key}` of keypose {name} is not finite", value)
-                ok = False
-            elif key == "quaternion" and abs(float(np.linalg.norm(value)) - 1.0) > UNIT_TOLERANCE:
-                length = float(np.linalg.norm(value))
+                continue
+            length = float(np.linalg.norm(keypose[key]))
+            if key == "quaternion" and abs(length - 1.0) > UNIT_TOLERANCE:
                 self.problem(
                     "E315",
                     f"keypose {name} has a quaternion of length {length:.6g}, not 1",
