@@ -106,12 +106,12 @@ def pytest_collection_modifyitems(
 def _compiler(config: pytest.Config) -> GoldenCompiler:
     """One compiler per process (per xdist worker): it keeps each world loaded."""
     if _COMPILER not in config.stash:
+        from navlang.cachedir import DEFAULT_MAX_MB, CacheFolder
         from navlang.goldens.outputs import GoldenCompiler
-        from navlang.roadmap.store import DEFAULT_MAX_MB, RoadmapCache
 
         folder = config.getoption("navlang_cache_dir") or os.environ.get(CACHE_ENV)
         max_mb = config.getoption("navlang_cache_max_mb") or DEFAULT_MAX_MB
-        cache = RoadmapCache(Path(folder), max_mb * 1024 * 1024) if folder else None
+        cache = CacheFolder(Path(folder), max_mb * 1024 * 1024) if folder else None
         config.stash[_COMPILER] = GoldenCompiler(cache=cache)
     return config.stash[_COMPILER]
 

@@ -30,8 +30,8 @@ from navlang.diagnostics import Diagnostic, DiagnosticError, error
 from navlang.files import write_atomic
 
 if TYPE_CHECKING:
+    from navlang.cachedir import CacheFolder
     from navlang.roadmap.model import Roadmap
-    from navlang.roadmap.store import RoadmapCache
     from navlang.world.model import World
 
 EXPORT_SUFFIXES = (".geojson", ".dot", ".nav_graph.yaml")
@@ -90,9 +90,10 @@ def run(args: argparse.Namespace) -> int:
 
     diagnostics: list[Diagnostic] = []
     try:
-        world = load_world(load_config(world_file))
+        cache = cache_option(args)
+        world = load_world(load_config(world_file), cache)
         diagnostics.extend(world.warnings)
-        roadmap = roadmap_for(world, cache_option(args), Progress(sys.stderr))
+        roadmap = roadmap_for(world, cache, Progress(sys.stderr))
     except DiagnosticError as exc:
         return max(emit(args, [*diagnostics, *exc.diagnostics]), EXIT_INPUT)
 
@@ -125,7 +126,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def roadmap_for(
-    world: World, cache: RoadmapCache | None, progress: Progress | None = None
+    world: World, cache: CacheFolder | None, progress: Progress | None = None
 ) -> Roadmap:
     """The world's roadmap: from the cache folder when it holds the entry for exactly these
     inputs, else built (and then stored there); see `navlang.roadmap.store`."""
@@ -169,7 +170,7 @@ def _export_text(roadmap: Any, world: World, export: Path) -> str:
 
 def add_cache_options(parser: argparse.ArgumentParser) -> None:
     """`--cache-dir` and `--cache-max-mb`, on every command that builds roadmaps."""
-    from navlang.roadmap.store import DEFAULT_MAX_MB
+    from navlang.cachedir import DEFAULT_MAX_MB
 
     parser.add_argument(
         "--cache-dir",
@@ -188,12 +189,12 @@ def add_cache_options(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def cache_option(args: argparse.Namespace) -> RoadmapCache | None:
-    from navlang.roadmap.store import RoadmapCache
+def cache_option(args: argparse.Namespace) -> CacheFolder | None:
+    from navlang.cachedir import CacheFolder
 
     if not args.cache_dir:
         return None
-    return RoadmapCache(Path(args.cache_dir), args.cache_max_mb * 1024 * 1024)
+    return CacheFolder(Path(args.cache_dir), args.cache_max_mb * 1024 * 1024)
 
 
 class Progress:

@@ -21,7 +21,7 @@ from navlang.report import Sources, render, summary_line
 from navlang.source import SourceFile
 
 if TYPE_CHECKING:
-    from navlang.roadmap.store import RoadmapCache
+    from navlang.cachedir import CacheFolder
     from navlang.workspace.engine import Workspace
 
 
@@ -42,7 +42,7 @@ class GoldenCompiler:
         *,
         max_steps: int = 100_000,
         max_waypoints: int = 100_000,
-        cache: RoadmapCache | None = None,
+        cache: CacheFolder | None = None,
     ) -> None:
         from navlang.workspace.engine import Workspace
 

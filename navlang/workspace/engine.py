@@ -21,10 +21,10 @@ from navlang.workspace.worlds import WorldState, load_parts, read_world
 from navlang.world.discover import FILENAME, find_world
 
 if TYPE_CHECKING:
+    from navlang.cachedir import CacheFolder
     from navlang.compile.path import CompiledPath
     from navlang.lang.ast import Program
     from navlang.lang.motion import MotionGraph
-    from navlang.roadmap.store import RoadmapCache
     from navlang.source import SourceFile
 
 BUDGET = 100_000
@@ -78,7 +78,7 @@ class Workspace:
         *,
         max_steps: int = BUDGET,
         max_waypoints: int = BUDGET,
-        roadmap_cache: RoadmapCache | None = None,
+        roadmap_cache: CacheFolder | None = None,
     ) -> None:
         self.world_override = _world_file(world) if world is not None else None
         self.roadmap_cache = roadmap_cache

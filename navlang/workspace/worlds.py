@@ -13,9 +13,9 @@ from typing import TYPE_CHECKING
 from navlang.diagnostics import Diagnostic, DiagnosticError
 
 if TYPE_CHECKING:
+    from navlang.cachedir import CacheFolder
     from navlang.lang.names import LandmarkTable
     from navlang.roadmap.model import Roadmap
-    from navlang.roadmap.store import RoadmapCache
     from navlang.world.model import World
     from navlang.world.settings import WorldConfig
 
@@ -93,9 +93,10 @@ def read_world(path: Path) -> WorldState:
     return state
 
 
-def load_parts(state: WorldState, cache: RoadmapCache | None = None) -> None:
+def load_parts(state: WorldState, cache: CacheFolder | None = None) -> None:
     """Pose graph, map and roadmap, once: only when a program of this world is compiled. The
-    roadmap comes from `cache` when it holds this world's (`navlang.roadmap.store`)."""
+    pose graph and the roadmap come from `cache` when it holds this world's
+    (`navlang.cachedir`)."""
     if state.loaded or state.config is None:
         return
     from navlang.roadmap.store import cached_roadmap
@@ -103,7 +104,7 @@ def load_parts(state: WorldState, cache: RoadmapCache | None = None) -> None:
 
     state.loaded = True
     try:
-        state.world = load_world(state.config)
+        state.world = load_world(state.config, cache)
         state.diagnostics.extend(state.world.warnings)
         state.roadmap = cached_roadmap(state.world, cache)
     except DiagnosticError as exc:

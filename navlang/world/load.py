@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from navlang.cachedir import CacheFolder
 from navlang.diagnostics import Diagnostic, DiagnosticError, Sink, error, warning
 from navlang.world.config import load_config
 from navlang.world.files import display_name
@@ -43,14 +44,16 @@ def load_world_file(path: Path) -> World:
     return load_world(load_config(path))
 
 
-def load_world(config: WorldConfig) -> World:
-    """Load and check everything `config` names; raises `DiagnosticError` with every problem."""
+def load_world(config: WorldConfig, cache: CacheFolder | None = None) -> World:
+    """Load and check everything `config` names; raises `DiagnosticError` with every problem.
+    With `cache`, the pose graph comes from that folder when it holds this file's
+    (`navlang.world.graph_cache`)."""
     key = _cache_key(config)
     cached = _CACHE.get(key)
     if cached is not None:
         _CACHE.move_to_end(key)
         return cached
-    world = _load(config)
+    world = _load(config, cache)
     _CACHE[key] = world
     while len(_CACHE) > CACHE_SIZE:
         _CACHE.popitem(last=False)
@@ -76,10 +79,10 @@ def _cache_key(config: WorldConfig) -> tuple[Any, ...]:
     return (tuple(stamps), tuple(settings))
 
 
-def _load(config: WorldConfig) -> World:
+def _load(config: WorldConfig, cache: CacheFolder | None = None) -> World:
     sink = Sink(limit=10_000)
     warnings: list[Diagnostic] = []
-    posegraph = _attempt(sink, lambda: _read_posegraph(config))
+    posegraph = _attempt(sink, lambda: _read_posegraph(config, cache))
     grid_map = _attempt(sink, lambda: _read_map(config)) if config.map else None
     landmark_file = (
         _attempt(sink, lambda: read_landmark_file(config.landmarks)) if config.landmarks else None
@@ -121,10 +124,14 @@ def _attempt(sink: Sink, read: Any) -> Any:
         return None
 
 
-def _read_posegraph(config: WorldConfig) -> PoseGraph:
+def _read_posegraph(config: WorldConfig, cache: CacheFolder | None) -> PoseGraph:
     from navlang.world.posegraph import read_posegraph
 
-    return read_posegraph(config.posegraph, config.posegraph_format)
+    if cache is None:
+        return read_posegraph(config.posegraph, config.posegraph_format)
+    from navlang.world.graph_cache import cached_posegraph
+
+    return cached_posegraph(config.posegraph, config.posegraph_format, cache, read_posegraph)
 
 
 def _read_map(config: WorldConfig) -> OccupancyMap:

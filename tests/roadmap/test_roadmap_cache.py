@@ -9,9 +9,10 @@ import pytest
 from test_roadmap_cli import make_world
 
 import navlang.roadmap.build as build_module
+from navlang.cachedir import CacheFolder
 from navlang.cli import main
 from navlang.roadmap.cache import cache_key, decode, encode
-from navlang.roadmap.store import RoadmapCache, cached_roadmap
+from navlang.roadmap.store import cached_roadmap
 from navlang.world.load import load_world_file
 
 ARRAYS = ("ids", "positions", "indptr", "indices", "weights", "kinds")
@@ -27,7 +28,7 @@ def world(tmp_path):
 
 
 def test_round_trip_and_hit(world, tmp_path, monkeypatch) -> None:
-    cache = RoadmapCache(tmp_path / "cache")
+    cache = CacheFolder(tmp_path / "cache")
     built = cached_roadmap(world, cache)
     assert len(list(cache.folder.iterdir())) == 1
 
@@ -103,4 +104,5 @@ def test_cli_cache_gives_the_same_report(tmp_path, capsys) -> None:
     graph.write_text(graph.read_text().replace("VERTEX_SE2 20 9.0 9.0", "VERTEX_SE2 20 0.3 0.6"))
     assert main(["roadmap", "--world", str(world), "--cache-dir", str(cache)]) == 0
     assert capsys.readouterr().out != first
-    assert len(list(cache.iterdir())) == 2
+    names = sorted(p.name.split("-")[0] for p in cache.iterdir())
+    assert names == ["posegraph", "posegraph", "roadmap", "roadmap"]

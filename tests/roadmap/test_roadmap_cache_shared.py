@@ -11,14 +11,15 @@ from pathlib import Path
 
 from test_roadmap_cli import make_world
 
+from navlang.cachedir import CacheFolder, evict
 from navlang.roadmap.build import build_roadmap
 from navlang.roadmap.cache import cache_key, encode
-from navlang.roadmap.store import PREFIX, RoadmapCache, cached_roadmap, evict
+from navlang.roadmap.store import cached_roadmap
 from navlang.world.load import load_world_file
 
 
 def entries(folder: Path) -> list[Path]:
-    return sorted(p for p in folder.iterdir() if p.name.startswith(PREFIX))
+    return sorted(p for p in folder.iterdir() if p.name.startswith("roadmap-"))
 
 
 def test_eviction_removes_the_least_recently_used(tmp_path: Path) -> None:
@@ -26,20 +27,20 @@ def test_eviction_removes_the_least_recently_used(tmp_path: Path) -> None:
     folder.mkdir()
     now = time.time()
     for age, name in enumerate(["c", "b", "a"]):  # a is the oldest use
-        entry = folder / f"{PREFIX}{name}.npz"
+        entry = folder / f"roadmap-{name}.npz"
         entry.write_bytes(b"x" * 100)
         os.utime(entry, (now - 100 * age, now - 100 * age))
     (folder / "other.txt").write_bytes(b"y" * 1000)  # not an entry: never counted or removed
     evict(folder, 250)
-    assert [p.name for p in entries(folder)] == [f"{PREFIX}b.npz", f"{PREFIX}c.npz"]
-    evict(folder, 100, keep=folder / f"{PREFIX}b.npz")
-    assert [p.name for p in entries(folder)] == [f"{PREFIX}b.npz"]
+    assert [p.name for p in entries(folder)] == ["roadmap-b.npz", "roadmap-c.npz"]
+    evict(folder, 100, keep=folder / "roadmap-b.npz")
+    assert [p.name for p in entries(folder)] == ["roadmap-b.npz"]
     assert (folder / "other.txt").exists()
 
 
 def test_a_hit_is_a_use(tmp_path: Path) -> None:
     world = load_world_file(make_world(tmp_path / "w"))
-    cache = RoadmapCache(tmp_path / "cache")
+    cache = CacheFolder(tmp_path / "cache")
     cached_roadmap(world, cache)
     (entry,) = entries(cache.folder)
     os.utime(entry, (0, 0))
@@ -48,23 +49,24 @@ def test_a_hit_is_a_use(tmp_path: Path) -> None:
 
 
 def test_the_bound_holds_after_a_store(tmp_path: Path) -> None:
-    cache = RoadmapCache(tmp_path / "cache", max_bytes=1024 * 1024)
+    cache = CacheFolder(tmp_path / "cache", max_bytes=1024 * 1024)
     cache.folder.mkdir()
-    stale = cache.folder / f"{PREFIX}old.npz"
+    stale = cache.folder / "roadmap-old.npz"
     stale.write_bytes(b"x" * (1024 * 1024))
     os.utime(stale, (0, 0))
     world = load_world_file(make_world(tmp_path / "w"))
     cached_roadmap(world, cache)
-    assert [p.name for p in entries(cache.folder)] == [f"{PREFIX}{cache_key(world)}.npz"]
+    assert [p.name for p in entries(cache.folder)] == [f"roadmap-{cache_key(world)}.npz"]
 
 
 RACER = """
 import sys
 from pathlib import Path
-from navlang.roadmap.store import RoadmapCache, cached_roadmap
+from navlang.cachedir import CacheFolder
+from navlang.roadmap.store import cached_roadmap
 from navlang.world.load import load_world_file
 worlds = [load_world_file(Path(p)) for p in sys.argv[3:]]
-cache = RoadmapCache(Path(sys.argv[1]), max_bytes=int(sys.argv[2]))
+cache = CacheFolder(Path(sys.argv[1]), max_bytes=int(sys.argv[2]))
 out = []
 for round in range(6):
     for world in worlds:

@@ -1,0 +1,93 @@
+"""A cache folder shared by processes, pytest-xdist workers and CI jobs (`--cache-dir`).
+
+It holds `<kind>-<key>.npz` entries (the pose graphs of `navlang.world.graph_cache` and the
+roadmaps of `navlang.roadmap.store`), each keyed by the content of its inputs and navlang's code,
+so an entry is never stale. Concurrent writers are safe: an entry is written to a temporary file
+in the folder and renamed over its name, so a reader sees a whole entry or none, and readers
+check each entry's own digest, so even a file damaged another way is only a miss. The folder is
+bounded: after each store, least-recently-used entries (a hit refreshes an entry's modification
+time) are removed until the entries fit `max_bytes`. Best effort throughout: a folder that
+cannot be read or written only means the work is done again. Stdlib only.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+from navlang.files import ReadError, WriteError, read_regular, write_atomic
+
+DEFAULT_MAX_MB = 1024
+SUFFIX = ".npz"
+# An entry is a few arrays per node and edge; past this it cannot be one of ours.
+ENTRY_LIMIT = 2**31
+
+
+@dataclass(frozen=True)
+class CacheFolder:
+    """A cache folder and the most its entries may take."""
+
+    folder: Path
+    max_bytes: int = DEFAULT_MAX_MB * 1024 * 1024
+
+    def entry(self, kind: str, key: str) -> Path:
+        return self.folder / f"{kind}-{key}{SUFFIX}"
+
+
+def read_entry(path: Path) -> bytes | None:
+    """The entry's bytes, or None when there is none. Regular files only: a FIFO or device
+    placed at the name must not hang the run."""
+    try:
+        return read_regular(path, ENTRY_LIMIT)
+    except ReadError:
+        return None
+
+
+def mark_used(path: Path) -> None:
+    """Record a hit: the modification time is the entry's last use, which eviction goes by."""
+    with contextlib.suppress(OSError):
+        os.utime(path)
+
+
+def store_entry(cache: CacheFolder, path: Path, data: bytes) -> None:
+    """Write the entry and bring the folder back under its bound; failures are ignored."""
+    with contextlib.suppress(WriteError):
+        write_atomic(path, data)
+        evict(cache.folder, cache.max_bytes, keep=path)
+
+
+def evict(folder: Path, max_bytes: int, keep: Path | None = None) -> None:
+    """Remove least-recently-used entries until the folder's entries fit `max_bytes`; `keep`,
+    the entry just stored, stays. Other processes may remove the same files at the same time:
+    a file already gone is no error. (Temporary files of writers that died are removed by
+    `write_atomic`.)"""
+    entries: list[tuple[int, str, int, Path]] = []
+    try:
+        names = list(folder.iterdir())
+    except OSError:
+        return
+    for path in names:
+        if not _is_entry(path.name) or path == keep:
+            continue
+        try:
+            info = path.stat()
+        except OSError:
+            continue
+        entries.append((info.st_mtime_ns, path.name, info.st_size, path))
+    total = sum(size for _, _, size, _ in entries)
+    if keep is not None:
+        with contextlib.suppress(OSError):
+            total += keep.stat().st_size
+    for _, _, size, path in sorted(entries):
+        if total <= max_bytes:
+            break
+        with contextlib.suppress(OSError):
+            path.unlink()
+        total -= size
+
+
+def _is_entry(name: str) -> bool:
+    kind, dash, rest = name.partition("-")
+    return bool(dash) and kind.isalpha() and name.endswith(SUFFIX) and len(rest) > len(SUFFIX)
