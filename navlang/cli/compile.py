@@ -19,6 +19,8 @@ from navlang.cli.common import (
     add_common,
     claim_stdout,
     emit,
+    existing_path,
+    output_file,
     say,
 )
 from navlang.cli.worlds import add_world_option, world_argument, world_near
@@ -198,6 +200,8 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError("give -o/--output or --out-dir, not both")
     if args.output == "-":
         claim_stdout(args, "the path file", "write it to a file with -o FILE")
+    elif args.output:
+        output_file(args.output)
     targets = [
         _output(args, program, base, SUFFIXES[args.path_format]) for program, _, base in jobs
     ]

@@ -90,6 +90,9 @@ def test_max_waypoints(tree: Path, capsys) -> None:  # type: ignore[no-untyped-d
 
 def test_output_options(tree: Path, capsys) -> None:  # type: ignore[no-untyped-def]
     program = "world/programs/tour.nav"
+    assert main(["compile", program, "-o", "elsewhere/t.json"]) == 2  # -o creates no folders
+    assert "does not exist" in capsys.readouterr().err and not (tree / "elsewhere").exists()
+    (tree / "elsewhere").mkdir()
     assert main(["compile", program, "-o", "elsewhere/t.json"]) == 0
     data = json.loads((tree / "elsewhere" / "t.json").read_text(encoding="utf-8"))
     assert data["program"] == "../world/programs/tour.nav"
