@@ -12,6 +12,7 @@ from typing import Any
 
 from navlang.diagnostics import Diagnostic, DiagnosticError, error
 from navlang.files import write_atomic
+from navlang.names import normal_name
 from navlang.pano import boxes
 from navlang.pano.images import encode
 from navlang.pano.keyframe import Keyframe, open_keyframe
@@ -114,7 +115,7 @@ def declare(
             ]
         )
     entry, crop, warnings = locate(open_keyframe(config, keyframe_id))
-    old = world.landmarks.get(name) if replace else None
+    old = world.landmarks.get(normal_name(name)) if replace else None
     old_thumbnail = old.thumbnail if old is not None else None
     relative = f"thumbnails/{thumbnail_name(name, _file_name(old_thumbnail))}"
     entry["thumbnail"] = relative
