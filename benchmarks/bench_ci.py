@@ -1,0 +1,193 @@
+"""Golden tests at CI scale: the pytest plugin on pytest-xdist, CI shards and the shared cache.
+
+    python benchmarks/bench_ci.py             # 8 worlds of 1e4 nodes, 400 programs (issue 17)
+    python benchmarks/bench_ci.py --smoke     # 2 worlds of 1e3 nodes, 16 programs, not judged
+
+The worlds are generated into a temporary folder (benchmarks/worlds.py, seeds 0..7), each with
+an even share of the programs (bench_compile's generator: three searches, a plain and a scoped
+avoid), and `navlang test --bless` writes their expected files. Then, every run a fresh
+`python -m pytest --navlang` process (wall time, median of --repeat):
+  * `-n 0` (serial) against `-n 2 --dist loadgroup` (pytest-xdist): >= 1.7x faster;
+  * `--navlang-shard K/4` for K = 1..4, one after another: each <= 35 % of the serial time;
+  * the world-loading part (`load_world` + the roadmap, every world, in this process) with an
+    empty cache folder against the same folder filled by that run: >= 3x faster warm; the
+    whole `pytest --navlang --navlang-cache-dir` run cold and warm is reported too.
+Two cores are assumed (the targets are set for them); the machine's load average is printed with
+the table, since other work on the machine distorts every ratio. Exit 1 when a judged target
+fails.
+"""
+
+from __future__ import annotations
+
+import argparse
+import gc
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from bench_compile import many_programs
+from worlds import random_walk_world, write_world
+
+from navlang.cachedir import CacheFolder
+
+CLI = "import sys; from navlang.cli import main; sys.exit(main(sys.argv[1:]))"
+
+
+def make_fleet(root: Path, worlds: int, nodes: int, programs: int) -> Path:
+    """`root/fleet/worldI/` with its programs and their expected files; returns the fleet."""
+    fleet = root / "fleet"
+    rng = np.random.default_rng(0)
+    for i in range(worlds):
+        folder = fleet / f"world{i}"
+        write_world(folder, random_walk_world(nodes, seed=i))
+        share = programs // worlds + (1 if i < programs % worlds else 0)
+        (folder / "programs").mkdir()
+        for j, text in enumerate(many_programs(share, rng)):
+            (folder / "programs" / f"p{j:03d}.nav").write_text(text, encoding="utf-8")
+    done = subprocess.run(
+        [sys.executable, "-c", CLI, "test", "--bless", str(fleet)],
+        capture_output=True,
+        text=True,
+        env=_env(),
+    )
+    if done.returncode != 0:
+        raise SystemExit(f"navlang test --bless failed:\n{done.stdout}{done.stderr}")
+    return fleet
+
+
+def _env() -> dict[str, str]:
+    # No cache unless a run asks for one; no hash-seed effects on timing.
+    return {
+        **os.environ,
+        "NAVLANG_CACHE_DIR": "",
+        "PYTHONHASHSEED": "0",
+        "PYTEST_DISABLE_PLUGIN_AUTOLOAD": "1",
+    }
+
+
+def pytest_seconds(root: Path, *args: str) -> float:
+    """Wall time of one `python -m pytest --navlang ARGS fleet` process, which must pass."""
+    # Only the plugins the run uses: the development environment's others (hypothesis, the
+    # language server's test client) would add their start-up to every process, which a CI
+    # job of a project using navlang does not pay.
+    plugins = ["-p", "navlang.pytest_plugin", "-p", "xdist.plugin", "-p", "no:cacheprovider"]
+    command = [sys.executable, "-m", "pytest", "-q", *plugins, "--navlang"]
+    start = time.perf_counter()
+    done = subprocess.run(
+        [*command, *args, "fleet"], cwd=root, capture_output=True, text=True, env=_env()
+    )
+    elapsed = time.perf_counter() - start
+    if done.returncode != 0:
+        raise SystemExit(f"pytest {' '.join(args)} failed:\n{done.stdout[-3000:]}{done.stderr}")
+    return elapsed
+
+
+def median(run: Callable[[], float], repeat: int) -> float:
+    return statistics.median(run() for _ in range(repeat))
+
+
+def loading_seconds(fleet: Path, cache: CacheFolder) -> float:
+    """`load_world` and the roadmap of every world of the fleet, in this process, through
+    `cache` (the per-process world memo cleared, so every world is really loaded)."""
+    import navlang.world.load as world_load
+    from navlang.roadmap.store import cached_roadmap
+    from navlang.world.config import load_config
+
+    world_load._CACHE.clear()
+    gc.collect()
+    start = time.perf_counter()
+    for toml in sorted(fleet.glob("*/world.toml")):
+        world = world_load.load_world(load_config(toml), cache)
+        cached_roadmap(world, cache)
+    world_load._CACHE.clear()
+    return time.perf_counter() - start
+
+
+def row(name: str, ours: float, base: float, target: str, ok: bool | None) -> str:
+    verdict = "info" if ok is None else ("PASS" if ok else "FAIL")
+    return f"{name:<46} {ours:>9.2f} s {base:>9.2f} s {base / ours:>7.2f}x  {target:<9} {verdict}"
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--worlds", type=int, default=8)
+    parser.add_argument("--nodes", type=float, default=1e4)
+    parser.add_argument("--programs", type=int, default=400)
+    parser.add_argument("--repeat", type=int, default=1)
+    parser.add_argument("--smoke", action="store_true", help="a small fleet, nothing judged")
+    args = parser.parse_args()
+    if args.smoke:
+        args.worlds, args.nodes, args.programs = 2, 1e3, 16
+    judged = not args.smoke
+    with tempfile.TemporaryDirectory() as tmp:
+        root = Path(tmp)
+        fleet = make_fleet(root, args.worlds, int(args.nodes), args.programs)
+        print(
+            f"{args.programs} programs over {args.worlds} worlds of {int(args.nodes)} nodes; "
+            f"{os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f} at the start"
+        )
+        serial = median(lambda: pytest_seconds(root, "-n", "0"), args.repeat)
+        parallel = median(
+            lambda: pytest_seconds(root, "-n", "2", "--dist", "loadgroup"), args.repeat
+        )
+        shards = [
+            median(lambda k=k: pytest_seconds(root, "--navlang-shard", f"{k}/4"), args.repeat)
+            for k in range(1, 5)
+        ]
+        cold_cache = CacheFolder(root / "cache")
+        cold = loading_seconds(fleet, cold_cache)
+        warm = median(lambda: loading_seconds(fleet, cold_cache), max(args.repeat, 3))
+        shutil.rmtree(cold_cache.folder)
+        flag = f"--navlang-cache-dir={root / 'cache'}"
+        run_cold = pytest_seconds(root, flag)
+        run_warm = median(lambda: pytest_seconds(root, flag), args.repeat)
+
+        lines = [
+            f"{'measurement':<46} {'ours':>11} {'baseline':>11} {'speed-up':>8}  target",
+            row(
+                "pytest -n 2 --dist loadgroup vs -n 0",
+                parallel,
+                serial,
+                ">= 1.7x",
+                parallel * 1.7 <= serial if judged else None,
+            ),
+        ]
+        for k, seconds in enumerate(shards, 1):
+            lines.append(
+                row(
+                    f"shard {k}/4 vs the serial run",
+                    seconds,
+                    serial,
+                    "<= 35 %",
+                    seconds <= 0.35 * serial if judged else None,
+                )
+                + f"  ({seconds / serial:.0%})"
+            )
+        lines += [
+            row(
+                "world loading: warm cache vs cold",
+                warm,
+                cold,
+                ">= 3x",
+                warm * 3 <= cold if judged else None,
+            ),
+            row("pytest --navlang-cache-dir: warm vs cold", run_warm, run_cold, "", None),
+        ]
+    print("\n".join(lines))
+    print(f"load average {os.getloadavg()[0]:.2f} at the end")
+    failed = any(line.endswith("FAIL") or " FAIL " in line for line in lines)
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
