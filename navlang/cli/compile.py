@@ -128,10 +128,12 @@ class Session:
         """`path_format` is the file format the path is for: a 2-D one needs the map plane."""
         from navlang.compile.execute import execute
         from navlang.compile.formats import format_diagnostics
+        from navlang.compile.walls import wall_warnings
         from navlang.lang.graph_json import load_graph
         from navlang.lang.graph_source import graph_source
         from navlang.lang.pipeline import front_end
         from navlang.lang.reader import read_source
+        from navlang.roadmap.crossings import pose_graph_crossings
 
         found: list[Diagnostic] = []
         graph: MotionGraph | None
@@ -184,6 +186,9 @@ class Session:
             max_waypoints=self.max_waypoints,
         )
         needs = format_diagnostics(entry.world, path_format)
+        if ran.path is not None:
+            crossings = pose_graph_crossings(entry.world)
+            needs += wall_warnings(ran.path, graph, crossings)
         diagnostics = [*found, *entry.diagnostics, *ran.diagnostics, *needs]
         if any(d.severity is Severity.ERROR for d in needs):
             return Outcome(None, diagnostics, entry.path, graph)

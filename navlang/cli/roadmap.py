@@ -148,12 +148,20 @@ def _display(path: Path) -> str:
 
 
 def _export_text(roadmap: Any, world: World, export: Path) -> str:
+    from navlang.roadmap.crossings import pose_graph_crossings
     from navlang.roadmap.export import DOT_MAX_NODES, dot, nav2_geojson, too_big_for_dot
+    from navlang.roadmap.report import collision_check_state
     from navlang.world.plane import require_map_plane
 
     if export.suffix.lower() == ".geojson":
         require_map_plane(world, "the route graph export (`--export FILE.geojson`)")
-        return nav2_geojson(roadmap, world.config.frame)
+        return nav2_geojson(
+            roadmap,
+            world.config.frame,
+            landmarks=landmarks_by_vertex(world),
+            crossings=pose_graph_crossings(world),
+            checked=collision_check_state(world) == "on",
+        )
     if export.name.lower().endswith(".nav_graph.yaml"):
         from navlang.roadmap.rmf import nav_graph_yaml, place_names
 
@@ -195,6 +203,14 @@ def cache_option(args: argparse.Namespace) -> CacheFolder | None:
     if not args.cache_dir:
         return None
     return CacheFolder(Path(args.cache_dir), args.cache_max_mb * 1024 * 1024)
+
+
+def landmarks_by_vertex(world: World) -> dict[int, list[str]]:
+    """The landmarks on each vertex id, in landmark-file order, spelled as the file does."""
+    found: dict[int, list[str]] = {}
+    for landmark in world.landmarks.values():
+        found.setdefault(landmark.node, []).append(landmark.name)
+    return found
 
 
 class Progress:

@@ -115,6 +115,17 @@ CODES: dict[str, CodeDoc] = {
         "`map_from_world` into the map frame to make the warning go away.",
         '[world]\nframe = "odom"',
     ),
+    "W521": CodeDoc(
+        "the path drives through an obstacle",
+        "A step of the path follows a pose-graph edge whose straight line crosses blocked "
+        "cells of the map. The roadmap keeps pose-graph edges through obstacles, because the "
+        "robot drove them, but many of them usually mean the pose graph and the map are not "
+        "aligned (or the map changed since), and the path then drives through a wall. The "
+        "warning names the statement, the edge's vertex ids, the first blocked cell and how "
+        "many cells it crosses. Set `drop_pose_edges_through_obstacles = true` in "
+        "`[roadmap]` to plan around such edges instead.",
+        "start at desk\ngo to door   # over edge 1 - 2, which the map shows through a wall",
+    ),
     "W501": CodeDoc(
         "the robot is already at the landmark",
         "A `go to L` or `stop at L` runs while the robot stands on L's node: the segment "

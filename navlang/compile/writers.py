@@ -149,7 +149,10 @@ def write_csv(path: CompiledPath, ctx: WriteContext) -> str:
 
 def write_geojson(path: CompiledPath, ctx: WriteContext) -> str:
     """The path as a LineString and each landmark waypoint as a Point. Coordinates are x, y in
-    metres in the map frame (as Nav2's route graphs use them), not longitude/latitude."""
+    metres in the map plane (as Nav2's route graphs use them), not longitude/latitude; the
+    `crs` member is the one Nav2's sample graphs carry (`navlang.world.plane.GEOJSON_CRS`)."""
+    from navlang.world.plane import GEOJSON_CRS
+
     line = [[num(w.position[0]), num(w.position[1])] for w in path.waypoints]
     features: list[object] = [
         {
@@ -176,6 +179,7 @@ def write_geojson(path: CompiledPath, ctx: WriteContext) -> str:
     head = [
         ("type", "FeatureCollection"),
         ("name", ctx.program),
+        ("crs", GEOJSON_CRS),
         (
             "navlang",
             {
@@ -257,14 +261,20 @@ def orientations(path: CompiledPath) -> list[Quaternion]:
 
 def write_nav2_yaml(path: CompiledPath, ctx: WriteContext) -> str:
     """The RViz Nav2 panel's waypoints file (`waypoints: {waypointN: {pose, orientation}}`,
-    orientation as [w, x, y, z]) facing the next waypoint."""
+    orientation as [w, x, y, z]) facing the next waypoint. Numbers are written so YAML 1.1
+    readers take them for floats; the header names the frame, which the panel ignores."""
+    from navlang.compile.yamltext import comment_text, yaml_float
+
+    frame = comment_text(path.frame)
+    offset = "" if path.frame == "map" else f", so they are off by the `map` <- `{frame}` transform"
     out = [
-        f"# navlang path of {ctx.program} (world {ctx.world}), frame `{path.frame}`, metres",
+        f"# navlang path of {comment_text(ctx.program)} (world {comment_text(ctx.world)}), metres",
+        f"# poses in the `{frame}` frame; the RViz Nav2 panel reads every pose in `map`{offset}",
         "waypoints:",
     ]
     for i, (w, q) in enumerate(zip(path.waypoints, orientations(path), strict=True)):
-        pose = ", ".join(repr(num(c)) for c in w.position)
-        facing = ", ".join(repr(c) for c in q)
+        pose = ", ".join(yaml_float(num(c)) for c in w.position)
+        facing = ", ".join(yaml_float(c) for c in q)
         out += [
             f"  waypoint{i}:",
             f"    pose: [{pose}]",

@@ -27,6 +27,9 @@ ADDED_EDGE: RGB = (165, 165, 165)
 NODE: RGB = (120, 120, 120)
 LANDMARK: RGB = (40, 40, 40)
 AVOIDED: RGB = (200, 30, 30)
+# Path steps over a pose-graph edge that crosses an obstacle: black dashes over the path's
+# colour, readable on every segment colour and in grey scale.
+THROUGH_OBSTACLE: RGB = (0, 0, 0)
 TEXT: RGB = (20, 20, 20)
 MUTED_TEXT: RGB = (90, 90, 90)
 PANEL: RGB = (250, 250, 250)

@@ -11,6 +11,7 @@ import numpy as np
 import numpy.typing as npt
 
 from navlang.compile.path import CompiledPath, Segment
+from navlang.compile.walls import crossing_steps
 from navlang.lang.motion import Kind, MotionGraph, Node
 from navlang.names import normal_name
 from navlang.render import layout, palette
@@ -18,6 +19,7 @@ from navlang.render.lanes import Lanes
 from navlang.render.layout import Row, Swatch
 from navlang.render.project import Plane, known_extent, map_raster
 from navlang.render.scene import RGB, Item, Line, Marker, Point, Polygon, Scene, Shape, View
+from navlang.roadmap.crossings import pose_graph_crossings
 from navlang.roadmap.model import ADDED, POSE_GRAPH, Roadmap
 from navlang.world.model import World
 
@@ -35,6 +37,7 @@ START = Swatch(palette.TEXT, shape=Shape.CIRCLE, fill=palette.BACKGROUND, size=8
 STOP = Swatch(palette.TEXT, shape=Shape.SQUARE, fill=palette.TEXT, size=6.5)
 LANDMARK = Swatch(palette.BACKGROUND, shape=Shape.DIAMOND, fill=palette.LANDMARK, size=5.0)
 AVOID = Swatch(palette.AVOIDED, width=2.0, dash=(6.0, 4.0))
+THROUGH_OBSTACLE = Swatch(palette.THROUGH_OBSTACLE, width=2.5, dash=(4.0, 3.0))
 MIN_AVOID_RADIUS = 0.4  # metres: an `avoid` without `within` still gets a visible ring
 ID_SIZE = 11.0  # px: node ids (`render --ids`), smaller than landmark names
 ID_SPACING = 2.0  # px kept free around an id: digits are wider than the average letter
@@ -134,7 +137,11 @@ def _scene(
     listed = commands(path, command_colours(graph, path)) if path is not None else []
     lo, hi = _bounds(world, plane, nodes, waypoints, avoided)
     step = layout.grid_step(layout.scale_for(lo, hi))
-    rows = _legend_rows(world, roadmap, path, listed, title, avoided, step)
+    # Path steps over pose-graph edges through obstacles (W521), drawn in a warning style.
+    through = (
+        {i for i, _, _ in crossing_steps(path, pose_graph_crossings(world))} if path else set()
+    )
+    rows = _legend_rows(world, roadmap, path, listed, title, avoided, step, len(through))
     page = layout.fit(lo, hi, layout.panel_height(rows))
     view = page.view
 
@@ -144,7 +151,7 @@ def _scene(
     items.extend(_roadmap_items(roadmap, nodes))
     items.extend(_ring(a) for a in avoided)
     if path is not None:
-        items.extend(_path_items(path, listed, waypoints, view))
+        items.extend(_path_items(path, listed, waypoints, view, through))
     landmarks = _landmark_points(world, roadmap, nodes)
     if landmarks:
         items.append(_marker(LANDMARK, tuple(p for _, p in landmarks), "landmark", 1.5))
@@ -236,14 +243,16 @@ def _roadmap_items(roadmap: Roadmap, nodes: Array) -> list[Item]:
 
 
 def _path_items(
-    path: CompiledPath, listed: list[Command], waypoints: Array, view: View
+    path: CompiledPath, listed: list[Command], waypoints: Array, view: View, through: set[int]
 ) -> list[Item]:
     """One line per executed segment in execution order, titled with its command and loop
-    iteration, with an arrowhead halfway along; repeated edges get side-by-side lanes."""
+    iteration, with an arrowhead halfway along; repeated edges get side-by-side lanes. The
+    steps i -> i+1 for i in `through` cross an obstacle and get dashes over them."""
     colours = {(c.line, c.column): c.colour for c in listed}
     lanes = Lanes(LANE_PX / view.scale)
     lines: list[Item] = []
     arrows: list[Item] = []
+    warnings: list[tuple[Point, Point]] = []
     for segment in path.segments:
         if segment.end == segment.start:
             continue
@@ -256,9 +265,27 @@ def _path_items(
         if segment.iterations:
             title += f" (iteration {_iteration(segment.iterations)})"
         lines.append(Line((points,), colour, PATH_WIDTH, title=title, role="segment"))
+        warnings += [
+            (points[i - segment.start], points[i - segment.start + 1])
+            for i in span[:-1]
+            if i in through
+        ]
         arrow = _arrowhead([view.to_px(p) for p in points], colour)
         if arrow is not None:
             arrows.append(arrow)
+    if warnings:
+        swatch = THROUGH_OBSTACLE
+        title = "drives through an obstacle of the map (W521)"
+        lines.append(
+            Line(
+                tuple(warnings),
+                swatch.colour,
+                swatch.width,
+                dash=swatch.dash,
+                title=title,
+                role="through-obstacle",
+            )
+        )
     return lines + arrows
 
 
@@ -348,6 +375,7 @@ def _legend_rows(
     title: str,
     avoided: list[Avoided],
     grid_step: float,
+    through: int = 0,
 ) -> list[Row]:
     rows = [Row(title, bold=True)]
     pose = int(np.count_nonzero(roadmap.kinds == POSE_GRAPH) // 2)
@@ -364,6 +392,8 @@ def _legend_rows(
         if not any(row.swatch is START for row in rows):
             rows.append(Row("start", START))
         rows.append(Row("stop", STOP))
+        if through:
+            rows.append(Row(f"through an obstacle ({_count(through, 'step')})", THROUGH_OBSTACLE))
     rows.append(Row(f"pose-graph edge ({pose})", POSE_EDGE))
     rows.append(Row(f"added edge ({added})", ADDED_EDGE))
     if world.landmarks:

@@ -109,7 +109,9 @@ def build_from_arrays(
         )
     pose_entries = int(np.count_nonzero(kinds == POSE_GRAPH))
     stats["pose_graph_edges"] = pose_entries // 2
-    stats["duplicate_pose_graph_edges_merged"] = int(a.shape[0]) - pose_entries // 2
+    stats["duplicate_pose_graph_edges_merged"] = (
+        int(a.shape[0]) - pose_entries // 2 - stats.get("pose_graph_edges_dropped", 0)
+    )
     stats["added_edges"] = (int(kinds.shape[0]) - pose_entries) // 2
     weights = _weights(points, indptr, indices, workers)
     report(1.0)
@@ -229,7 +231,8 @@ def _collision_check(
     kinds: npt.NDArray[np.uint8],
     stats: dict[str, int],
 ) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64], npt.NDArray[np.uint8]]:
-    """Drop added edges through blocked cells (both directions); count pose-graph ones."""
+    """Drop added edges through blocked cells (both directions); count pose-graph ones, and
+    drop them too with `drop_pose_edges_through_obstacles`."""
     from navlang.roadmap.collision import obstacles, segments_blocked
 
     n = indptr.shape[0] - 1
@@ -242,6 +245,9 @@ def _collision_check(
     stats["pose_graph_edges_through_obstacles"] = int(np.count_nonzero(hit & pose))
     dropped = upper[hit & ~pose]
     stats["dropped_by_collision_check"] = int(dropped.shape[0])
+    if params.drop_pose_edges_through_obstacles:
+        dropped = upper[hit]
+        stats["pose_graph_edges_dropped"] = int(np.count_nonzero(hit & pose))
     if dropped.size == 0:
         return indptr, indices, kinds
     keys = rows * np.int64(n) + indices

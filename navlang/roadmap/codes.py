@@ -39,8 +39,10 @@ CODES: dict[str, CodeDoc] = {
         "pose-graph edges cross obstacles of the map",
         "With a map and the collision check on, nearest-neighbour edges through obstacles are "
         "dropped, but pose-graph edges are kept because the robot drove them. Pose-graph edges "
-        "that cross obstacles are counted and reported: a few are normal (doors, noise), many "
-        "usually mean the map and the pose graph are not aligned.",
+        "that cross obstacles are counted and named (vertex ids, the first blocked cell, how "
+        "many cells; `navlang roadmap` lists them all): a few are normal (doors, noise), many "
+        "usually mean the map and the pose graph are not aligned. A path over one gets W521 "
+        "when compiled; `drop_pose_edges_through_obstacles = true` in `[roadmap]` drops them.",
         "map_from_world = [[1,0,0,5],[0,1,0,0],[0,0,1,0],[0,0,0,1]]   # map shifted 5 m",
     ),
 }

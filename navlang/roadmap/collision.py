@@ -159,10 +159,20 @@ def _clip(ga: FloatArray, gb: FloatArray, rows: int, cols: int) -> tuple[BoolArr
     return leaves, missed
 
 
-def cells_touched(obs: Obstacles, a: FloatArray, b: FloatArray) -> set[tuple[int, int]]:
+def cells_touched(
+    obs: Obstacles, a: FloatArray, b: FloatArray, *, clip: bool = False
+) -> set[tuple[int, int]]:
     """The (row, column) cells one segment touches, inside or outside the map: the same walk
-    as `segments_blocked`, spelled out (used by the tests and the docs)."""
+    as `segments_blocked`, spelled out (used by the tests, the docs and the naming of edges
+    through obstacles). With `clip`, only the part over the map and its one-cell margin is
+    walked, so a segment to a vertex thousands of kilometres away costs no more than one
+    across the map."""
     ga, gb = grid_coordinates(obs.occupancy, np.asarray([a[:2], b[:2]], dtype=np.float64))
+    if clip:
+        start, stop = ga[None, :].copy(), gb[None, :].copy()
+        if _clip(start, stop, *obs.shape)[1][0]:
+            return set()
+        ga, gb = start[0], stop[0]
     steep = abs(gb[1] - ga[1]) > abs(gb[0] - ga[0])
     if steep:
         ga, gb = ga[::-1], gb[::-1]

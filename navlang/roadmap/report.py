@@ -10,8 +10,9 @@ from navlang.roadmap.components import components
 from navlang.roadmap.model import ADDED, POSE_GRAPH, Roadmap
 from navlang.world.model import World
 
-# Component sizes listed in the text report (the JSON lists all).
+# Component sizes and edges through obstacles listed in the text report (the JSON lists all).
 _SIZES_SHOWN = 10
+_CROSSINGS_SHOWN = 20
 
 
 def collision_check_state(world: World) -> str:
@@ -47,7 +48,37 @@ def roadmap_report(roadmap: Roadmap, world: World, display: str) -> dict[str, An
         "duplicate_pose_graph_edges_merged": stats.get("duplicate_pose_graph_edges_merged", 0),
         "components": sizes,
         "landmarks": landmarks,
+        "edges_through_obstacles": crossings_json(world),
     }
+
+
+def crossings_json(world: World) -> list[dict[str, Any]]:
+    """Each pose-graph edge through an obstacle: its vertex ids, the frame (x, y) of the
+    first blocked cell it meets going from `start`, how many blocked cells it touches, and
+    whether the roadmap kept it."""
+    from navlang.roadmap.crossings import pose_graph_crossings
+
+    kept = not world.config.roadmap.drop_pose_edges_through_obstacles
+    return [
+        {
+            "start": c.start,
+            "end": c.end,
+            "first_blocked_cell": [round(c.cell[0], 6) + 0.0, round(c.cell[1], 6) + 0.0],
+            "blocked_cells": c.cells,
+            "kept": kept,
+        }
+        for c in pose_graph_crossings(world)
+    ]
+
+
+def crossing_text(edge: dict[str, Any]) -> str:
+    """`1 - 2: first blocked cell at (2.05, 0.55), 2 blocked cells`."""
+    x, y = edge["first_blocked_cell"]
+    cells = edge["blocked_cells"]
+    return (
+        f"{edge['start']} - {edge['end']}: first blocked cell at ({x:g}, {y:g}), "
+        f"{cells} blocked cell{'s' if cells != 1 else ''}"
+    )
 
 
 def report_text(report: dict[str, Any]) -> str:
@@ -71,6 +102,15 @@ def report_text(report: dict[str, Any]) -> str:
         f"(k = {report['k']}, radius = {report['radius']:g})"
     ]
     lines += [f"  {label:<{width}}  {value}" for label, value in rows]
+    crossings: list[dict[str, Any]] = report["edges_through_obstacles"]
+    if crossings:
+        kept = "kept" if crossings[0]["kept"] else "dropped"
+        lines.append(f"pose-graph edges through obstacles ({kept}):")
+        lines += [f"  {crossing_text(edge)}" for edge in crossings[:_CROSSINGS_SHOWN]]
+        if len(crossings) > _CROSSINGS_SHOWN:
+            lines.append(
+                f"  ... ({len(crossings) - _CROSSINGS_SHOWN} more; --format json lists all)"
+            )
     landmarks: dict[str, dict[str, int]] = report["landmarks"]
     if landmarks:
         lines.append("landmarks:")
@@ -107,12 +147,26 @@ def report_warnings(report: dict[str, Any], landmark_file: str | None) -> list[D
     crossing = report["pose_graph_edges_through_obstacles"]
     if crossing:
         edges = "edge crosses" if crossing == 1 else "edges cross"
+        listed: list[dict[str, Any]] = report.get("edges_through_obstacles", [])
+        kept = not listed or listed[0]["kept"]
+        shown = [f"edge {crossing_text(edge)}" for edge in listed[:3]]
+        if len(listed) > 3:
+            shown.append(f"and {len(listed) - 3} more (the report lists them)")
         found.append(
             warning(
                 "W402",
                 f"{crossing} pose-graph {edges} obstacles of the map",
-                notes=["pose-graph edges are kept: the robot drove them"],
+                notes=[
+                    "pose-graph edges are kept: the robot drove them"
+                    if kept
+                    else "they are dropped (`drop_pose_edges_through_obstacles = true`)",
+                    *shown,
+                ],
                 help="many of them usually means the map and the pose graph are not aligned "
+                "(check `map_from_world` and the map's `origin`); to plan around them, set "
+                "`drop_pose_edges_through_obstacles = true` in `[roadmap]`"
+                if kept
+                else "many of them usually means the map and the pose graph are not aligned "
                 "(check `map_from_world` and the map's `origin`)",
                 file=report["world"],
             )

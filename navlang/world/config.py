@@ -40,7 +40,14 @@ WORLD_KEYS = (
     "map_from_world",
     "frame",
 )
-ROADMAP_KEYS = ("k", "radius", "collision_check", "robot_radius", "unknown_is_obstacle")
+ROADMAP_KEYS = (
+    "k",
+    "radius",
+    "collision_check",
+    "robot_radius",
+    "unknown_is_obstacle",
+    "drop_pose_edges_through_obstacles",
+)
 TURN_KEYS = ("min_angle", "max_angle")
 ROBOT_KEYS = ("speed", "turn_rate")
 ACTION_KEYS = ("duration", "rmf_category", "description")
@@ -330,6 +337,12 @@ class _Checker:
             ),
             unknown_is_obstacle=self._get(
                 "roadmap", "unknown_is_obstacle", defaults.unknown_is_obstacle, _boolean
+            ),
+            drop_pose_edges_through_obstacles=self._get(
+                "roadmap",
+                "drop_pose_edges_through_obstacles",
+                defaults.drop_pose_edges_through_obstacles,
+                _boolean,
             ),
         )
         turns = self._turns()

@@ -90,3 +90,10 @@ def require_map_plane(world: World, output: str) -> None:
     problem = map_plane_problem(world, output)
     if problem is not None:
         raise DiagnosticError([problem])
+
+
+# The `crs` member every GeoJSON navlang writes carries, as Nav2's own sample route graphs do
+# (nav2_route/graphs/sample_graph.geojson). Nav2 ignores it; GIS tools (GDAL, QGIS) need one to
+# open the file at all, and a metric one keeps lengths in metres. The coordinates are the map
+# plane's metres, not longitude and latitude, whatever this name says (docs/formats.md).
+GEOJSON_CRS = {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::3857"}}

@@ -20,6 +20,8 @@ class RoadmapParams:
     collision_check: bool = True
     robot_radius: float = 0.0
     unknown_is_obstacle: bool = False
+    # Pose-graph edges through obstacles are kept by default (the robot drove them).
+    drop_pose_edges_through_obstacles: bool = False
 
 
 @dataclass(frozen=True)

@@ -36,8 +36,10 @@ def test_every_compile_error_has_a_golden_case() -> None:
 
     covered = {p.stem.split("_")[0] for p in CASES} | set(GRAPH_CASES)
     # E514 (no world) depends on where the file is; W530 (actions a format drops) on the
-    # output format; both are tested in test_compile_cli.
-    assert covered >= set(CODES) - {"E514", "W530"}
+    # output format; both are tested in test_compile_cli. W520 (nav2-yaml outside the map
+    # frame) needs another frame and W521 (a path through a wall) a map, which this world has
+    # not: test_compile_nav2_yaml and tests/test_wall_crossing.py test them.
+    assert covered >= set(CODES) - {"E514", "W530", "W520", "W521"}
 
 
 # --- graph-only errors: a graph written by hand (`--graph`) can do what no program does ----

@@ -1,4 +1,5 @@
-# navlang path of ../programs/tour.nav (world ../world/world.toml), frame `map`, metres
+# navlang path of ../programs/tour.nav (world ../world/world.toml), metres
+# poses in the `map` frame; the RViz Nav2 panel reads every pose in `map`
 waypoints:
   waypoint0:
     pose: [0.0, 0.0, 0.0]
