@@ -15,6 +15,7 @@ import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TextIO
 
+from navlang.cli.checked import shown_path
 from navlang.cli.common import (
     EXIT_INPUT,
     UsageError,
@@ -103,10 +104,10 @@ def run(args: argparse.Namespace) -> int:
         out.write(listing)
         out.flush()
         return emit(args, diagnostics)
-    display = _display(world_file)
+    display = shown_path(world_file)
     report = roadmap_report(roadmap, world, display)
     landmarks = world.config.landmarks
-    diagnostics.extend(report_warnings(report, _display(landmarks) if landmarks else None))
+    diagnostics.extend(report_warnings(report, shown_path(landmarks) if landmarks else None))
     if export is not None:
         try:
             text = _export_text(roadmap, world, export)
@@ -137,14 +138,6 @@ def roadmap_for(
     finally:
         if progress is not None:
             progress.close()
-
-
-def _display(path: Path) -> str:
-    """A path as the user sees it: relative to the current folder when below it."""
-    try:
-        return Path(os.path.relpath(path)).as_posix()
-    except ValueError:  # another drive on Windows
-        return path.as_posix()
 
 
 def _export_text(roadmap: Any, world: World, export: Path) -> str:
