@@ -14,8 +14,10 @@ from __future__ import annotations
 
 import contextlib
 import os
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TypeVar
 
 from navlang.files import ReadError, WriteError, read_regular, write_atomic
 
@@ -23,6 +25,8 @@ DEFAULT_MAX_MB = 1024
 SUFFIX = ".npz"
 # An entry is a few arrays per node and edge; past this it cannot be one of ours.
 ENTRY_LIMIT = 2**31
+
+T = TypeVar("T")
 
 
 @dataclass(frozen=True)
@@ -36,26 +40,39 @@ class CacheFolder:
         return self.folder / f"{kind}-{key}{SUFFIX}"
 
 
-def read_entry(path: Path) -> bytes | None:
-    """The entry's bytes, or None when there is none. Regular files only: a FIFO or device
-    placed at the name must not hang the run."""
+def through(
+    cache: CacheFolder,
+    kind: str,
+    key: str,
+    decode: Callable[[bytes], T | None],
+    make: Callable[[], T],
+    encode: Callable[[T], bytes | None],
+) -> T:
+    """The value of the entry `kind`-`key` (`decode` gives None for one that is not sound), else
+    `make()`, stored with `encode` (None: not worth keeping)."""
+    entry = cache.entry(kind, key)
+    data = _read(entry)
+    found = decode(data) if data is not None else None
+    if found is not None:
+        # The modification time is the entry's last use, which eviction goes by.
+        with contextlib.suppress(OSError):
+            os.utime(entry)
+        return found
+    made = make()
+    payload = encode(made)
+    if payload is not None:
+        with contextlib.suppress(WriteError):
+            write_atomic(entry, payload)
+            evict(cache.folder, cache.max_bytes, keep=entry)
+    return made
+
+
+def _read(path: Path) -> bytes | None:
+    # Regular files only: a FIFO or device placed at the name must not hang the run.
     try:
         return read_regular(path, ENTRY_LIMIT)
     except ReadError:
         return None
-
-
-def mark_used(path: Path) -> None:
-    """Record a hit: the modification time is the entry's last use, which eviction goes by."""
-    with contextlib.suppress(OSError):
-        os.utime(path)
-
-
-def store_entry(cache: CacheFolder, path: Path, data: bytes) -> None:
-    """Write the entry and bring the folder back under its bound; failures are ignored."""
-    with contextlib.suppress(WriteError):
-        write_atomic(path, data)
-        evict(cache.folder, cache.max_bytes, keep=path)
 
 
 def evict(folder: Path, max_bytes: int, keep: Path | None = None) -> None:

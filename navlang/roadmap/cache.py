@@ -8,25 +8,24 @@ keys mean equal inputs to a deterministic build, so a cached roadmap is the one 
 would give.
 The entry repeats its key and carries a digest of its arrays; anything that does not match
 (another key, a damaged or truncated file, arrays that do not form a valid roadmap) is a
-miss, never an error. The folder of entries is `navlang.roadmap.store`.
+miss, never an error (`navlang.cache_entry`). The folder of entries is `navlang.cachedir`.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import hashlib
-import io
 import json
-import zipfile
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from navlang.cache_entry import add_array, navlang_version, pack, unpack
 from navlang.roadmap.model import Roadmap
 from navlang.world.model import World
 
-FORMAT = "navlang.roadmap-cache/1"
+FORMAT = "navlang.roadmap-cache/2"
 # The modules whose code decides the roadmap's arrays, relative to the navlang package.
 _CODE = (
     "roadmap/blocks.py",
@@ -48,71 +47,43 @@ def _code_digest() -> bytes:
     return digest.digest()
 
 
-def _add_array(digest: Any, array: Any) -> None:
-    data = np.ascontiguousarray(array)
-    digest.update(f"{data.dtype.str}{data.shape}".encode())
-    digest.update(data.tobytes())
-
-
-def _navlang_version() -> str:
-    from importlib.metadata import PackageNotFoundError, version
-
-    try:
-        return version("navlang")
-    except PackageNotFoundError:  # run from a source tree that was never installed
-        return "unknown"
-
-
 def cache_key(world: World) -> str:
     import scipy
 
     digest = hashlib.sha256()
     digest.update(FORMAT.encode())
     digest.update(_code_digest())
-    digest.update(f"navlang {_navlang_version()}".encode())
+    digest.update(f"navlang {navlang_version()}".encode())
     digest.update(f"numpy {np.__version__} scipy {scipy.__version__}".encode())
     params = dataclasses.asdict(world.config.roadmap)
     digest.update(json.dumps({k: repr(v) for k, v in sorted(params.items())}).encode())
     graph = world.posegraph
-    _add_array(digest, np.asarray(graph.ids, dtype=np.int64))
-    _add_array(digest, np.asarray(graph.positions, dtype=np.float64))
-    _add_array(digest, np.asarray(graph.edges, dtype=np.int64).reshape(-1, 2))
+    add_array(digest, np.asarray(graph.ids, dtype=np.int64))
+    add_array(digest, np.asarray(graph.positions, dtype=np.float64))
+    add_array(digest, np.asarray(graph.edges, dtype=np.int64).reshape(-1, 2))
     grid_map = world.map
     if grid_map is None:
         digest.update(b"no map")
     else:
         digest.update(repr((grid_map.resolution, tuple(grid_map.origin))).encode())
-        _add_array(digest, grid_map.grid)
-    return digest.hexdigest()
-
-
-def _payload_digest(arrays: dict[str, Any], stats: str) -> str:
-    digest = hashlib.sha256(stats.encode())
-    for name in _ARRAYS:
-        _add_array(digest, arrays[name])
+        add_array(digest, grid_map.grid)
     return digest.hexdigest()
 
 
 def encode(roadmap: Roadmap, key: str) -> bytes:
     arrays = {name: getattr(roadmap, name) for name in _ARRAYS}
-    stats = json.dumps(roadmap.stats, sort_keys=True)
-    header = json.dumps({"format": FORMAT, "key": key, "digest": _payload_digest(arrays, stats)})
-    buffer = io.BytesIO()
-    np.savez(buffer, header=np.array(header), stats=np.array(stats), **arrays)
-    return buffer.getvalue()
+    return pack(FORMAT, key, json.dumps(roadmap.stats, sort_keys=True), arrays)
 
 
 def decode(data: bytes, world: World, key: str) -> Roadmap | None:
     """The cached roadmap, or None when `data` is not a sound entry for `key`."""
-    try:
-        with np.load(io.BytesIO(data), allow_pickle=False) as archive:
-            header = json.loads(str(archive["header"]))
-            stats_text = str(archive["stats"])
-            arrays = {name: archive[name] for name in _ARRAYS}
-        stats = json.loads(stats_text)
-    except (OSError, ValueError, KeyError, EOFError, TypeError, zipfile.BadZipFile):
+    found = unpack(data, FORMAT, key, _ARRAYS)
+    if found is None:
         return None
-    if header != {"format": FORMAT, "key": key, "digest": _payload_digest(arrays, stats_text)}:
+    stats_text, arrays = found
+    try:
+        stats = json.loads(stats_text)
+    except ValueError:
         return None
     ids = np.ascontiguousarray(world.posegraph.ids, dtype=np.int64).reshape(-1)
     positions = np.ascontiguousarray(world.posegraph.positions, dtype=np.float64)

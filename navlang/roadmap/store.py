@@ -6,7 +6,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import TYPE_CHECKING
 
-from navlang.cachedir import CacheFolder, mark_used, read_entry, store_entry
+from navlang.cachedir import CacheFolder, through
 
 if TYPE_CHECKING:
     from navlang.roadmap.model import Roadmap
@@ -28,12 +28,11 @@ def cached_roadmap(
     if cache is None:
         return build_roadmap(world, progress=progress)
     key = cache_key(world)
-    entry = cache.entry(KIND, key)
-    data = read_entry(entry)
-    cached = decode(data, world, key) if data is not None else None
-    if cached is not None:
-        mark_used(entry)
-        return cached
-    roadmap = build_roadmap(world, progress=progress)
-    store_entry(cache, entry, encode(roadmap, key))
-    return roadmap
+    return through(
+        cache,
+        KIND,
+        key,
+        lambda data: decode(data, world, key),
+        lambda: build_roadmap(world, progress=progress),
+        lambda roadmap: encode(roadmap, key),
+    )

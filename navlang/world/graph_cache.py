@@ -12,16 +12,14 @@ reading gives. An entry repeats its key and a digest of its arrays; anything els
 from __future__ import annotations
 
 import hashlib
-import io
 import json
-import zipfile
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
-from navlang.cachedir import CacheFolder, mark_used, read_entry, store_entry
+from navlang.cache_entry import navlang_version, pack, unpack
+from navlang.cachedir import CacheFolder, through
 from navlang.files import ReadError, read_regular
 from navlang.world.files import POSEGRAPH_LIMIT
 from navlang.world.model import PoseGraph
@@ -42,16 +40,14 @@ def cached_posegraph(
     except ReadError:
         return read(path, fmt)
     key = _key(data, fmt)
-    entry = cache.entry(KIND, key)
-    stored = read_entry(entry)
-    cached = _decode(stored, key, path) if stored is not None else None
-    if cached is not None:
-        mark_used(entry)
-        return cached
-    graph = read(path, fmt)
-    if not graph.warnings:
-        store_entry(cache, entry, _encode(graph, key))
-    return graph
+    return through(
+        cache,
+        KIND,
+        key,
+        lambda entry: _decode(entry, key, path),
+        lambda: read(path, fmt),
+        lambda graph: None if graph.warnings else _encode(graph, key),
+    )
 
 
 def _code_digest() -> bytes:
@@ -63,72 +59,45 @@ def _code_digest() -> bytes:
 
 
 def _key(data: bytes, fmt: str) -> str:
-    from importlib.metadata import PackageNotFoundError, version
-
-    try:
-        navlang = version("navlang")
-    except PackageNotFoundError:  # a source tree that was never installed
-        navlang = "unknown"
     digest = hashlib.sha256(FORMAT.encode())
     digest.update(_code_digest())
-    digest.update(f"navlang {navlang} numpy {np.__version__} format {fmt}".encode())
+    digest.update(f"navlang {navlang_version()} numpy {np.__version__} format {fmt}".encode())
     digest.update(data)
     return digest.hexdigest()
 
 
-def _meta(graph: PoseGraph) -> str:
-    return json.dumps(
-        {
-            "skipped": graph.skipped,
-            "indefinite_information": graph.indefinite_information,
-            "format": graph.format,
-        },
-        sort_keys=True,
-    )
-
-
-def _payload_digest(arrays: dict[str, Any], meta: str) -> str:
-    digest = hashlib.sha256(meta.encode())
-    for name in _ARRAYS:
-        data = np.ascontiguousarray(arrays[name])
-        digest.update(f"{data.dtype.str}{data.shape}".encode())
-        digest.update(data.tobytes())
-    return digest.hexdigest()
-
-
 def _encode(graph: PoseGraph, key: str) -> bytes:
-    arrays: dict[str, Any] = {
-        name: np.asarray(getattr(graph, name), dtype=_DTYPES[name]) for name in _ARRAYS
+    arrays = {name: np.asarray(getattr(graph, name), dtype=_DTYPES[name]) for name in _ARRAYS}
+    meta = {
+        "skipped": graph.skipped,
+        "indefinite_information": graph.indefinite_information,
+        "format": graph.format,
     }
-    meta = _meta(graph)
-    header = json.dumps({"format": FORMAT, "key": key, "digest": _payload_digest(arrays, meta)})
-    buffer = io.BytesIO()
-    np.savez(buffer, header=np.array(header), meta=np.array(meta), **arrays)
-    return buffer.getvalue()
+    return pack(FORMAT, key, json.dumps(meta, sort_keys=True), arrays)
 
 
 def _decode(data: bytes, key: str, source: Path) -> PoseGraph | None:
-    try:
-        with np.load(io.BytesIO(data), allow_pickle=False) as archive:
-            header = json.loads(str(archive["header"]))
-            meta_text = str(archive["meta"])
-            arrays = {name: archive[name] for name in _ARRAYS}
-        meta = json.loads(meta_text)
-    except (OSError, ValueError, KeyError, EOFError, TypeError, zipfile.BadZipFile):
+    found = unpack(data, FORMAT, key, _ARRAYS)
+    if found is None:
         return None
-    if header != {"format": FORMAT, "key": key, "digest": _payload_digest(arrays, meta_text)}:
-        return None
+    meta_text, arrays = found
     ids, positions, edges = (arrays[name] for name in _ARRAYS)
     if any(arrays[name].dtype != _DTYPES[name] for name in _ARRAYS) or not (
         ids.ndim == 1 and positions.shape == (ids.shape[0], 3) and edges.ndim == 2
     ):
+        return None
+    try:
+        meta = json.loads(meta_text)
+        skipped = {str(k): int(v) for k, v in dict(meta["skipped"]).items()}
+        indefinite, read_format = int(meta["indefinite_information"]), str(meta["format"])
+    except (ValueError, KeyError, TypeError):
         return None
     return PoseGraph(
         source=source,
         ids=ids,
         positions=positions,
         edges=edges,
-        skipped={str(k): int(v) for k, v in dict(meta["skipped"]).items()},
-        indefinite_information=int(meta["indefinite_information"]),
-        format=str(meta["format"]),
+        skipped=skipped,
+        indefinite_information=indefinite,
+        format=read_format,
     )
