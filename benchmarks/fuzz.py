@@ -20,10 +20,12 @@ import argparse
 import contextlib
 import io
 import json
+import os
 import random
 import re
 import shutil
 import signal
+import stat
 import string
 import sys
 import tempfile
@@ -264,6 +266,8 @@ class Case:
     path_format: str = "json"
     generated_world: bool = False
     check: bool = True
+    # Files made as something other than a regular file: name -> one of FILE_TYPES.
+    specials: dict[str, str] = field(default_factory=dict)
 
 
 def _mutated_world_file(
@@ -308,6 +312,108 @@ def _mutated_image(rng: random.Random, pristine: dict[str, bytes]) -> Case:
     return Case("mutated map image", {"map.pgm": mutate(head, rng, TOKENS["image"]) + body})
 
 
+# -- world-file structure and file types (issue 18) ---------------------------------------------
+
+HUGE_INT = "9" * 5000
+
+
+def alias_bomb(levels: int, width: int) -> str:
+    """`levels` anchors of `width` aliases each to the one before: width^levels values."""
+    rows = [f"b0: &b0 [{', '.join(['x'] * width)}]"]
+    rows += [f"b{i}: &b{i} [{', '.join([f'*b{i - 1}'] * width)}]" for i in range(1, levels)]
+    return "\n".join(rows) + "\n"
+
+
+def nested(rng: random.Random, opening: str, closing: str) -> str:
+    depth = rng.choice([150, 199, 200, 201, 500, 2000, 100_000])
+    return opening * depth + closing * depth
+
+
+def _yaml_structure(rng: random.Random, text: str) -> str:
+    roll = rng.random()
+    if roll < 0.3:
+        return alias_bomb(rng.randint(2, 9), rng.randint(2, 9)) + text
+    if roll < 0.45:
+        return "cycle: &c [*c]\n" + text if rng.random() < 0.5 else text + "x: *undefined\n"
+    if roll < 0.65:
+        return f"deep: {nested(rng, rng.choice('[{'), ']')}\n".replace("{]", "{}") + text
+    if roll < 0.85:
+        # A huge number as the value of some key of the file.
+        lines = text.splitlines(keepends=True)
+        keyed = [i for i, line in enumerate(lines) if re.search(r":\s+[-\d.]", line)]
+        if keyed:
+            i = rng.choice(keyed)
+            lines[i] = re.sub(r"(:\s+)[-\d.][^,\]\n]*", r"\g<1>" + HUGE_INT, lines[i], count=1)
+        return "".join(lines)
+    lines = text.splitlines(keepends=True)
+    i = rng.randrange(len(lines)) if lines else 0
+    return "".join(lines[: i + 1] + lines[i : i + 1] + lines[i + 1 :])  # a duplicated key
+
+
+def _toml_structure(rng: random.Random, text: str) -> str:
+    roll = rng.random()
+    if roll < 0.4:
+        return text + f"[extra]\nx = {nested(rng, '[', ']')}\n"
+    if roll < 0.6:
+        return text + "[extra]\ny = " + "{a = " * 600 + "1" + "}" * 600 + "\n"
+    key = rng.choice(["k", "radius", "robot_radius", "min_angle", "max_angle"])
+    value = rng.choice([HUGE_INT, "-" + HUGE_INT, "1e400", "10000000", "1e10", "0x" + "f" * 5000])
+    return (
+        re.sub(rf"(?m)^{key} = .*$", f"{key} = {value}", text, count=1)
+        if key in text
+        else (text + f"[roadmap]\n{key} = {value}\n")
+    )
+
+
+def _json_posegraph(rng: random.Random) -> bytes:
+    poses = [f'{{"id": {i}, "x": {i * 0.5}, "y": 0}}' for i in range(5)]
+    attack = rng.random()
+    if attack < 0.3:
+        poses[rng.randrange(5)] = f'{{"id": 1, "x": 0, "y": {nested(rng, "[", "]")}}}'
+    elif attack < 0.6:
+        poses[rng.randrange(5)] = f'{{"id": {HUGE_INT}, "x": 0, "y": 0}}'
+    body = f'"keyposes": [{", ".join(poses)}], "edges": [[0, 1], [1, 2]]'
+    if attack >= 0.6:
+        body += rng.choice([', "keyposes": []', ', "edges": []', ', "edges": ' + HUGE_INT])
+    return ("{" + body + "}\n").encode()
+
+
+def _structure(rng: random.Random, pristine: dict[str, bytes]) -> Case:
+    """A world file (or the graph JSON) with an attack on its structure: alias bombs and
+    cycles, deep nesting, huge numbers, duplicated keys."""
+    text = pristine["mcs2.nav"]
+    target = rng.choice(["landmarks.yaml", "rig.yaml", "map.yaml", "world.toml", "json", "graph"])
+    if target == "json":
+        toml = pristine["world.toml"].replace(b'"posegraph.g2o"', b'"pg.json"')
+        return Case(
+            "structure pose json", {"world.toml": toml, "pg.json": _json_posegraph(rng)}, text
+        )
+    if target == "graph":
+        graph = pristine[f"graph:{rng.choice(['patrol', 'scoped', 'turns'])}"].decode()
+        if rng.random() < 0.5:
+            graph = graph.replace('"entry": 0', f'"entry": {HUGE_INT}', 1)
+        else:
+            graph = graph.replace('"edges": [', f'"edges": [{nested(rng, "[", "]")}, ', 1)
+        return Case("structure graph json", graph=graph.encode())
+    old = pristine[target].decode()
+    new = _toml_structure(rng, old) if target == "world.toml" else _yaml_structure(rng, old)
+    return Case(f"structure {target}", {target: new.encode()}, text)
+
+
+FILE_TYPES = ("fifo", "folder", "symlink-loop", "dangling-symlink", "device")
+
+
+def _file_type(rng: random.Random, pristine: dict[str, bytes]) -> Case:
+    """A file the world, the program or `--graph` names is a FIFO, a folder, a symlink loop, a
+    dangling symlink or (as root) a device node: each must be a diagnostic, never a hang."""
+    target = rng.choice([*WORLD_FILES, "p.nav", "g.json"])
+    kind = rng.choice(FILE_TYPES)
+    case = Case(f"file type {kind}", program=pristine["mcs2.nav"], specials={target: kind})
+    if target == "g.json":
+        case.graph = pristine["graph:patrol"]
+    return case
+
+
 KINDS: dict[str, tuple[float, Callable[[random.Random, dict[str, bytes]], Case]]] = {
     "program": (0.22, _generated_program),
     "program-mutated": (0.22, _mutated_program),
@@ -318,6 +424,8 @@ KINDS: dict[str, tuple[float, Callable[[random.Random, dict[str, bytes]], Case]]
     "landmarks": (0.08, _mutated_world_file("landmarks.yaml", "yaml")),
     "world-toml": (0.08, _mutated_world_file("world.toml", "toml")),
     "world-generated": (0.12, _generated_world),
+    "world-structure": (0.08, _structure),
+    "file-type": (0.04, _file_type),
 }
 
 
@@ -374,8 +482,6 @@ class Harness:
     def call(self, argv: list[str]) -> tuple[int, str]:
         """Exit code and stderr of one command; raises what `main` would report as an
         internal error."""
-        import os
-
         from navlang.cli.common import EXIT_USAGE, UsageError
 
         out, err = io.StringIO(), io.StringIO()
@@ -396,21 +502,23 @@ class Harness:
     def prepare(self, case: Case) -> None:
         from navlang.world import load
 
-        touched = set(case.files) | self.dirty
+        touched = set(case.files) | set(case.specials) | self.dirty
         for name in sorted(touched):
-            data = case.files[name] if name in case.files else self.pristine[name]
+            data = case.files[name] if name in case.files else self.pristine.get(name)
             path = self.world / name
-            if data is None:
-                path.unlink(missing_ok=True)
-            else:
+            _remove(path)
+            if name in case.specials:
+                _make_special(path, case.specials[name])
+            elif data is not None:
                 path.write_bytes(data)
-        self.dirty = set(case.files)
+        self.dirty = set(case.files) | set(case.specials)
         if touched:
             # The world cache is keyed by path, size and mtime; inputs rewritten within one
             # clock tick could otherwise reuse the previous input's world.
             load._CACHE.clear()
-        (self.world / "p.nav").write_bytes(case.program)
-        if case.graph is not None:
+        if "p.nav" not in case.specials:
+            (self.world / "p.nav").write_bytes(case.program)
+        if case.graph is not None and "g.json" not in case.specials:
             (self.world / "g.json").write_bytes(case.graph)
         for stale in ("out", "out.json"):
             (self.world / stale).unlink(missing_ok=True)
@@ -443,10 +551,46 @@ class Harness:
                 return Outcome(False, time.perf_counter() - start, f"{argv[0]}: raised\n{detail}")
             codes.append(code)
             seen.update(re.findall(r"^(?:error|warning)\[([EW]\d+)\]", err, re.MULTILINE))
-            if code not in (0, 1) or "Traceback" in err or "internal error" in err:
+            if code not in _allowed_exits(case) or "Traceback" in err or "internal error" in err:
                 return Outcome(False, time.perf_counter() - start, f"{argv[0]}: exit {code}\n{err}")
+            if _wrong_words(case, err):
+                return Outcome(False, time.perf_counter() - start, f"{argv[0]}: wrong words\n{err}")
         elapsed = time.perf_counter() - start
         return Outcome(True, elapsed, codes=tuple(codes), diagnostics=tuple(sorted(seen)))
+
+
+def _remove(path: Path) -> None:
+    if path.is_dir() and not path.is_symlink():
+        shutil.rmtree(path)
+    elif os.path.lexists(path):
+        path.unlink()
+
+
+def _make_special(path: Path, kind: str) -> None:
+    if kind == "fifo":
+        os.mkfifo(path)
+    elif kind == "folder":
+        path.mkdir()
+    elif kind == "symlink-loop":
+        path.symlink_to(path.name)
+    elif kind == "dangling-symlink":
+        path.symlink_to(f"{path.name}.gone")
+    elif hasattr(os, "geteuid") and os.geteuid() == 0:
+        # Read as zero bytes forever: a zero device (1, 5), made here, never the machine's.
+        os.mknod(path, 0o666 | stat.S_IFCHR, os.makedev(1, 5))
+    else:
+        os.mkfifo(path)  # without root, a FIFO stands in for a device
+
+
+def _allowed_exits(case: Case) -> tuple[int, ...]:
+    # A path given on the command line that is not a file is a usage error (exit 2).
+    return (0, 1, 2) if {"p.nav", "g.json"} & set(case.specials) else (0, 1)
+
+
+def _wrong_words(case: Case, err: str) -> bool:
+    """A file that is there, but is not a regular file, called missing (issue 18)."""
+    there = [kind for kind in case.specials.values() if kind != "dangling-symlink"]
+    return bool(there) and ("does not exist" in err or "no such file" in err)
 
 
 def make_case(seed: int, index: int, pristine: dict[str, bytes], kinds: list[str]) -> Case:
@@ -470,7 +614,8 @@ def save(findings: Path, label: str, case: Case, detail: str) -> Path:
             (folder / name).write_bytes(data)
     removed = sorted(name for name, data in case.files.items() if data is None)
     (folder / "finding.txt").write_text(
-        f"kind: {case.kind}\nremoved: {removed}\nformat: {case.path_format}\n\n{detail}",
+        f"kind: {case.kind}\nremoved: {removed}\nspecial files: {case.specials}\n"
+        f"format: {case.path_format}\n\n{detail}",
         encoding="utf-8",
     )
     return folder

@@ -153,9 +153,20 @@ def has_errors(diagnostics: Iterable[Diagnostic]) -> bool:
 
 
 def existing_path(text: str) -> Path:
+    """`text` as a path that is there (what it is, a FIFO or a folder, its reader checks);
+    a usage error saying why not, in the words of navlang.files."""
+    from navlang.files import ReadError, read_regular
+
     path = Path(text)
     if not path.exists():
-        raise UsageError(f"no such file or folder: {text}")
+        try:
+            read_regular(path, 0)
+            reason = "does not exist"  # pragma: no cover - exists() said it is not there
+        except ReadError as exc:
+            reason = exc.reason
+        raise UsageError(
+            f"no such file or folder: {text}" if reason == "does not exist" else f"{text} {reason}"
+        )
     return path
 
 

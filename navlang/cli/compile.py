@@ -259,9 +259,7 @@ def find_programs(paths: list[str]) -> list[tuple[Path, str, Path | None]]:
     folders are searched recursively for *.nav, in sorted order."""
     out: list[tuple[Path, str, Path | None]] = []
     for text in paths:
-        path = Path(text)
-        if not path.exists():
-            raise UsageError(f"no such file or folder: {text}")
+        path = existing_path(text)
         if path.is_dir():
             out += [(p, p.as_posix(), path) for p in sorted(path.rglob("*.nav")) if p.is_file()]
         else:
@@ -273,9 +271,7 @@ def _jobs(args: argparse.Namespace) -> list[tuple[Path, str, Path | None]]:
     if args.graph:
         if args.programs:
             raise UsageError("give programs or --graph, not both")
-        graph = Path(args.graph)
-        if not graph.exists():
-            raise UsageError(f"no such file: {args.graph}")
+        graph = existing_path(args.graph)
         return [(graph, graph.as_posix(), None)]
     if not args.programs:
         raise UsageError("no programs given")

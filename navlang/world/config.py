@@ -435,7 +435,8 @@ class _Checker:
         if not isinstance(section, dict) or key not in section:
             return default
         value = section[key]
-        problem = check(value)
+        # A hexadecimal literal escapes int()'s digit limit; no setting needs 64 bits.
+        problem = "is too large" if _huge(value) else check(value)
         if problem:
             dotted = ".".join((*path, key))
             self._problem("E303", f"`{dotted}` {problem}", (*path, key), _found(value))
@@ -461,10 +462,17 @@ class _Checker:
 
 
 def _is_number(value: Any) -> bool:
-    return isinstance(value, int | float) and not isinstance(value, bool)
+    return isinstance(value, int | float) and not isinstance(value, bool) and not _huge(value)
+
+
+def _huge(value: Any) -> bool:
+    """An integer past 64 bits: float() and str() of it may fail, and no setting needs it."""
+    return isinstance(value, int) and abs(value) >= 2**63
 
 
 def _shown(value: Any) -> str:
+    if _huge(value):
+        return "a number past 64 bits"
     if isinstance(value, str):
         return f'"{value}"'
     if isinstance(value, bool):

@@ -18,6 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from navlang.diagnostics import Diagnostic, DiagnosticError, Sink, error, suggestion_help, warning
+from navlang.files import what_is
 from navlang.source import SourceFile, Span
 from navlang.textlimits import quoted
 from navlang.world.files import IMAGE_LIMIT, display_name, read_bytes, read_text
@@ -252,7 +253,8 @@ def _grid(
             return DiagnosticError([error(code, message, file=shown, **extra)])
         return DiagnosticError([error(code, message, where, **extra)])
 
-    if not image.is_file():
+    found = what_is(image)
+    if found is None:
         help = None
         if image.is_absolute() and (folder / image.name).is_file():
             help = (
@@ -260,6 +262,8 @@ def _grid(
                 f"`image: {image.name}`"
             )
         raise fail(f"map image `{shown}` does not exist", help=help)
+    if found != "a regular file":
+        raise fail(f"map image `{shown}` is {found}, not a regular file")
     try:
         data = read_bytes(image, shown, IMAGE_LIMIT)
     except DiagnosticError as exc:

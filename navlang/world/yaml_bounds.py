@@ -18,6 +18,7 @@ from ruamel.yaml.composer import Composer, ComposerError
 from ruamel.yaml.constructor import ConstructorError, RoundTripConstructor
 from ruamel.yaml.events import AliasEvent
 from ruamel.yaml.nodes import MappingNode, SequenceNode
+from ruamel.yaml.scanner import RoundTripScanner, ScannerError
 
 from navlang.textlimits import MAX_DEPTH, MAX_DIGITS
 
@@ -76,6 +77,21 @@ def _children(node: Any) -> list[Any]:
     return []
 
 
+class BoundedScanner(RoundTripScanner):
+    """ruamel's scanner, stopping at the MAX_DEPTH-th open `[` or `{`: past a few thousand
+    of them its simple-key bookkeeping takes seconds, before the composer sees any node."""
+
+    def fetch_flow_collection_start(self, TokenClass: Any, to_push: str) -> None:
+        if len(self.flow_context) >= MAX_DEPTH:
+            raise ScannerError(
+                None,
+                None,
+                f"values are nested more than {MAX_DEPTH} levels deep",
+                self.reader.get_mark(),
+            )
+        super().fetch_flow_collection_start(TokenClass, to_push)
+
+
 class BoundedConstructor(RoundTripConstructor):
     def construct_yaml_int(self, node: Any) -> Any:
         if sum(char.isdigit() for char in str(node.value)) > MAX_DIGITS:
@@ -91,6 +107,7 @@ BoundedConstructor.add_constructor("tag:yaml.org,2002:int", BoundedConstructor.c
 def bounded_yaml(*, preserve_quotes: bool = True) -> YAML:
     """A round-trip YAML reader (comments and key order kept) with the bounds above."""
     yaml = YAML(typ="rt")
+    yaml.Scanner = BoundedScanner
     yaml.Composer = BoundedComposer
     yaml.Constructor = BoundedConstructor
     yaml.preserve_quotes = preserve_quotes
