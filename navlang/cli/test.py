@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import sys
 from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
@@ -24,7 +23,7 @@ from navlang.cli.common import (
     add_budgets,
     add_common,
     emit,
-    error_format,
+    human_stream,
 )
 from navlang.cli.compile import find_programs
 from navlang.cli.roadmap import add_cache_options, cache_option
@@ -80,8 +79,7 @@ def run(args: argparse.Namespace) -> int:
     found = find_programs(args.paths)
     named = {program for program, _, base in found if base is None}
     programs = _my_share(args.shard, [program for program, _, _ in found], compiler.world_of)
-    # Machine-readable diagnostics own stdout (DECISIONS: where diagnostics go).
-    out = sys.stdout if error_format(args) == "text" else sys.stderr
+    out = human_stream(args)  # stderr when the diagnostics document holds stdout
     problems: list[Diagnostic] = []
     cases: list[Case] = []
     counts = {"passed": 0, "failed": 0, "missing": 0, "blessed": 0}
