@@ -136,6 +136,14 @@ class Handler(BaseHTTPRequestHandler):
             body = self.rfile.read(length)
         return self.server.router(Request(method, unquote(parts.path), query, body))
 
+    do_HEAD = do_PUT
+
+    def send_error(self, code: int, message: str | None = None, explain: str | None = None) -> None:
+        """The standard library's own refusals (a malformed request line, an unknown method,
+        headers too long) in JSON like every other answer."""
+        # An unknown method is the client's mistake: 405, as for the methods refused above.
+        self._refuse(405 if code == 501 else code, message or explain or "bad request")
+
     def _refuse(self, status: int, message: str) -> None:
         self._send(Response.of_json({"error": message}, status))
 

@@ -408,3 +408,27 @@ def test_a_world_file_changed_on_disk_shows_in_the_next_analysis(
         assert "lobby" in {m["name"] for m in client.json("GET", "/api/map")[1]["landmarks"]}
     finally:
         landmarks.write_text(text, encoding="utf-8")
+
+
+def test_a_malformed_request_gets_a_json_refusal(client: Client) -> None:
+    import socket
+
+    with socket.create_connection((client.server.bound_host, client.server.bound_port)) as s:
+        s.sendall(b"BREW /api/session HTTP/1.1\r\nHost: x\r\n\r\n")
+        reply = s.recv(4096)
+    assert reply.split(b"\r\n")[0] == b"HTTP/1.1 405 Method Not Allowed"
+    assert b"application/json" in reply and b"BREW" in reply
+    assert client.request("GET", "/api/session")[0] == 200
+
+
+def test_a_broken_world_is_a_422_with_its_diagnostics(tmp_path: Path) -> None:
+    broken = office_copy(tmp_path)
+    (broken / "posegraph.g2o").write_text("VERTEX_SE2 0 1 2\n", encoding="utf-8")
+    with serving(broken, "mcs1.nav") as c:
+        status, body = c.json("GET", "/api/map")
+        assert status == 422 and body["diagnostics"] and body["diagnostics"][0]["code"]
+        status, body = c.json(
+            "POST", "/api/analyse", {"path": "mcs1.nav", "text": "", "version": 1}
+        )
+        assert status == 200 and body["errors"] >= 1 and body["path"] is None
+        assert c.request("GET", "/api/session")[0] == 200

@@ -172,7 +172,14 @@
     programs.value = chosen;
     programs.addEventListener("change", () => openProgram(programs.value));
     for (const s of session.statements) option($("palette-command"), s.template, s.title);
-    await Promise.all([loadWorld(world), openProgram(chosen)]);
+    try {
+      await Promise.all([loadWorld(world), openProgram(chosen)]);
+    } catch (e) {
+      // A world that does not load: its diagnostics are what there is to show.
+      const found = (e.data && e.data.diagnostics) || [];
+      showDiagnostics(found.map(d => ({ ...d, here: false, fixes: [] })));
+      throw e;
+    }
     performance.mark("ready");
     document.body.dataset.ready = "1";
   }
