@@ -107,3 +107,12 @@ def test_xdist_keeps_a_world_on_one_worker(tree: Path) -> None:
         workers.setdefault(world, set()).add(worker)
     assert sorted(workers) == ["other", "world"]
     assert all(len(found) == 1 for found in workers.values()), workers
+
+
+def test_the_cache_folder_is_shared_by_runs(tree: Path) -> None:
+    cache = tree / "cache"
+    for _ in range(2):
+        ran = pytest_run(tree, "-q", "--navlang", f"--navlang-cache-dir={cache}", "world")
+        assert ran.returncode == 0, ran.stdout
+    kinds = sorted(p.name.split("-")[0] for p in cache.iterdir())
+    assert kinds == ["posegraph", "roadmap"]  # one world: one entry of each, reused
