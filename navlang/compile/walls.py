@@ -15,7 +15,7 @@ from navlang.roadmap.crossings import Crossing, crossing_pairs
 from navlang.source import Span
 
 
-def wall_steps(path: CompiledPath) -> list[tuple[int, Segment]]:
+def path_steps(path: CompiledPath) -> list[tuple[int, Segment]]:
     """(i, segment) for every step i -> i+1 of the path, with the segment it belongs to."""
     steps = []
     for segment in path.segments:
@@ -32,7 +32,7 @@ def crossing_steps(
     pairs = crossing_pairs(crossings)
     nodes = [w.node for w in path.waypoints]
     found = []
-    for i, segment in wall_steps(path):
+    for i, segment in path_steps(path):
         crossing = pairs.get((nodes[i], nodes[i + 1]))
         if crossing is not None:
             found.append((i, segment, crossing))

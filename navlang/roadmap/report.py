@@ -152,22 +152,18 @@ def report_warnings(report: dict[str, Any], landmark_file: str | None) -> list[D
         shown = [f"edge {crossing_text(edge)}" for edge in listed[:3]]
         if len(listed) > 3:
             shown.append(f"and {len(listed) - 3} more (the report lists them)")
+        if kept:
+            fate = "pose-graph edges are kept: the robot drove them"
+            drop = "; to plan around them, set `drop_pose_edges_through_obstacles = true`"
+        else:
+            fate, drop = "they are dropped (`drop_pose_edges_through_obstacles = true`)", ""
         found.append(
             warning(
                 "W402",
                 f"{crossing} pose-graph {edges} obstacles of the map",
-                notes=[
-                    "pose-graph edges are kept: the robot drove them"
-                    if kept
-                    else "they are dropped (`drop_pose_edges_through_obstacles = true`)",
-                    *shown,
-                ],
+                notes=[fate, *shown],
                 help="many of them usually means the map and the pose graph are not aligned "
-                "(check `map_from_world` and the map's `origin`); to plan around them, set "
-                "`drop_pose_edges_through_obstacles = true` in `[roadmap]`"
-                if kept
-                else "many of them usually means the map and the pose graph are not aligned "
-                "(check `map_from_world` and the map's `origin`)",
+                f"(check `map_from_world` and the map's `origin`){drop}",
                 file=report["world"],
             )
         )
