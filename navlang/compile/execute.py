@@ -12,7 +12,7 @@ the heading until the next successful move. Any error means no path is returned.
 from __future__ import annotations
 
 import contextlib
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, MutableMapping, Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -40,6 +40,8 @@ from navlang.world.model import World
 from navlang.world.settings import TurnParams
 
 IntArray = npt.NDArray[np.int64]
+# A search: (source index, target index, the blocked CSR entries as bytes).
+RouteKey = tuple[int, int, bytes]
 
 
 @dataclass(frozen=True)
@@ -96,11 +98,16 @@ def execute(
     max_steps: int = 100_000,
     max_waypoints: int = 100_000,
     checkpoint: Callable[[], None] | None = None,
+    routes: MutableMapping[RouteKey, Route | None] | None = None,
 ) -> ExecResult:
     """Run Algorithm 2. The path is None when any error was found. `checkpoint` is called
-    before every command; an interactive caller raises from it to abandon a stale run."""
+    before every command; an interactive caller raises from it to abandon a stale run.
+    `routes` keeps the searches of this roadmap between runs (an editor checks the program
+    again at every edit, and most of its searches are the same); else each run keeps its own."""
     run = _Run(graph, world, roadmap, start_from, (max_steps, max_waypoints))
     run.checkpoint = checkpoint
+    if routes is not None:
+        run.routes = routes
     with contextlib.suppress(_Stop):
         run.walk()
     state = run.state
@@ -160,7 +167,7 @@ class _Run:
         self._reported: set[tuple[str, int]] = set()
         # A loop repeats the same searches every lap: each distinct (source, target, blocked
         # edges) is searched once per run.
-        self._routes: dict[tuple[int, int, bytes], Route | None] = {}
+        self.routes: MutableMapping[RouteKey, Route | None] = {}
         self.checkpoint: Callable[[], None] | None = None
 
     # --- reporting -------------------------------------------------------------------------
@@ -618,9 +625,9 @@ class _Run:
 
     def route(self, source: int, target: int, blocked: IntArray | None) -> Route | None:
         key = (source, target, b"" if blocked is None else blocked.tobytes())
-        if key not in self._routes:
-            self._routes[key] = shortest_path(self.roadmap, source, target, blocked)
-        return self._routes[key]
+        if key not in self.routes:
+            self.routes[key] = shortest_path(self.roadmap, source, target, blocked)
+        return self.routes[key]
 
     def explain_no_path(
         self, node: Node, source: int, target: int, edits: Sequence[_Edit], name: str

@@ -43,9 +43,12 @@ def _edit(source: SourceFile, first: int, end: int, text: str) -> types.TextEdit
 
 
 def format_document(
-    context: Context, uri: str, only: types.Range | None = None
+    context: Context,
+    params: types.DocumentFormattingParams | types.DocumentRangeFormattingParams,
 ) -> list[types.TextEdit] | None:
-    analysis = context.analysis(uri)
+    """The whole document, or (a range request) the edits that touch the range's lines."""
+    only = params.range if isinstance(params, types.DocumentRangeFormattingParams) else None
+    analysis = context.analysis(params.text_document.uri)
     if analysis is None or analysis.program is None or analysis.source is None:
         return None
     source = analysis.source

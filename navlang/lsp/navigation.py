@@ -39,8 +39,10 @@ def _location(context: Context, path: Path | str, span: Span) -> types.Location 
     return types.Location(context.uri(path), span_range(source, span, context.encoding))
 
 
-def definition(context: Context, uri: str, where: types.Position) -> types.Location | None:
-    found = _name(context, uri, where)
+def definition(
+    context: Context, params: types.DefinitionParams | types.ReferenceParams
+) -> types.Location | None:
+    found = _name(context, params.text_document.uri, params.position)
     if found is None:
         return None
     name, state = found
@@ -58,7 +60,7 @@ def references(context: Context, params: types.ReferenceParams) -> list[types.Lo
     programs = context.engine.programs_of_world(state.path)
     out = [_location(context, o.path, o.span) for o in occurrences(programs, name.text)]
     if params.context.include_declaration:
-        out.append(definition(context, params.text_document.uri, params.position))
+        out.append(definition(context, params))
     return [o for o in out if o is not None]
 
 

@@ -10,6 +10,7 @@ import functools
 import os
 import sys
 from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 from typing import Any, BinaryIO, TextIO, TypeVar, cast
 
@@ -135,67 +136,40 @@ def build(
         paths = [p for p in (context.path(c.uri) for c in params.changes) if p is not None]
         recheck(paths)
 
-    @server.feature(
-        types.TEXT_DOCUMENT_COMPLETION, types.CompletionOptions(trigger_characters=['"', " "])
-    )
-    @guarded(context, "completing")
-    def complete(params: types.CompletionParams) -> types.CompletionList | None:
-        return completion.complete(context, params)
-
-    @server.feature(types.TEXT_DOCUMENT_HOVER)
-    @guarded(context, "hovering")
-    def on_hover(params: types.HoverParams) -> types.Hover | None:
-        return hover.hover(context, params)
-
-    @server.feature(types.TEXT_DOCUMENT_DEFINITION)
-    @guarded(context, "finding a definition")
-    def definition(params: types.DefinitionParams) -> types.Location | None:
-        return navigation.definition(context, params.text_document.uri, params.position)
-
-    @server.feature(types.TEXT_DOCUMENT_REFERENCES)
-    @guarded(context, "finding references", [])
-    def references(params: types.ReferenceParams) -> list[types.Location]:
-        return navigation.references(context, params)
-
-    @server.feature(types.TEXT_DOCUMENT_PREPARE_RENAME)
-    @guarded(context, "preparing a rename")
-    def prepare_rename(params: types.PrepareRenameParams) -> types.PrepareRenamePlaceholder | None:
-        return navigation.prepare_rename(context, params)
-
-    @server.feature(types.TEXT_DOCUMENT_RENAME)
-    @guarded(context, "renaming")
-    def rename(params: types.RenameParams) -> types.WorkspaceEdit | None:
-        return navigation.rename(context, params)
-
-    @server.feature(types.TEXT_DOCUMENT_FORMATTING)
-    @guarded(context, "formatting")
-    def formatting(params: types.DocumentFormattingParams) -> list[types.TextEdit] | None:
-        return edits.format_document(context, params.text_document.uri)
-
-    @server.feature(types.TEXT_DOCUMENT_RANGE_FORMATTING)
-    @guarded(context, "formatting a range")
-    def range_formatting(
-        params: types.DocumentRangeFormattingParams,
-    ) -> list[types.TextEdit] | None:
-        return edits.format_document(context, params.text_document.uri, params.range)
-
-    @server.feature(
-        types.TEXT_DOCUMENT_CODE_ACTION,
-        types.CodeActionOptions(code_action_kinds=[types.CodeActionKind.QuickFix]),
-    )
-    @guarded(context, "finding quick fixes", [])
-    def code_action(params: types.CodeActionParams) -> list[types.CodeAction]:
-        return edits.code_actions(context, params)
-
-    @server.feature(types.TEXT_DOCUMENT_DOCUMENT_SYMBOL)
-    @guarded(context, "making the outline", [])
-    def document_symbol(params: types.DocumentSymbolParams) -> list[types.DocumentSymbol]:
-        return outline.symbols(context, params)
-
-    @server.feature(types.TEXT_DOCUMENT_INLAY_HINT)
-    @guarded(context, "making inlay hints", [])
-    def inlay_hint(params: types.InlayHintParams) -> list[types.InlayHint]:
-        return outline.inlay_hints(context, params)
+    # Each request: its method, options, what it is doing (for the log) and the empty answer.
+    requests: list[tuple[str, Any, str, Any, Callable[[Context, Any], Any]]] = [
+        (
+            types.TEXT_DOCUMENT_COMPLETION,
+            types.CompletionOptions(trigger_characters=['"', " "]),
+            "completing",
+            None,
+            completion.complete,
+        ),
+        (types.TEXT_DOCUMENT_HOVER, None, "hovering", None, hover.hover),
+        (types.TEXT_DOCUMENT_DEFINITION, None, "finding a definition", None, navigation.definition),
+        (types.TEXT_DOCUMENT_REFERENCES, None, "finding references", [], navigation.references),
+        (
+            types.TEXT_DOCUMENT_PREPARE_RENAME,
+            None,
+            "preparing a rename",
+            None,
+            navigation.prepare_rename,
+        ),
+        (types.TEXT_DOCUMENT_RENAME, None, "renaming", None, navigation.rename),
+        (types.TEXT_DOCUMENT_FORMATTING, None, "formatting", None, edits.format_document),
+        (types.TEXT_DOCUMENT_RANGE_FORMATTING, None, "formatting", None, edits.format_document),
+        (
+            types.TEXT_DOCUMENT_CODE_ACTION,
+            types.CodeActionOptions(code_action_kinds=[types.CodeActionKind.QuickFix]),
+            "finding quick fixes",
+            [],
+            edits.code_actions,
+        ),
+        (types.TEXT_DOCUMENT_DOCUMENT_SYMBOL, None, "making the outline", [], outline.symbols),
+        (types.TEXT_DOCUMENT_INLAY_HINT, None, "making inlay hints", [], outline.inlay_hints),
+    ]
+    for method, options, doing, empty, answer in requests:
+        server.feature(method, options)(guarded(context, doing, empty)(partial(answer, context)))
 
     return server
 

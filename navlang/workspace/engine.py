@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from navlang.diagnostics import Diagnostic, DiagnosticError, Sink
+from navlang.workspace.routes import RouteCache
 from navlang.workspace.worlds import WorldState, load_parts, read_world
 from navlang.world.discover import FILENAME, find_world
 
@@ -250,9 +251,18 @@ class Workspace:
                 max_steps=self.max_steps,
                 max_waypoints=self.max_waypoints,
                 checkpoint=checkpoint,
+                routes=_routes(world),
             )
         found = [*front.diagnostics, *world.diagnostics, *ran.diagnostics]
         return _with(replace(base, compiled=ran.path), found)
+
+
+def _routes(world: WorldState) -> RouteCache:
+    """The world's searches, kept while its roadmap is (a reloaded world starts afresh)."""
+    cache = world.memo.get("routes")
+    if not isinstance(cache, RouteCache):
+        cache = world.memo["routes"] = RouteCache()
+    return cache
 
 
 def _with(analysis: Analysis, diagnostics: Iterable[Diagnostic]) -> Analysis:

@@ -7,7 +7,16 @@ import re
 
 import pytest
 import pytest_lsp
-from lsp_client import CONFIG, ROOT, diagnostics_for, initialise, open_document, replace_text, uri
+from lsp_client import (
+    CONFIG,
+    ROOT,
+    diagnostics_for,
+    initialise,
+    open_document,
+    quick_fixes,
+    replace_text,
+    uri,
+)
 from lsprotocol import types
 from pytest_lsp import LanguageClient
 
@@ -59,15 +68,8 @@ async def test_diagnostics_follow_the_text(client: LanguageClient) -> None:
     replace_text(client, MCS2, turned, 3)
     codes = {d.code for d in await diagnostics_for(client, MCS2, 3)}
     assert codes & {"E503", "E504", "E505"}
-    actions = await client.text_document_code_action_async(
-        types.CodeActionParams(
-            text_document=types.TextDocumentIdentifier(uri(MCS2)),
-            range=found.range,
-            context=types.CodeActionContext(diagnostics=[found]),
-        )
-    )
-    assert actions is not None
-    assert [a.title for a in actions if isinstance(a, types.CodeAction)] == ["change to `exit`"]
+    actions = await quick_fixes(client, MCS2, found)
+    assert [a.title for a in actions] == ["change to `exit`"]
 
 
 @pytest.mark.asyncio

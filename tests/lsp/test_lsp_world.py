@@ -8,7 +8,15 @@ from pathlib import Path
 
 import pytest
 import pytest_lsp
-from lsp_client import CONFIG, diagnostics_for, initialise, open_document, replace_text, uri
+from lsp_client import (
+    CONFIG,
+    diagnostics_for,
+    initialise,
+    open_document,
+    quick_fixes,
+    replace_text,
+    uri,
+)
 from lsprotocol import types
 from pygls.exceptions import JsonRpcException
 from pytest_lsp import LanguageClient
@@ -133,16 +141,9 @@ async def test_quick_fixes(client: LanguageClient, tmp_path: Path) -> None:
         else:
             replace_text(client, program, text, version)
         [diagnostic] = await diagnostics_for(client, program, version)
-        actions = await client.text_document_code_action_async(
-            types.CodeActionParams(
-                text_document=types.TextDocumentIdentifier(uri(program)),
-                range=diagnostic.range,
-                context=types.CodeActionContext(diagnostics=[diagnostic]),
-            )
-        )
-        assert actions is not None
+        actions = await quick_fixes(client, program, diagnostic)
         for action in actions:
-            assert isinstance(action, types.CodeAction) and action.edit is not None
+            assert action.edit is not None
             assert action.edit.changes is not None
             [edit] = action.edit.changes[uri(program)]
             titles.append((diagnostic.code, action.title, edit.new_text, edit.range.start.line))
@@ -154,16 +155,9 @@ async def test_quick_fixes(client: LanguageClient, tmp_path: Path) -> None:
     replace_text(client, program, fixed, 3)
     [turn] = await diagnostics_for(client, program, 3)
     assert turn.code == "E504"
-    actions = await client.text_document_code_action_async(
-        types.CodeActionParams(
-            text_document=types.TextDocumentIdentifier(uri(program)),
-            range=turn.range,
-            context=types.CodeActionContext(diagnostics=[turn]),
-        )
-    )
-    assert actions is not None
+    actions = await quick_fixes(client, program, turn)
     [action] = actions
-    assert isinstance(action, types.CodeAction) and action.edit and action.edit.changes
+    assert action.edit and action.edit.changes
     [insert] = action.edit.changes[uri(program)]
     assert action.title == "add `go to gate` before it"
     assert insert.new_text == "    go to gate\n"
