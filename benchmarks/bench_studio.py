@@ -50,7 +50,8 @@ def measure(world: Path, program: str, text: str, keys: str, loads: int) -> tupl
 
 
 def screenshots(world: Path, folder: Path) -> None:
-    """The map with MCS #2's path, and the look-around view at keypose 12 facing the sign."""
+    """The map with MCS #2's path, the look-around view at keypose 12 facing the sign, and the
+    editor with a misspelt name."""
     server = make_server(world, "mcs2.nav")
     thread = threading.Thread(target=server.serve_forever, daemon=True)
     thread.start()
@@ -73,6 +74,9 @@ def screenshots(world: Path, folder: Path) -> None:
             folder.mkdir(parents=True, exist_ok=True)
             driver.find_element("id", "map-panel").screenshot(str(folder / "studio-map.png"))
             driver.find_element("id", "look-panel").screenshot(str(folder / "studio-look.png"))
+            browser.set_program(driver, "start at door\ngo to pilar\n")
+            browser.wait_for(lambda: "E201" in driver.find_element("id", "diagnostics").text)
+            driver.find_element("id", "editor-panel").screenshot(str(folder / "studio-editor.png"))
     finally:
         server.shutdown()
         server.server_close()

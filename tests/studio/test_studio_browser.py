@@ -204,6 +204,27 @@ def test_type_a_misspelt_name_fix_it_and_save(page: Any, world: Path) -> None:
     assert program.read_text(encoding="utf-8") == "start at door\n"
 
 
+def test_the_palette_inserts_a_statement_with_a_landmark(page: Any) -> None:
+    from selenium.webdriver.common.keys import Keys
+    from selenium.webdriver.support.ui import Select
+
+    browser.set_program(page, "start at door")
+    commands = Select(page.find_element("id", "palette-command"))
+    titles = [o.text for o in commands.options]
+    assert titles[:3] == ["start at", "go to", "stop at"] and "loop" in titles
+    commands.select_by_visible_text("go to")
+    Select(page.find_element("id", "palette-landmark")).select_by_visible_text("exit")
+    page.find_element("id", "source").send_keys(Keys.CONTROL, Keys.END)
+    page.find_element("id", "palette-insert").click()
+    browser.wait_for(
+        lambda: (
+            page.find_element("id", "source").get_attribute("value") == "start at door\ngo to exit"
+        ),
+        what="the inserted statement",
+    )
+    browser.wait_for(lambda: js(page, "return document.body.dataset.path") == "1", what="path")
+
+
 def test_an_edit_redraws_the_path_quickly(page: Any) -> None:
     program = "start at door\ngo to pillar\ngo to exit\nstop at corner\n"
     times = browser.edit_timings(page, program, "patrol the office")
