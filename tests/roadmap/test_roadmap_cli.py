@@ -159,7 +159,7 @@ def test_no_world(tmp_path, monkeypatch, capsys) -> None:
 def test_bad_export_suffix_and_missing_world(tmp_path, capsys) -> None:
     world = make_world(tmp_path / "w")
     code, _, err = run(capsys, "roadmap", "--world", str(world), "--export", "x.png")
-    assert code == 2 and "--export writes .geojson or .dot files" in err
+    assert code == 2 and "--export writes .geojson, .nav_graph.yaml or .dot files" in err
     code, _, err = run(capsys, "roadmap", "--world", str(tmp_path / "nowhere"))
     assert code == 2
 
