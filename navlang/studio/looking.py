@@ -25,6 +25,7 @@ PANORAMA_WIDTH = 2048
 MASK_WIDTH = 512  # the landmark boxes are found on a panorama this wide: 0.2° a column
 REACH = 30.0  # metres along the roadmap to look for the next keypose with images
 AIM = 1.5  # metres along the road at which an arrow's direction is taken
+Box = tuple[float, float, float, float]
 
 
 def keyframes_with_images(config: WorldConfig) -> set[int]:
@@ -171,32 +172,45 @@ def _aim_point(
     return target
 
 
+def sightings(mark: Landmark, keyframe: int) -> list[tuple[int | None, Box]]:
+    """(camera, bbox) of each time `mark` is seen in `keyframe`: the crop it was declared
+    from, and the `seen_from` places `landmark find` saved (when the world records them)."""
+    found: list[tuple[int | None, Box]] = []
+    if mark.keyframe == keyframe and mark.bbox is not None:
+        found.append((mark.camera, mark.bbox))
+    for seen in getattr(mark, "seen_from", ()):
+        if seen.keyframe == keyframe:
+            found.append((seen.camera, seen.bbox))
+    return found
+
+
 def seen_landmarks(config: WorldConfig, world: World, keyframe: int) -> list[dict[str, Any]]:
-    """Landmarks cropped from this keyframe, each with its panorama box [u0, v0, u1, v1]
-    (u0 > u1 when it wraps across the seam), found as `landmark show` highlights it."""
-    marks = [m for m in world.landmarks.values() if m.keyframe == keyframe and m.bbox]
-    if not marks:
+    """Landmarks seen in this keyframe, each with its panorama boxes [u0, v0, u1, v1]
+    (u0 > u1 when one wraps across the seam), found as `landmark show` highlights them."""
+    seen = [(m, sightings(m, keyframe)) for m in world.landmarks.values()]
+    seen = [(m, places) for m, places in seen if places]
+    if not seen:
         return []
     try:
         opened = open_keyframe(config, keyframe)
     except DiagnosticError:
         return []
     out = []
-    for mark in marks:
-        mask = _mask(opened.rig, opened.panorama, mark)
-        box = None if mask is None else mask_box(mask)
-        if box is not None:
-            out.append({"name": mark.name, "label": mark.label, "box": box})
+    for mark, places in seen:
+        masks = [_mask(opened.rig, opened.panorama, camera, bbox) for camera, bbox in places]
+        found = [mask_box(mask) for mask in masks if mask is not None]
+        boxes = [box for box in found if box is not None]
+        if boxes:
+            out.append({"name": mark.name, "label": mark.label, "box": boxes[0], "boxes": boxes})
     return out
 
 
-def _mask(rig: Any, panorama: Any, mark: Landmark) -> npt.NDArray[np.bool_] | None:
-    assert mark.bbox is not None
+def _mask(rig: Any, panorama: Any, camera: int | None, bbox: Box) -> npt.NDArray[np.bool_] | None:
     if panorama is not None:
-        return show.panorama_region(mark.bbox, panorama.shape[:2], MASK_WIDTH)
-    if rig is None or mark.camera is None or not 0 <= mark.camera < len(rig.cameras):
+        return show.panorama_region(bbox, panorama.shape[:2], MASK_WIDTH)
+    if rig is None or camera is None or not 0 <= camera < len(rig.cameras):
         return None
-    return show.camera_region(rig, mark.camera, mark.bbox, MASK_WIDTH)
+    return show.camera_region(rig, camera, bbox, MASK_WIDTH)
 
 
 def mask_box(mask: npt.NDArray[np.bool_]) -> list[float] | None:

@@ -432,3 +432,25 @@ def test_a_broken_world_is_a_422_with_its_diagnostics(tmp_path: Path) -> None:
         )
         assert status == 200 and body["errors"] >= 1 and body["path"] is None
         assert c.request("GET", "/api/session")[0] == 200
+
+
+def test_landmarks_found_elsewhere_are_highlighted_where_seen(tmp_path: Path) -> None:
+    """`seen_from` (written by `landmark find --save`) marks a landmark in other keyframes."""
+    import dataclasses
+
+    from navlang.world.model import Landmark
+
+    if "seen_from" not in {f.name for f in dataclasses.fields(Landmark)}:
+        pytest.skip("this world model records no `seen_from`")
+    copy = office_copy(tmp_path)
+    landmarks = copy / "landmarks.yaml"
+    text = landmarks.read_text(encoding="utf-8")
+    sighting = "    seen_from:\n      - {keyframe: 12, camera: 0, bbox: [300, 200, 200, 150]}\n"
+    landmarks.write_text(text + sighting, encoding="utf-8")  # on `corner`, the last entry
+    with serving(copy, "mcs1.nav") as c:
+        status, body = c.json("GET", "/api/keyframe/12")
+        assert status == 200
+        seen = {m["name"]: m for m in body["landmarks"]}
+        assert set(seen) == {"sign", "corner"}
+        u0, v0, u1, v1 = seen["corner"]["box"]
+        assert 0.15 < u0 < u1 < 0.35 and 0.3 < v0 < v1 < 0.7  # camera 0 looks at u = 0.25

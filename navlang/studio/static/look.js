@@ -53,7 +53,9 @@ Studio.look = (function () {
   function renderOverlay() {
     const ctx = over.getContext("2d");
     ctx.clearRect(0, 0, view.width, view.height);
-    if (info && pano) for (const mark of info.landmarks) outline(ctx, G.boxOutline(mark.box, 48), "#ffb000", mark.name);
+    if (info && pano) {
+      for (const mark of info.landmarks) for (const b of mark.boxes) outline(ctx, G.boxOutline(b, 48), "#ffb000", mark.name);
+    }
     if (box) outline(ctx, G.boxOutline(box, 48), "#56b4e9", "new");
     if (rect) {
       ctx.setLineDash([6, 4]); ctx.strokeStyle = "#fff"; ctx.lineWidth = 1.5;
