@@ -10,6 +10,9 @@ from __future__ import annotations
 import re
 import sys
 
+from navlang.diagnostics import DiagnosticError, error
+from navlang.source import SourceFile
+
 # Python's `sys.int_info.str_digits_check_threshold` default; int() refuses longer literals.
 MAX_DIGITS = sys.get_int_max_str_digits() or 4300
 # Far deeper than any real file; well inside the interpreter's recursion limit.
@@ -57,3 +60,28 @@ def quoted(value: object) -> str:
     may be megabytes long)."""
     text = str(value)
     return text if len(text) <= QUOTE_LIMIT else text[: QUOTE_LIMIT - 1] + "…"
+
+
+def limit_error(
+    code: str, what: str, source: SourceFile, exc: BaseException, help: str | None = None
+) -> DiagnosticError:
+    """The diagnostic for an exception a parser raised on `source` when it is one of Python's
+    limits (too deep, too many digits): "`what` is nested too deeply" at the place. Any other
+    exception is raised again."""
+    if isinstance(exc, RecursionError):
+        offset, problem, label = (
+            too_deep(source.text),
+            "is nested too deeply",
+            f"more than {MAX_DEPTH} levels",
+        )
+    elif isinstance(exc, ValueError) and "digits" in str(exc):
+        offset, problem = long_number(source.text), "has a number too long to read"
+        label = f"more than {MAX_DIGITS} digits"
+    else:
+        raise exc
+    message = f"{what} {problem}"
+    if offset is None:
+        return DiagnosticError([error(code, message, file=source.name, help=help)])
+    return DiagnosticError(
+        [error(code, message, source.span(offset, offset + 1), label, help=help)]
+    )

@@ -18,7 +18,7 @@ from typing import Any
 from navlang.diagnostics import Diagnostic, DiagnosticError, error
 from navlang.lang.motion import Condition, Edge, Kind, MotionGraph, Node, Op
 from navlang.source import SourceFile, Span
-from navlang.textlimits import beyond_limits
+from navlang.textlimits import limit_error
 
 FORMAT = "navlang.graph/2"
 READS = ("navlang.graph/1", FORMAT)
@@ -88,12 +88,7 @@ def load_graph(text: str, name: str) -> MotionGraph:
             [error("E040", f"graph file is not valid JSON: {exc.msg.lower()}", span, "here")]
         ) from None
     except (RecursionError, ValueError) as exc:
-        found = beyond_limits(text, exc)
-        if found is None:
-            raise
-        offset, problem, label = found
-        at = SourceFile(name, text).span(offset or 0, (offset or 0) + 1)
-        raise DiagnosticError([error("E040", f"graph file {problem}", at, label)]) from None
+        raise limit_error("E040", "graph file", SourceFile(name, text), exc) from None
     return _Loader(SourceFile(name, text)).graph(data)
 
 

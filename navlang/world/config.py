@@ -20,7 +20,7 @@ from navlang.diagnostics import Diagnostic, DiagnosticError, Sink, error, sugges
 from navlang.files import what_is
 from navlang.names import normal_name
 from navlang.source import SourceFile, Span
-from navlang.textlimits import beyond_limits
+from navlang.textlimits import limit_error
 from navlang.world.files import CONFIG_LIMIT, display_name, read_text
 from navlang.world.settings import ActionSpec, RoadmapParams, RobotParams, TurnParams, WorldConfig
 
@@ -118,6 +118,11 @@ class _Locator:
         return place.value if place else self.key(path)
 
 
+def _bare_or_quoted(key: str) -> str:
+    """A TOML key part as it must be written: bare when it can be, else quoted."""
+    return key if re.fullmatch(r"[A-Za-z0-9_\-]+", key) else json.dumps(key, ensure_ascii=False)
+
+
 _KEY_PART = re.compile(r'\s*([A-Za-z0-9_\-]+|"(?:[^"\\]|\\.)*")\s*(?:\.|$)')
 
 
@@ -181,7 +186,8 @@ def load_config(path: Path, *, new_landmark_file: bool = False) -> WorldConfig:
         raise DiagnosticError([_syntax_error(source, exc)]) from None
     except (RecursionError, ValueError) as exc:
         # tomllib nests a Python call per `[` or `{`, and int() refuses over 4300 digits.
-        raise DiagnosticError([_beyond_limits(source, exc)]) from None
+        help = "no setting of a world needs this; is the file damaged?"
+        raise limit_error("E301", "`world.toml`", source, exc, help) from None
     checker = _Checker(path, source, _Locator(source), data)
     checker.may_be_missing = {"landmarks"} if new_landmark_file else set()
     return checker.config()
@@ -200,18 +206,6 @@ def _syntax_error(source: SourceFile, exc: tomllib.TOMLDecodeError) -> Diagnosti
     return error(
         "E301", f"`world.toml` is not valid TOML: {reason}", source.span(offset, offset + 1)
     )
-
-
-def _beyond_limits(source: SourceFile, exc: Exception) -> Diagnostic:
-    found = beyond_limits(source.text, exc)
-    if found is None:
-        raise exc
-    offset, problem, label = found
-    message = f"`world.toml` {problem}"
-    help = "no setting of a world needs this; is the file damaged?"
-    if offset is None:
-        return error("E301", message, file=source.name, help=help)
-    return error("E301", message, source.span(offset, offset + 1), label, help=help)
 
 
 class _Checker:
@@ -382,14 +376,14 @@ class _Checker:
                     f"action `{name}` must be a table",
                     path,
                     _found(table),
-                    help=f"write `[actions.{name}]` with `duration = SECONDS` under it",
+                    help=f"write `[actions.{_bare_or_quoted(name)}]` with `duration = SECONDS` under it",
                 )
                 continue
             for key in sorted(table):
                 if key not in ACTION_KEYS:
                     self._problem(
                         "E302",
-                        f"unknown key `{key}` in `[actions.{name}]`",
+                        f"unknown key `{key}` in `[actions.{_bare_or_quoted(name)}]`",
                         (*path, key),
                         "not a key of an action",
                         on_value=False,
@@ -403,7 +397,7 @@ class _Checker:
                     path,
                     "declared here",
                     on_value=False,
-                    help=f"add `duration = SECONDS` under `[actions.{name}]`",
+                    help=f"add `duration = SECONDS` under `[actions.{_bare_or_quoted(name)}]`",
                 )
                 continue
             if key in found:

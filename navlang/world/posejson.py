@@ -23,7 +23,7 @@ import numpy as np
 
 from navlang.diagnostics import Diagnostic, DiagnosticError, Label, error, suggestion_help
 from navlang.source import SourceFile, Span
-from navlang.textlimits import beyond_limits
+from navlang.textlimits import limit_error
 from navlang.world.model import PoseGraph
 from navlang.world.posecheck import UNIT_TOLERANCE, bad_rotations
 from navlang.world.table import MAX_PROBLEMS
@@ -128,7 +128,7 @@ def read_navlang_json(path: Path, text: str, display: str) -> PoseGraph:
             ]
         ) from None
     except (RecursionError, ValueError) as exc:
-        raise _beyond_limits(SourceFile(display, text), exc) from None
+        raise limit_error("E317", "pose graph", SourceFile(display, text), exc) from None
     _no_duplicate_top_keys(SourceFile(display, text), data)
     try:
         return _Reader(path, display, None).read(data)
@@ -137,20 +137,9 @@ def read_navlang_json(path: Path, text: str, display: str) -> PoseGraph:
         try:
             positioned = _positioned_loads(text)
         except RecursionError as exc:  # the pure-Python parser nests deeper per level
-            raise _beyond_limits(source, exc) from None
+            raise limit_error("E317", "pose graph", source, exc) from None
         _Reader(path, display, source).read(positioned)
         raise
-
-
-def _beyond_limits(source: SourceFile, exc: Exception) -> DiagnosticError:
-    found = beyond_limits(source.text, exc)
-    if found is None:
-        raise exc
-    offset, problem, label = found
-    message = f"pose graph {problem}"
-    if offset is None:
-        return DiagnosticError([error("E317", message, file=source.name)])
-    return DiagnosticError([error("E317", message, source.span(offset, offset + 1), label)])
 
 
 def _no_duplicate_top_keys(source: SourceFile, data: Any) -> None:
