@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from navlang.diagnostics import Diagnostic, Label, did_you_mean, error, suggestion_help
-from navlang.lang.ast import Program, actions, names
+from navlang.lang.ast import Program, actions, names, quote
 from navlang.names import normal_name
 from navlang.source import Span
 
@@ -75,7 +75,7 @@ def resolve_actions(program: Program, table: ActionTable) -> list[Diagnostic]:
                 "not declared in the world",
                 secondary=secondary,
                 help=suggestion_help(text, table.spans)
-                or f"declare it in `{table.file}`: `[actions.{name.text}]` with `duration = "
+                or f"declare it in `{table.file}`: `[actions.{quote(name.text)}]` with `duration = "
                 "SECONDS`",
             )
         )

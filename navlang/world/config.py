@@ -376,7 +376,8 @@ class _Checker:
                     f"action `{name}` must be a table",
                     path,
                     _found(table),
-                    help=f"write `[actions.{_bare_or_quoted(name)}]` with `duration = SECONDS` under it",
+                    help=f"write `[actions.{_bare_or_quoted(name)}]` with `duration = SECONDS` "
+                    "under it",
                 )
                 continue
             for key in sorted(table):
