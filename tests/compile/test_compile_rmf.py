@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import itertools
 import json
-import shutil
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -190,14 +189,6 @@ def test_the_reader_refuses_what_parse_graph_refuses() -> None:
 # --- navlang's outputs ------------------------------------------------------------------------
 
 
-@pytest.fixture
-def tree(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
-    shutil.copytree(GOLDEN / "world", tmp_path / "world")
-    monkeypatch.chdir(tmp_path)
-    monkeypatch.setenv("NO_COLOR", "1")
-    return tmp_path
-
-
 def _places(task: dict[str, Any]) -> Iterator[str]:
     for phase in task["request"]["description"]["phases"]:
         for step in phase["activity"]["description"]["activities"]:
@@ -205,16 +196,16 @@ def _places(task: dict[str, Any]) -> Iterator[str]:
                 yield step["description"]["waypoint"]
 
 
-def test_rmf_task_and_nav_graph(tree: Path, golden, skip_without_schemas: None) -> None:  # type: ignore[no-untyped-def]
+def test_rmf_task_and_nav_graph(golden_tree: Path, golden, skip_without_schemas: None) -> None:  # type: ignore[no-untyped-def]
     program = "world/programs/round2.nav"
     assert main(["compile", program, "--format", "rmf-task", "-o", "task.json"]) == 0
-    text = (tree / "task.json").read_text(encoding="utf-8")
+    text = (golden_tree / "task.json").read_text(encoding="utf-8")
     golden.check(GOLDEN / "rmf" / "round2.rmf-task.json", text)
     task = json.loads(text)
     validate_task(task)
 
     assert main(["roadmap", "--world", "world", "--export", "world.nav_graph.yaml"]) == 0
-    graph_text = (tree / "world.nav_graph.yaml").read_text(encoding="utf-8")
+    graph_text = (golden_tree / "world.nav_graph.yaml").read_text(encoding="utf-8")
     golden.check(GOLDEN / "rmf" / "world.nav_graph.yaml", graph_text)
     graph = read_nav_graph(graph_text)
     keys, lanes = graph["keys"], set(graph["lanes"])
@@ -246,11 +237,11 @@ def test_rmf_task_and_nav_graph(tree: Path, golden, skip_without_schemas: None) 
     ]
 
 
-def test_rmf_outputs_need_the_map_plane(tree: Path, capsys) -> None:  # type: ignore[no-untyped-def]
-    toml = tree / "world" / "world.toml"
+def test_rmf_outputs_need_the_map_plane(golden_tree: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    toml = golden_tree / "world" / "world.toml"
     toml.write_text(toml.read_text().replace("[world]\n", '[world]\nup = "y"\n'))
     assert main(["compile", "world/programs/tour.nav", "--format", "rmf-task", "-o", "t.json"]) == 1
     assert "error[E340]" in capsys.readouterr().err
     assert main(["roadmap", "--world", "world", "--export", "g.nav_graph.yaml"]) == 1
     assert "error[E340]" in capsys.readouterr().err
-    assert not (tree / "t.json").exists() and not (tree / "g.nav_graph.yaml").exists()
+    assert not (golden_tree / "t.json").exists() and not (golden_tree / "g.nav_graph.yaml").exists()

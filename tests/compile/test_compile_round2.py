@@ -6,7 +6,6 @@ from __future__ import annotations
 import itertools
 import json
 import math
-import shutil
 from pathlib import Path
 
 import networkx as nx
@@ -112,16 +111,8 @@ def test_turns_cost_their_angle_and_straight_runs_nothing() -> None:
 # --- compiled programs: explain, budget, formats -----------------------------------------------
 
 
-@pytest.fixture
-def tree(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
-    shutil.copytree(GOLDEN / "world", tmp_path / "world")
-    monkeypatch.chdir(tmp_path)
-    monkeypatch.setenv("NO_COLOR", "1")
-    return tmp_path
-
-
 @pytest.mark.parametrize("case", ["round2", "tour"])
-def test_explain_golden(case: str, tree: Path, capsys, golden) -> None:  # type: ignore[no-untyped-def]
+def test_explain_golden(case: str, golden_tree: Path, capsys, golden) -> None:  # type: ignore[no-untyped-def]
     program = f"world/programs/{case}.nav"
     assert main(["explain", program]) == 0
     text = capsys.readouterr().out
@@ -136,14 +127,14 @@ def test_explain_golden(case: str, tree: Path, capsys, golden) -> None:  # type:
     assert sum(r["metres"] for r in rows) == pytest.approx(path["length"], abs=1e-5)
 
 
-def test_explain_of_a_program_with_errors_shows_them(tree: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+def test_explain_of_a_program_with_errors_shows_them(golden_tree: Path, capsys) -> None:  # type: ignore[no-untyped-def]
     assert main(["explain", "world/programs/E531_over_budget.nav"]) == 1
     out = capsys.readouterr()
     assert out.out == "" and "error[E531]" in out.err
     assert main(["explain", "world/programs/missing.nav"]) == 2
 
 
-def test_formats_without_actions_warn_with_the_dropped_ones(tree: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+def test_formats_without_actions_warn_with_the_dropped_ones(golden_tree: Path, capsys) -> None:  # type: ignore[no-untyped-def]
     program = "world/programs/round2.nav"
     for fmt in ("nav2-yaml", "ros-path"):
         assert main(["compile", program, "--format", fmt, "--out-dir", "o"]) == 0
@@ -152,14 +143,16 @@ def test_formats_without_actions_warn_with_the_dropped_ones(tree: Path, capsys) 
         assert '`wait 2 s` at 4:1, `do photo` at 6:1, `do "open door"` at 9:5' in err
     assert main(["compile", program, "--format", "csv", "-o", "r.csv"]) == 0
     assert "W530" not in capsys.readouterr().err
-    rows = (tree / "r.csv").read_text().splitlines()
+    rows = (golden_tree / "r.csv").read_text().splitlines()
     assert rows[1] == "0,100,0.0,0.0,0.0,door,waypoint,start at door,3,0.0"
     assert rows[2] == "0,100,0.0,0.0,0.0,,wait,wait 2 s,4,2.0"
     assert sum(1 for r in rows if ",do," in r or ",wait," in r) == 4
 
 
-def test_a_version_1_graph_still_compiles(tree: Path, capsys) -> None:  # type: ignore[no-untyped-def]
-    source = SourceFile("world/programs/tour.nav", (tree / "world/programs/tour.nav").read_text())
+def test_a_version_1_graph_still_compiles(golden_tree: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    source = SourceFile(
+        "world/programs/tour.nav", (golden_tree / "world/programs/tour.nav").read_text()
+    )
     graph = front_end(source).graph
     assert graph is not None
     data = json.loads(dump_graph(graph))
@@ -174,8 +167,8 @@ def test_a_version_1_graph_still_compiles(tree: Path, capsys) -> None:  # type: 
         load_graph(json.dumps(data), "tour.graph.json")
 
 
-def test_navlang_test_takes_a_version_1_path_file_for_stale(tree: Path, capsys) -> None:  # type: ignore[no-untyped-def]
-    expected = tree / "world/programs/tour.path.json"
+def test_navlang_test_takes_a_version_1_path_file_for_stale(golden_tree: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    expected = golden_tree / "world/programs/tour.path.json"
     current = expected.read_text()
     old = json.loads(current)
     old["format"] = "navlang.path/1"
