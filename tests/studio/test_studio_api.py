@@ -5,24 +5,11 @@ from __future__ import annotations
 
 import hashlib
 import os
-from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
 
 from tests.studio.studio_fixtures import Client, office_copy, serving
-
-
-@pytest.fixture(scope="module")
-def world(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    return office_copy(tmp_path_factory.mktemp("studio"))
-
-
-@pytest.fixture(scope="module")
-def client(world: Path) -> Iterator[Client]:
-    with serving(world, "mcs1.nav") as c:
-        yield c
-
 
 # --- security ---------------------------------------------------------------------------------
 
@@ -415,7 +402,10 @@ def test_a_malformed_request_gets_a_json_refusal(client: Client) -> None:
 
     with socket.create_connection((client.server.bound_host, client.server.bound_port)) as s:
         s.sendall(b"BREW /api/session HTTP/1.1\r\nHost: x\r\n\r\n")
-        reply = s.recv(4096)
+        # The server closes a refused request's connection: read to the end.
+        reply = b""
+        while chunk := s.recv(4096):
+            reply += chunk
     assert reply.split(b"\r\n")[0] == b"HTTP/1.1 405 Method Not Allowed"
     assert b"application/json" in reply and b"BREW" in reply
     assert client.request("GET", "/api/session")[0] == 200

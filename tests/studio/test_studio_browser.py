@@ -14,24 +14,13 @@ import numpy as np
 import pytest
 
 from tests.studio import browser
-from tests.studio.studio_fixtures import Client, office_copy, serving
+from tests.studio.studio_fixtures import Client
 
 why = browser.missing()
 if why is not None and not browser.in_ci():
     pytest.skip(why, allow_module_level=True)
 
 P95_OFFICE_MS = 150.0
-
-
-@pytest.fixture(scope="module")
-def world(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    return office_copy(tmp_path_factory.mktemp("studio-browser"))
-
-
-@pytest.fixture(scope="module")
-def client(world: Path) -> Iterator[Client]:
-    with serving(world, "mcs1.nav") as c:
-        yield c
 
 
 @pytest.fixture(scope="module")

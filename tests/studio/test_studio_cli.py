@@ -11,14 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.studio.studio_fixtures import office_copy
-
 COMMAND = [sys.executable, "-c", "import sys; from navlang.cli import main; sys.exit(main())"]
-
-
-@pytest.fixture(scope="module")
-def world(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    return office_copy(tmp_path_factory.mktemp("studio-cli"))
 
 
 def test_prints_the_url_serves_it_and_stops_on_ctrl_c(world: Path) -> None:
