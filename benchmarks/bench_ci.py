@@ -136,54 +136,36 @@ def main() -> int:
             f"{args.programs} programs over {args.worlds} worlds of {int(args.nodes)} nodes; "
             f"{os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f} at the start"
         )
+        print(f"{'measurement':<46} {'ours':>11} {'baseline':>11} {'speed-up':>8}  target")
+        lines: list[str] = []
+
+        def show(line: str) -> None:  # as soon as measured: a long run is not lost to a crash
+            lines.append(line)
+            print(line, flush=True)
+
         serial = median(lambda: pytest_seconds(root, "-n", "0"), args.repeat)
         parallel = median(
             lambda: pytest_seconds(root, "-n", "2", "--dist", "loadgroup"), args.repeat
         )
-        shards = [
-            median(lambda k=k: pytest_seconds(root, "--navlang-shard", f"{k}/4"), args.repeat)
-            for k in range(1, 5)
-        ]
-        cold_cache = CacheFolder(root / "cache")
-        cold = loading_seconds(fleet, cold_cache)
-        warm = median(lambda: loading_seconds(fleet, cold_cache), max(args.repeat, 3))
-        shutil.rmtree(cold_cache.folder)
-        flag = f"--navlang-cache-dir={root / 'cache'}"
+        ok = parallel * 1.7 <= serial if judged else None
+        show(row("pytest -n 2 --dist loadgroup vs -n 0", parallel, serial, ">= 1.7x", ok))
+        for k in range(1, 5):
+            seconds = median(
+                lambda k=k: pytest_seconds(root, "--navlang-shard", f"{k}/4"), args.repeat
+            )
+            ok = seconds <= 0.35 * serial if judged else None
+            shard = row(f"shard {k}/4 vs the serial run", seconds, serial, "<= 35 %", ok)
+            show(f"{shard}  ({seconds / serial:.0%})")
+        cache = CacheFolder(root / "cache")
+        cold = loading_seconds(fleet, cache)
+        warm = median(lambda: loading_seconds(fleet, cache), max(args.repeat, 3))
+        ok = warm * 3 <= cold if judged else None
+        show(row("world loading: warm cache vs cold", warm, cold, ">= 3x", ok))
+        shutil.rmtree(cache.folder)
+        flag = f"--navlang-cache-dir={cache.folder}"
         run_cold = pytest_seconds(root, flag)
         run_warm = median(lambda: pytest_seconds(root, flag), args.repeat)
-
-        lines = [
-            f"{'measurement':<46} {'ours':>11} {'baseline':>11} {'speed-up':>8}  target",
-            row(
-                "pytest -n 2 --dist loadgroup vs -n 0",
-                parallel,
-                serial,
-                ">= 1.7x",
-                parallel * 1.7 <= serial if judged else None,
-            ),
-        ]
-        for k, seconds in enumerate(shards, 1):
-            lines.append(
-                row(
-                    f"shard {k}/4 vs the serial run",
-                    seconds,
-                    serial,
-                    "<= 35 %",
-                    seconds <= 0.35 * serial if judged else None,
-                )
-                + f"  ({seconds / serial:.0%})"
-            )
-        lines += [
-            row(
-                "world loading: warm cache vs cold",
-                warm,
-                cold,
-                ">= 3x",
-                warm * 3 <= cold if judged else None,
-            ),
-            row("pytest --navlang-cache-dir: warm vs cold", run_warm, run_cold, "", None),
-        ]
-    print("\n".join(lines))
+        show(row("pytest --navlang-cache-dir: warm vs cold", run_warm, run_cold, "", None))
     print(f"load average {os.getloadavg()[0]:.2f} at the end")
     failed = any(line.endswith("FAIL") or " FAIL " in line for line in lines)
     return 1 if failed else 0

@@ -64,7 +64,7 @@ class GoldenCompiler:
         try:
             source = read_source(program, program.name)
         except DiagnosticError as exc:
-            return stderr_file, self._text(program, exc.diagnostics, program.name, None)
+            return stderr_file, _text(program, exc.diagnostics, program.name, None)
         except OSError as exc:
             raise UnreadableProgram(_unreadable(program, exc)) from None
         resolved = program.resolve()
@@ -76,27 +76,26 @@ class GoldenCompiler:
         assert analysis is not None  # opened just above, in this thread
         if analysis.world is None:
             found = [*analysis.diagnostics, _no_world(program)]
-            return stderr_file, self._text(program, found, str(resolved), source)
+            return stderr_file, _text(program, found, str(resolved), source)
         if analysis.compiled is not None:
             world = _relative(analysis.world.path, program.parent)
             return path_file, write_json(analysis.compiled, WriteContext(program.name, world))
         # The engine names the program by its resolved path; the expected file by its name.
-        return stderr_file, self._text(program, analysis.diagnostics, str(resolved), source)
+        return stderr_file, _text(program, analysis.diagnostics, str(resolved), source)
 
-    def _text(
-        self,
-        program: Path,
-        diagnostics: Sequence[Diagnostic],
-        named: str,
-        own: SourceFile | None,
-    ) -> str:
-        sink = Sink()
-        sink.extend(diagnostics)
-        shown, omitted = sink.capped()
-        shown, sources = _relocated(shown, program, named, own)
-        text = render(shown, "text", sources, colour=False, omitted=omitted)
-        line = summary_line(sink.error_count(), sink.warning_count())
-        return text + (f"{line}\n" if line else "")
+
+def _text(
+    program: Path, diagnostics: Sequence[Diagnostic], named: str, own: SourceFile | None
+) -> str:
+    """The diagnostics as `navlang compile` prints them, with the summary line; the program is
+    `named` in them and `own` is its source (None when it could not be decoded)."""
+    sink = Sink()
+    sink.extend(diagnostics)
+    shown, omitted = sink.capped()
+    shown, sources = _relocated(shown, program, named, own)
+    text = render(shown, "text", sources, colour=False, omitted=omitted)
+    line = summary_line(sink.error_count(), sink.warning_count())
+    return text + (f"{line}\n" if line else "")
 
 
 def _relative(path: Path, folder: Path) -> str:
