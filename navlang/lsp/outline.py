@@ -1,11 +1,12 @@
 """The outline (blocks and loops with the statements inside) and inlay hints (how far each
-search statement drives, and how long it takes once segments carry a time)."""
+statement drives and how long it takes: the rows of `navlang explain`, summed over a loop's
+runs)."""
 
 from __future__ import annotations
 
 from lsprotocol import types
 
-from navlang.compile.path import Segment
+from navlang.compile.explain import Row, rows
 from navlang.lang.ast import AvoidBlock, Command, Loop, Statement, head_text, walk
 from navlang.lsp.context import Context
 from navlang.lsp.positions import position, span_range
@@ -47,15 +48,12 @@ def symbols(context: Context, params: types.DocumentSymbolParams) -> list[types.
     return top
 
 
-def _label(segments: list[Segment]) -> str:
-    length = sum(s.length for s in segments)
-    text = f"{length:.1f} m"
-    # A segment carries a time once the language has timing (`duration`, seconds).
-    times = [getattr(s, "duration", None) for s in segments]
-    if times and all(isinstance(t, int | float) for t in times):
-        text += f", {sum(float(t) for t in times if t is not None):.1f} s"
-    if len(segments) > 1:
-        text += f" ({len(segments)} runs)"
+def _label(found: list[Row]) -> str:
+    text = f"{sum(r.metres for r in found):.1f} m, {sum(r.seconds for r in found):.1f} s"
+    # A `visit` has one row per leg: its runs are its executions, not its legs.
+    runs = len({r.iterations for r in found})
+    if runs > 1:
+        text += f" ({runs} runs)"
     return text
 
 
@@ -64,9 +62,9 @@ def inlay_hints(context: Context, params: types.InlayHintParams) -> list[types.I
     if analysis is None or analysis.compiled is None or analysis.source is None:
         return []
     source: SourceFile = analysis.source
-    by_start: dict[tuple[int, int], list[Segment]] = {}
-    for segment in analysis.compiled.segments:
-        by_start.setdefault((segment.line, segment.column), []).append(segment)
+    by_start: dict[tuple[int, int], list[Row]] = {}
+    for row in rows(analysis.compiled):
+        by_start.setdefault((row.line, row.column), []).append(row)
     hints = []
     first, last = params.range.start.line + 1, params.range.end.line + 1
     for statement, _ in walk(analysis.program.statements if analysis.program else ()):
