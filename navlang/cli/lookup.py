@@ -7,7 +7,7 @@ import argparse
 import json
 from typing import TYPE_CHECKING, Any
 
-from navlang.cli.common import positive_int
+from navlang.cli.common import UsageError, positive_int
 from navlang.cli.places import point, shown
 
 if TYPE_CHECKING:
@@ -39,6 +39,13 @@ def add_lookup_options(parser: argparse.ArgumentParser) -> None:
         metavar="K",
         help="how many nodes --near lists (default: 5)",
     )
+
+
+def check_lookup_options(args: argparse.Namespace) -> None:
+    """A listing replaces the report: an `--export` beside it would be silently skipped."""
+    if (args.near is not None or args.corners) and args.export:
+        which = "--near" if args.near is not None else "--corners"
+        raise UsageError(f"{which} lists nodes instead of the report; run --export on its own")
 
 
 def lookup_listing(args: argparse.Namespace, roadmap: Roadmap, world: World) -> str | None:

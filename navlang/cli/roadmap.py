@@ -25,7 +25,7 @@ from navlang.cli.common import (
     human_stream,
     positive_int,
 )
-from navlang.cli.lookup import add_lookup_options, lookup_listing
+from navlang.cli.lookup import add_lookup_options, check_lookup_options, lookup_listing
 from navlang.cli.worlds import add_world_option, world_near
 from navlang.diagnostics import Diagnostic, DiagnosticError, error
 from navlang.files import write_atomic
@@ -69,6 +69,7 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    check_lookup_options(args)
     export = Path(args.export) if args.export else None
     if args.report_format == "json":
         claim_stdout(args, "the JSON report", "use --format text, whose report then goes to stderr")

@@ -105,3 +105,7 @@ def test_near_on_the_command_line(
     with pytest.raises(SystemExit) as caught:
         main(["roadmap", "--near", "3,x"])
     assert caught.value.code == 2
+    capsys.readouterr()
+    assert main(["roadmap", "--corners", "--export", "r.geojson"]) == 2
+    assert "run --export on its own" in capsys.readouterr().err
+    assert not (OFFICE / "r.geojson").exists()
