@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING
 
 from navlang.cli.checked import checked_lines, shown_path
 from navlang.cli.common import UsageError, add_budgets, add_common, emit, existing_path
-from navlang.cli.worlds import add_world_option, landmark_table, world_argument, world_near
+from navlang.cli.worlds import add_world_option, world_argument, world_near
 from navlang.diagnostics import Diagnostic, DiagnosticError, Sink
 from navlang.report import Sources
 
@@ -119,11 +119,17 @@ class Landmarks:
         return self._by_world[key]
 
     def _read(self, path: Path) -> LandmarkTable | None:
+        from navlang.lang.names import LandmarkTable
+        from navlang.world.name_cache import landmark_names_and_warnings
+
         try:
-            return landmark_table(path)
+            # The warnings come from the file's `seen_from` lists (two names, one object).
+            display, spans, warnings = landmark_names_and_warnings(path)
         except DiagnosticError as exc:
             self.diagnostics += exc.diagnostics
             return None
+        self.diagnostics += warnings
+        return LandmarkTable(display, spans)
 
 
 def _against(args: argparse.Namespace, program: Path) -> str | None:

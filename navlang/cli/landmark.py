@@ -1,13 +1,16 @@
-"""`navlang landmark add|list|show`: declare landmarks by cropping keyframes, list, show."""
+"""`navlang landmark add|list|show`: declare landmarks by cropping keyframes, list, show
+(`landmark find` is in landmark_find.py)."""
 
 from __future__ import annotations
 
 import argparse
 import json
 import sys
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 from navlang.cli.common import EXIT_OK, UsageError, add_common, claim_stdout, emit, say
+from navlang.cli.landmark_find import add_parser as add_find_parser
 from navlang.cli.pano import output_path, panorama_width, world_config
 from navlang.cli.places import metres, point, shown
 from navlang.cli.worlds import add_world_option
@@ -101,6 +104,8 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     add_common(show)
     show.set_defaults(run=run_show)
 
+    add_find_parser(commands)
+
 
 def _locate(args: argparse.Namespace, keyframe: Keyframe) -> Located:
     """The entry fields, the crop and any warnings for the box on the command line."""
@@ -140,10 +145,9 @@ def _locate(args: argparse.Namespace, keyframe: Keyframe) -> Located:
 
 
 def run_add(args: argparse.Namespace) -> int:
-    from navlang.pano.declare import declare, name_problem
+    from navlang.pano.declare import name_problem
 
-    name: str = args.name
-    problem = name_problem(name)
+    problem = name_problem(args.name)
     if problem:
         raise UsageError(problem)
     boxed = args.pano_box is not None or args.box is not None
@@ -153,46 +157,54 @@ def run_add(args: argparse.Namespace) -> int:
         raise UsageError("--box and --pano-box go with --keyframe (the image they are in)")
     try:
         config, world_toml = _landmark_world(args)
-        if args.keyframe is not None:
-            declaration = declare(
-                config,
-                name,
-                args.keyframe,
-                lambda keyframe: _locate(args, keyframe),
-                label=args.label,
-                replace=args.replace,
-            )
-        else:
-            text, where = _place(args, config)
+        add = _crop if args.keyframe is not None else _place
+        write, where, warnings = add(args, config)
     except DiagnosticError as exc:
         return emit(args, exc.diagnostics)
-    landmarks = config.landmarks
-    assert landmarks is not None  # _landmark_world names one
-    created = not landmarks.exists()
-    warnings = []
-    if args.keyframe is not None:
-        declaration.write()
-        warnings = declaration.warnings
-        entry = declaration.entry
-        camera = "" if entry["camera"] is None else f", camera {entry['camera']}"
-        bbox = ", ".join(str(v) for v in entry["bbox"])
-        wrote = f"{display_name(landmarks)} and {display_name(declaration.thumbnail)}"
-        where = f"keyframe {entry['keyframe']}{camera}, bbox [{bbox}]"
-    else:
-        write_atomic(landmarks, text)
-        wrote = display_name(landmarks)
+    assert config.landmarks is not None  # _landmark_world names one
+    created = not config.landmarks.exists()
+    wrote = write()
     if world_toml is not None:
         # After the landmark file, so world.toml never names a file that is not there.
         write_atomic(config.path, world_toml)
         wrote += f" (new; {display_name(config.path)} now names it)"
     elif created:
         wrote += " (new)"
-    say(args, f"wrote {wrote}: `{name}` at {where}")
+    say(args, f"wrote {wrote}: `{args.name}` at {where}")
     return emit(args, warnings, summary=False)
 
 
-def _place(args: argparse.Namespace, config: WorldConfig) -> tuple[str, str]:
-    """The landmark file's new text for `--node` or `--at`, and where the landmark is."""
+# How to write a new landmark (returning what was written), where it is, and the warnings.
+Addition = tuple[Callable[[], str], str, list[Diagnostic]]
+
+
+def _crop(args: argparse.Namespace, config: WorldConfig) -> Addition:
+    """`--keyframe` with a box: the crop, its thumbnail and the entry (navlang.pano.declare)."""
+    from navlang.pano.declare import declare
+
+    declaration = declare(
+        config,
+        args.name,
+        args.keyframe,
+        lambda keyframe: _locate(args, keyframe),
+        label=args.label,
+        replace=args.replace,
+    )
+
+    def write() -> str:
+        declaration.write()
+        return (
+            f"{display_name(declaration.landmark_file)} and {display_name(declaration.thumbnail)}"
+        )
+
+    entry = declaration.entry
+    camera = "" if entry["camera"] is None else f", camera {entry['camera']}"
+    bbox = ", ".join(str(v) for v in entry["bbox"])
+    return write, f"keyframe {entry['keyframe']}{camera}, bbox [{bbox}]", declaration.warnings
+
+
+def _place(args: argparse.Namespace, config: WorldConfig) -> Addition:
+    """`--node` or `--at`: an entry that is just the node, no images needed."""
     from navlang.world.landmark_edit import set_landmark, world_for_edit
     from navlang.world.nearest import nearest
 
@@ -212,10 +224,15 @@ def _place(args: argparse.Namespace, config: WorldConfig) -> tuple[str, str]:
     entry: dict[str, Any] = {"node": node}
     if args.label is not None:
         entry["label"] = args.label
-    assert config.landmarks is not None
-    return set_landmark(
-        text, display_name(config.landmarks), args.name, entry, replace=args.replace
-    ), where
+    path = config.landmarks
+    assert path is not None
+    new_text = set_landmark(text, display_name(path), args.name, entry, replace=args.replace)
+
+    def write() -> str:
+        write_atomic(path, new_text)
+        return display_name(path)
+
+    return write, where, []
 
 
 def _not_a_node(node: int, posegraph: str) -> Diagnostic:

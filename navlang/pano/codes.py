@@ -117,4 +117,26 @@ CODES: dict[str, CodeDoc] = {
         "camera sees that part; the landmark's box is clipped to the image.",
         "navlang landmark add shelf --keyframe 3 --camera 0 --box 900,500,100,200",
     ),
+    "W630": CodeDoc(
+        "landmark crop too plain to find",
+        "`navlang landmark find` matches local image features (corners and blobs of texture) "
+        "of the landmark's crop; a crop with too few of them, such as a blank wall, would be "
+        "'found' anywhere or nowhere, so it is not searched. Crop a more detailed part of the "
+        "object, or a larger box.",
+        "navlang landmark find wall   # its crop is one flat colour",
+    ),
+    "W631": CodeDoc(
+        "landmark seen from keyposes far apart",
+        "`navlang landmark find` found the landmark from groups of keyposes more than 10 m "
+        "apart with no sighting in between: likely two objects that look alike (two doors of "
+        "the same make), and a program that goes to it could go to either. Check the "
+        "sightings and crop a part only this object has.",
+        "navlang landmark find door   # the same door model on two floors",
+    ),
+    "W632": CodeDoc(
+        "landmark has no crop to find",
+        "`navlang landmark find` searches for the landmark's crop (its `keyframe`, `camera` "
+        "and `bbox`); an entry with only a `node` has no image to search for.",
+        "landmarks:\n  dock: {node: 4}   # navlang landmark find dock",
+    ),
 }

@@ -228,4 +228,15 @@ CODES: dict[str, CodeDoc] = {
         "`k` itself may be at most 1000.",
         "[roadmap]\nk = 500   # the pose graph has 45 vertices",
     ),
+    "W370": CodeDoc(
+        "two landmarks look like the same object",
+        "The `seen_from` list that `navlang landmark find --save` wrote shows one landmark's "
+        "crop found where another landmark is declared (its keyframe and camera, a box "
+        "overlapping its box by at least half): the two crops match each other, so they are "
+        "likely one object under two names. `navlang check` reports it from the landmark file "
+        "alone, without looking at images.",
+        "landmarks:\n  door: {keyframe: 3, camera: 0, bbox: [10, 10, 50, 80],\n"
+        "         seen_from: [{keyframe: 9, camera: 1, bbox: [200, 40, 60, 90]}]}\n"
+        "  entrance: {keyframe: 9, camera: 1, bbox: [205, 42, 58, 88]}",
+    ),
 }

@@ -44,7 +44,9 @@ def _yaml() -> YAML:
     return yaml
 
 
-def _node(value: Value) -> object:
+def _node(value: Value | CommentedSeq) -> object:
+    if isinstance(value, CommentedSeq):  # already styled (`set_seen_from`)
+        return value
     if isinstance(value, list):
         seq = CommentedSeq(value)
         seq.fa.set_flow_style()
@@ -107,7 +109,7 @@ def set_landmark(
     return prefix + _dump(yaml, data, indent)
 
 
-def _update(existing: CommentedMap, entry: Mapping[str, Value]) -> None:
+def _update(existing: CommentedMap, entry: Mapping[str, Value | CommentedSeq]) -> None:
     """Edit an entry where it stands. ruamel keeps the comment lines that follow an entry
     (e.g. the one above the next landmark) on its last key; they move to the new last key so
     they stay after the entry instead of vanishing with a removed key or landing mid-entry."""
@@ -236,3 +238,23 @@ def _require(table: CommentedMap, display: str, name: str) -> str:
 
 def _indent(table: CommentedMap) -> int:
     return max(1, int(table.lc.key(next(iter(table)))[1])) if len(table) else 2
+
+
+def set_seen_from(text: str, display: str, found: Mapping[str, list[dict[str, Value]]]) -> str:
+    """The landmark file text with the `seen_from` list of each entry in `found` replaced
+    (a block list, one sighting per line as a flow mapping); everything else kept. E615 when
+    a name is not there."""
+    yaml, data, table = _table(text, display)
+    for name, sightings in found.items():
+        entry = table[_require(table, display, name)]
+        if not isinstance(entry, CommentedMap):
+            raise _cannot(display, text, f"landmark `{name}` is not a mapping of keys", 1)
+        items = CommentedSeq()
+        for sighting in sightings:
+            item = CommentedMap((k, _node(v)) for k, v in sighting.items())
+            item.fa.set_flow_style()
+            items.append(item)
+        if not items:
+            items.fa.set_flow_style()  # `seen_from: []`: searched, seen nowhere else
+        _update(entry, {"seen_from": items})
+    return _dump(yaml, data, _indent(table))

@@ -22,9 +22,10 @@ from navlang.names import normal_name
 from navlang.source import SourceFile, Span
 from navlang.textlimits import quoted
 from navlang.world.files import display_name, read_text
+from navlang.world.seen_from import SeenFrom, check_seen_from
 from navlang.world.yaml_bounds import bounded_yaml
 
-ENTRY_KEYS = ("keyframe", "node", "label", "camera", "bbox", "thumbnail")
+ENTRY_KEYS = ("keyframe", "node", "label", "camera", "bbox", "thumbnail", "seen_from")
 TOP_KEYS = ("landmarks",)
 
 
@@ -41,6 +42,7 @@ class LandmarkEntry:
     camera: int | None = None
     bbox: tuple[float, float, float, float] | None = None
     thumbnail: str | None = None
+    seen_from: tuple[SeenFrom, ...] = ()
     fields: dict[str, Span] = field(default_factory=dict)
 
     @property
@@ -393,4 +395,5 @@ _CHECKS = {
     "camera": _integer(0),
     "bbox": _bbox,
     "thumbnail": _string,
+    "seen_from": check_seen_from,
 }

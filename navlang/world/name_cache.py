@@ -19,29 +19,52 @@ import zlib
 from pathlib import Path
 from typing import Any
 
+from navlang.diagnostics import Diagnostic
 from navlang.files import ReadError, read_regular
-from navlang.source import Span
+from navlang.source import SourceFile, Span
 from navlang.world.files import TEXT_LIMIT, display_name, read_text
 
-FORMAT = "navlang.landmark-names/1"
+FORMAT = "navlang.landmark-names/2"
 # The modules whose code decides the names and spans of a clean read (paths from this folder).
-_CODE = ("landmarks.py", "files.py", "../names.py")
+_CODE = ("landmarks.py", "files.py", "../names.py", "seen_from.py", "ambiguity.py")
 
 
 def landmark_names(path: Path) -> tuple[str, dict[str, Span]]:
     """(display name, name -> span of the name) in file order; raises `DiagnosticError`."""
+    display, spans, _ = landmark_names_and_warnings(path)
+    return display, spans
+
+
+def landmark_names_and_warnings(path: Path) -> tuple[str, dict[str, Span], list[Diagnostic]]:
+    """`landmark_names` and the file's warnings: two names that its `seen_from` lists show
+    to be one object (W370, `navlang.world.ambiguity`)."""
     display = display_name(path)
     text = read_text(path, display)
     entry, key = _entry(path, text)
     cached = _load(entry, key, display) if entry else None
     if cached is not None:
-        return display, cached
-    from navlang.world.landmarks import parse_landmark_file
+        spans, same = cached
+    else:
+        from navlang.world.ambiguity import same_objects
+        from navlang.world.landmarks import parse_landmark_file
 
-    spans = parse_landmark_file(path, display, text).spans
-    if entry:
-        _save(entry, key, spans)
-    return display, spans
+        entries = parse_landmark_file(path, display, text).entries
+        spans = {name: e.span for name, e in entries.items()}
+        same = [[f.found, f.declared, f.line] for f in same_objects(entries)]
+        if entry:
+            _save(entry, key, spans, same)
+    return display, spans, _warnings(same, display, text, spans)
+
+
+def _warnings(
+    same: list[list[Any]], display: str, text: str, spans: dict[str, Span]
+) -> list[Diagnostic]:
+    if not same:
+        return []  # the usual case: no import, no work
+    from navlang.world.ambiguity import SameObject, same_object_warnings
+
+    facts = [SameObject(str(a), str(b), int(line)) for a, b, line in same]
+    return same_object_warnings(facts, SourceFile(display, text), spans)
 
 
 def cache_dir() -> Path | None:
@@ -81,7 +104,9 @@ def _code_digest() -> str:
     return f"{digest:08x}"
 
 
-def _load(entry: Path, key: dict[str, str], display: str) -> dict[str, Span] | None:
+def _load(
+    entry: Path, key: dict[str, str], display: str
+) -> tuple[dict[str, Span], list[list[Any]]] | None:
     try:
         # Only a regular file: a FIFO or device placed as an entry must not hang `check`.
         data = json.loads(read_regular(entry, TEXT_LIMIT).decode("utf-8"))
@@ -96,12 +121,27 @@ def _load(entry: Path, key: dict[str, str], display: str) -> dict[str, Span] | N
             ):
                 return None
             spans[name] = Span(display, *where)
-        return spans
+        same = data["same"]
+        if not isinstance(same, list) or not all(_fact(f, spans) for f in same):
+            return None
+        return spans, same
     except (ReadError, ValueError, TypeError, KeyError, RecursionError):  # missing or damaged
         return None
 
 
-def _save(entry: Path, key: dict[str, str], spans: dict[str, Span]) -> None:
+def _fact(fact: Any, spans: dict[str, Span]) -> bool:
+    """A sound [found, declared, line] of two known names."""
+    return (
+        isinstance(fact, list)
+        and len(fact) == 3
+        and all(isinstance(n, str) and n in spans for n in fact[:2])
+        and type(fact[2]) is int
+    )
+
+
+def _save(
+    entry: Path, key: dict[str, str], spans: dict[str, Span], same: list[list[Any]]
+) -> None:
     import tempfile
 
     names: list[list[Any]] = [
@@ -113,7 +153,7 @@ def _save(entry: Path, key: dict[str, str], spans: dict[str, Span]) -> None:
         fd, tmp = tempfile.mkstemp(prefix=f".{entry.name}.", dir=entry.parent)
         try:
             with os.fdopen(fd, "w", encoding="utf-8") as handle:
-                json.dump({**key, "names": names}, handle)
+                json.dump({**key, "names": names, "same": same}, handle)
             os.replace(tmp, entry)
         except BaseException:
             Path(tmp).unlink(missing_ok=True)

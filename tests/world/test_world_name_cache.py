@@ -134,7 +134,7 @@ def test_a_damaged_entry_is_read_around_and_rewritten(
     entry.write_bytes(damage.encode("utf-8", "surrogateescape"))
     assert landmark_names(landmark_file) == expected
     key = name_cache._entry(landmark_file, landmark_file.read_text(encoding="utf-8"))[1]
-    assert name_cache._load(entry, key, expected[0]) == expected[1]
+    assert name_cache._load(entry, key, expected[0]) == (expected[1], [])
 
 
 def test_an_unwritable_or_disabled_cache_still_reads(

@@ -1,0 +1,233 @@
+"""Finding a landmark's crop in another image: k = 2 nearest-neighbour matching of SIFT
+descriptors with Lowe's ratio test, among keypoints of about the same colour, then a
+homography fitted with MAGSAC++ (OpenCV's USAC_MAGSAC, seeded) and acceptance by the number
+and share of inliers and by the shape the homography gives the crop. docs/panorama.md
+("Finding a landmark") says why each number is what it is.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from navlang.pano.features import CELL, CHROMA_BINS, CROP_SCALE, Features, describe, near_colours
+
+# A ground robot mostly sees a landmark again from the side: its image is narrower, as if
+# squeezed horizontally. The crop is also described squeezed by these factors (affine
+# simulation, as in ASIFT, along the one axis that matters), so such views still match.
+TILTS = (1.0, 2.0, 4.0)
+RATIO = 0.85  # Lowe's test: best distance below this share of the second best
+MIN_INLIERS = 8
+MIN_INLIER_RATIO = 0.05  # inliers / matches that passed the ratio test
+# A crop with fewer features is too plain (a blank wall) to be found reliably.
+MIN_CROP_FEATURES = 40
+REPROJECTION = 4.0  # pixels of the full-size image
+SEED = 16
+# The crop may appear at most this many times larger or smaller (in area) than declared.
+MAX_AREA_CHANGE = 64.0
+# The found region's colours must overlap the crop's by this share (histogram intersection).
+MIN_COLOUR_AGREEMENT = 0.5
+# Cells (CELL × CELL pixels) of the crop's dominant colours an image needs to be searched.
+MIN_COLOUR_CELLS = 16
+# Inliers must spread over this share of the crop's width or height, not sit in one spot.
+MIN_SPREAD = 0.2
+
+Box = tuple[int, int, int, int]
+
+
+@dataclass(frozen=True)
+class Match:
+    """Where the crop was found: `bbox` [x, y, w, h] in the image's pixels (the crop's
+    outline through the homography, clipped to the image), with the score."""
+
+    bbox: Box
+    inliers: int
+    ratio: float  # inliers / ratio-test matches, rounded to 3 decimals
+
+
+@dataclass(frozen=True)
+class Crop:
+    """The landmark's crop: its features (in crop pixels), size, and the colour bins near
+    its dominant colours (an image without them cannot hold it)."""
+
+    features: Features
+    width: int
+    height: int
+    dominant: np.ndarray
+
+    @property
+    def textured(self) -> bool:
+        return len(self.features) >= MIN_CROP_FEATURES
+
+
+def make_crop(image: np.ndarray) -> Crop:
+    """The crop's features: of the crop itself and of its squeezed copies (see TILTS), all
+    in the crop's own pixels."""
+    height, width = image.shape[:2]
+    parts = []
+    for tilt in TILTS:
+        narrow = max(1, round(width / tilt))
+        squeezed = (
+            image
+            if narrow == width
+            else cv2.resize(image, (narrow, height), interpolation=cv2.INTER_AREA)
+        )
+        part = describe(squeezed, CROP_SCALE)
+        factor = np.array([width / narrow, 1.0], np.float32)
+        parts.append(((part.points + 0.5) * factor - 0.5, part))
+    features = Features(
+        np.concatenate([points for points, _ in parts]).astype(np.float32),
+        np.concatenate([part.descriptors for _, part in parts]),
+        np.concatenate([part.colours for _, part in parts]),
+        parts[0][1].colour_map,
+        (width, height),
+    )
+    return Crop(features, width, height, near_colours(_dominant(features.colour_map)))
+
+
+def _dominant(colour_map: np.ndarray) -> np.ndarray:
+    """The fewest colour bins that hold half the crop's cells."""
+    bins, counts = np.unique(colour_map.astype(np.int64), return_counts=True)
+    order = np.lexsort((bins, -counts))
+    enough = int(np.searchsorted(np.cumsum(counts[order]), counts.sum() / 2)) + 1
+    return bins[order[:enough]].astype(np.int16)
+
+
+def find(crop: Crop, image: Features) -> Match | None:
+    """The crop in the image whose features are `image`, or None."""
+    if not crop.textured:
+        return None
+    if int(np.isin(image.colour_map, crop.dominant).sum()) < MIN_COLOUR_CELLS:
+        return None
+    allowed = np.isin(image.colours, near_colours(crop.features.colours))
+    candidates = np.flatnonzero(allowed)
+    if candidates.size < 2:
+        return None
+    matcher = cv2.BFMatcher(cv2.NORM_L2)
+    pairs = matcher.knnMatch(crop.features.descriptors, image.descriptors[candidates], k=2)
+    good = _one_to_one(
+        [
+            (best.distance, best.queryIdx, int(candidates[best.trainIdx]))
+            for best, *rest in (p for p in pairs if p)
+            if rest and best.distance < RATIO * rest[0].distance
+        ]
+    )
+    if len(good) < MIN_INLIERS:
+        return None
+    source = crop.features.points[[q for q, _ in good]]
+    target = image.points[[t for _, t in good]]
+    cv2.setRNGSeed(SEED)
+    homography, mask = cv2.findHomography(
+        source, target, cv2.USAC_MAGSAC, REPROJECTION, maxIters=2000, confidence=0.999
+    )
+    if homography is None or mask is None:
+        return None
+    inside = mask.ravel().astype(bool)
+    inliers = int(inside.sum())
+    ratio = inliers / len(good)
+    if inliers < MIN_INLIERS or ratio < MIN_INLIER_RATIO:
+        return None
+    if not (_spread(source[inside], crop) and _spread(target[inside], crop)):
+        return None
+    quad = _outline(homography, crop)
+    if quad is None or colour_agreement(crop, image, quad) < MIN_COLOUR_AGREEMENT:
+        return None
+    bbox = _clipped_box(quad, image.size)
+    if bbox is None:
+        return None
+    return Match(bbox, inliers, round(ratio, 3))
+
+
+def _one_to_one(matches: list[tuple[float, int, int]]) -> list[tuple[int, int]]:
+    """Each image keypoint kept for its closest crop keypoint only: many crop points on one
+    image point (a plain patch) would let RANSAC fold the whole crop onto that point."""
+    best: dict[int, tuple[float, int]] = {}
+    for distance, query, train in matches:
+        if train not in best or (distance, query) < best[train]:
+            best[train] = (distance, query)
+    return sorted((query, train) for train, (_, query) in best.items())
+
+
+def _spread(points: np.ndarray, crop: Crop) -> bool:
+    """Inliers on a real sighting cover part of the object, not a handful of pixels."""
+    extent = points.max(axis=0) - points.min(axis=0)
+    return bool(extent[0] >= MIN_SPREAD * crop.width or extent[1] >= MIN_SPREAD * crop.height)
+
+
+def _outline(homography: np.ndarray, crop: Crop) -> np.ndarray | None:
+    """The crop's outline mapped into the image (4 × 2): None when the homography folds it,
+    turns it inside out or scales it beyond reason."""
+    w, h = crop.width, crop.height
+    # The outline of pixels 0 … w-1 (centres at integers), so a box maps to itself.
+    corners = np.array([[-0.5, -0.5], [w - 0.5, -0.5], [w - 0.5, h - 0.5], [-0.5, h - 0.5]])
+    ones = np.ones((4, 1))
+    mapped = np.hstack([corners, ones]) @ homography.T
+    if not (mapped[:, 2] > 1e-9).all():  # part of the outline behind the camera
+        return None
+    quad = mapped[:, :2] / mapped[:, 2:3]
+    if not np.isfinite(quad).all():
+        return None
+    area = _signed_area(quad)
+    change = area / (w * h)
+    if not (1.0 / MAX_AREA_CHANGE <= change <= MAX_AREA_CHANGE):
+        return None
+    if not cv2.isContourConvex(quad.astype(np.float32)):
+        return None
+    return quad
+
+
+def _clipped_box(quad: np.ndarray, size: tuple[int, int]) -> Box | None:
+    width, height = size
+    x0 = max(0, int(np.floor(quad[:, 0].min() + 0.5)))
+    y0 = max(0, int(np.floor(quad[:, 1].min() + 0.5)))
+    x1 = min(width, int(np.floor(quad[:, 0].max() + 0.5)))
+    y1 = min(height, int(np.floor(quad[:, 1].max() + 0.5)))
+    if x1 <= x0 or y1 <= y0:
+        return None
+    return x0, y0, x1 - x0, y1 - y0
+
+
+def _signed_area(quad: np.ndarray) -> float:
+    """Positive when the corners keep the crop's clockwise order on screen (y down)."""
+    x, y = quad[:, 0], quad[:, 1]
+    return float(0.5 * (np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))))
+
+
+def _histogram(bins: np.ndarray) -> np.ndarray:
+    """A normalised colour histogram, each bin spread over its neighbours so that a small
+    change of light does not move colour into a bin the other side lacks."""
+    counts = np.bincount(bins.astype(np.int64).ravel(), minlength=CHROMA_BINS * CHROMA_BINS)
+    grid = counts.reshape(CHROMA_BINS, CHROMA_BINS).astype(np.float64)
+    smooth = cv2.blur(grid, (3, 3), borderType=cv2.BORDER_CONSTANT)
+    total = smooth.sum()
+    return smooth / total if total > 0 else smooth
+
+
+def colour_agreement(crop: Crop, image: Features, quad: np.ndarray) -> float:
+    """Histogram intersection (0 … 1) of the crop's colours and those of the image's cells
+    inside `quad` (cells outside the image do not count)."""
+    rows, cols = image.colour_map.shape
+    centres_x = (np.arange(cols) + 0.5) * CELL - 0.5
+    centres_y = (np.arange(rows) + 0.5) * CELL - 0.5
+    x0, y0 = quad.min(axis=0)
+    x1, y1 = quad.max(axis=0)
+    c0, c1 = np.searchsorted(centres_x, [x0, x1])
+    r0, r1 = np.searchsorted(centres_y, [y0, y1])
+    if c1 <= c0 or r1 <= r0:
+        return 0.0
+    gx, gy = np.meshgrid(centres_x[c0:c1], centres_y[r0:r1])
+    outline = quad.astype(np.float32).reshape(-1, 1, 2)
+    inside = np.array(
+        [
+            cv2.pointPolygonTest(outline, (float(x), float(y)), False) >= 0
+            for x, y in zip(gx.ravel(), gy.ravel(), strict=True)
+        ]
+    )
+    region = image.colour_map[r0:r1, c0:c1].ravel()[inside]
+    if region.size == 0:
+        return 0.0
+    ours = _histogram(crop.features.colour_map)
+    theirs = _histogram(region)
+    return float(np.minimum(ours, theirs).sum())

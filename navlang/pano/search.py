@@ -1,0 +1,249 @@
+"""Finding landmarks in every keyframe image of a world (`navlang landmark find`).
+
+Each keyframe camera image is described once (or taken from the feature cache by its bytes);
+each landmark's crop is then matched against all of them. A keyframe without an image folder
+is simply not searched (sample worlds render only some); an image that cannot be read is
+reported and skipped, so one bad file does not hide every other sighting.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from navlang.diagnostics import Diagnostic, DiagnosticError, warning
+from navlang.pano import boxes
+from navlang.pano import images as img
+from navlang.pano.feature_cache import FeatureCache
+from navlang.pano.features import IMAGE_SCALE, Features, describe
+from navlang.pano.keyframe import world_rig
+from navlang.pano.recognise import MIN_CROP_FEATURES, Crop, find, make_crop
+from navlang.source import Span
+from navlang.world.files import IMAGE_LIMIT, read_bytes
+from navlang.world.model import Landmark, Rig, World
+
+# Sightings from keyposes further apart than this (metres, with no sighting between) are
+# likely two objects that look alike.
+FAR_APART = 10.0
+
+
+@dataclass(frozen=True)
+class Sighting:
+    """The landmark found in keyframe `keyframe`'s image of camera `camera` (None in a
+    panorama world) at `bbox`; `distance` is metres from that keypose to the landmark's node."""
+
+    keyframe: int
+    camera: int | None
+    bbox: tuple[int, int, int, int]
+    inliers: int
+    ratio: float
+    distance: float
+
+
+@dataclass
+class Result:
+    """Per landmark searched for (in the order asked) its sightings, sorted by keyframe and
+    camera; a landmark with no crop or too plain a crop is not searched (a warning says so)."""
+
+    sightings: dict[str, list[Sighting]] = field(default_factory=dict)
+    images: int = 0
+    keyframes: int = 0
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class _Image:
+    keyframe: int
+    camera: int | None
+    path: Path
+
+
+def _images(world: World, rig: Rig | None, problems: list[Diagnostic]) -> Iterator[_Image]:
+    folder = world.config.keyframes
+    assert folder is not None  # checked by the caller
+    for keyframe in sorted(int(k) for k in world.posegraph.ids):
+        if rig is None:
+            path = img.find_image(folder / str(keyframe))
+            if path is not None:
+                yield _Image(keyframe, None, path)
+            continue
+        if not (folder / str(keyframe)).is_dir():
+            continue
+        for index, camera in enumerate(rig.cameras):
+            path = img.find_image(folder / str(keyframe) / camera.name)
+            if path is not None:
+                yield _Image(keyframe, index, path)
+                continue
+            try:  # says which file is missing, as every panorama tool does
+                _pixels(world, rig, keyframe, index)
+            except DiagnosticError as exc:
+                problems.extend(exc.diagnostics)
+
+
+def _pixels(world: World, rig: Rig | None, keyframe: int, camera: int | None) -> np.ndarray:
+    """One keyframe image, checked as the panorama tools check it (DiagnosticError)."""
+    folder = world.config.keyframes
+    assert folder is not None
+    if rig is None or camera is None:
+        return img.panorama_image(folder, keyframe)
+    one = Rig(rig.source, (rig.cameras[camera],), rig.sphere_radius)
+    return img.camera_images(folder, one, keyframe)[0]
+
+
+def _features(world: World, rig: Rig | None, image: _Image, cache: FeatureCache | None) -> Features:
+    """Raises DiagnosticError for an image that cannot be read."""
+    key = None
+    if cache is not None:
+        key = cache.key(read_bytes(image.path, img.shown(image.path), IMAGE_LIMIT))
+        found = cache.load(key)
+        if found is not None:
+            return found
+    features = describe(_pixels(world, rig, image.keyframe, image.camera), IMAGE_SCALE)
+    if cache is not None and key is not None:
+        cache.save(key, features)
+    return features
+
+
+def landmark_crop(world: World, rig: Rig | None, mark: Landmark) -> np.ndarray | None:
+    """The pixels of the landmark's box in its keyframe image, or None when the entry has
+    no keyframe and box (raises DiagnosticError when that image cannot be read)."""
+    if mark.keyframe is None or mark.bbox is None:
+        return None
+    x, y, w, h = (round(v) for v in mark.bbox)
+    if rig is None:
+        return boxes.crop(_pixels(world, rig, mark.keyframe, None), (x, y, w, h), wrap=True)
+    index = mark.camera or 0
+    if index >= len(rig.cameras):
+        return None
+    pixels = _pixels(world, rig, mark.keyframe, index)
+    return boxes.crop(pixels, (max(0, x), max(0, y), w, h))
+
+
+def search(
+    world: World, names: list[str], spans: dict[str, Span], cache: FeatureCache | None
+) -> Result:
+    """Every sighting of each landmark in `names` (names of `world.landmarks`; `spans` are
+    where the landmark file defines them, for the warnings)."""
+    rig = None if world.config.keyframes_are_panoramas else world_rig(world.config)
+    result = Result()
+    crops: dict[str, Crop] = {}
+    for name in names:
+        mark = world.landmarks[name]
+        try:
+            pixels = landmark_crop(world, rig, mark)
+        except DiagnosticError as exc:
+            result.diagnostics.extend(exc.diagnostics)
+            continue
+        if pixels is None or pixels.size == 0:
+            result.diagnostics.append(_no_crop(mark, spans.get(name)))
+            continue
+        crop = make_crop(pixels)
+        if not crop.textured:
+            result.diagnostics.append(_plain(mark, spans.get(name), len(crop.features)))
+            continue
+        crops[name] = crop
+    found: dict[str, list[Sighting]] = {name: [] for name in crops}
+    position = _positions(world)
+    seen_keyframes = set()
+    for image in _images(world, rig, result.diagnostics):
+        try:
+            features = _features(world, rig, image, cache)
+        except DiagnosticError as exc:
+            result.diagnostics.extend(exc.diagnostics)
+            continue
+        result.images += 1
+        seen_keyframes.add(image.keyframe)
+        for name, crop in crops.items():
+            match = find(crop, features)
+            if match is None:
+                continue
+            node = world.landmarks[name].node
+            distance = float(np.linalg.norm(position[image.keyframe] - position[node]))
+            found[name].append(
+                Sighting(
+                    image.keyframe,
+                    image.camera,
+                    match.bbox,
+                    match.inliers,
+                    match.ratio,
+                    round(distance, 2) + 0.0,
+                )
+            )
+    result.keyframes = len(seen_keyframes)
+    result.sightings = found
+    for name in crops:
+        far = far_apart(found[name], position)
+        if far is not None:
+            result.diagnostics.append(_far(world.landmarks[name], spans.get(name), far))
+    return result
+
+
+def _positions(world: World) -> dict[int, np.ndarray]:
+    graph = world.posegraph
+    return {
+        int(k): np.asarray(p, np.float64) for k, p in zip(graph.ids, graph.positions, strict=True)
+    }
+
+
+def far_apart(sightings: list[Sighting], position: dict[int, np.ndarray]) -> list[list[int]] | None:
+    """The sightings' keyframes in groups whose keyposes are linked by steps of at most
+    FAR_APART metres (single linkage), when there is more than one group; else None."""
+    keyframes = sorted({s.keyframe for s in sightings})
+    groups: list[list[int]] = []
+    for keyframe in keyframes:
+        near = [
+            g
+            for g in groups
+            if any(np.linalg.norm(position[keyframe] - position[o]) <= FAR_APART for o in g)
+        ]
+        merged = [keyframe] + [k for g in near for k in g]
+        groups = [g for g in groups if g not in near] + [sorted(merged)]
+    if len(groups) < 2:
+        return None
+    return sorted(groups)
+
+
+def _no_crop(mark: Landmark, span: Span | None) -> Diagnostic:
+    return warning(
+        "W632",
+        f"landmark `{mark.name}` has no image box to search for",
+        span,
+        "no `keyframe` with a `bbox`",
+        help="give it `keyframe`, `camera` and `bbox` (`navlang landmark add`) to find it "
+        "in other keyframes",
+    )
+
+
+def _plain(mark: Landmark, span: Span | None, features: int) -> Diagnostic:
+    return warning(
+        "W630",
+        f"landmark `{mark.name}` has too little texture to be found reliably",
+        span,
+        "its crop is nearly plain",
+        notes=(
+            f"its crop in keyframe {mark.keyframe} has {features} image features; "
+            f"at least {MIN_CROP_FEATURES} are needed",
+        ),
+        help="crop a more detailed part of the object, or a larger box, with "
+        "`navlang landmark add --replace`",
+    )
+
+
+def _far(mark: Landmark, span: Span | None, groups: list[list[int]]) -> Diagnostic:
+    described = "; ".join(
+        f"keyframe {g[0]}" if len(g) == 1 else f"keyframes {g[0]}…{g[-1]} ({len(g)})"
+        for g in groups
+    )
+    return warning(
+        "W631",
+        f"landmark `{mark.name}` is seen from keyposes far apart: likely two objects that "
+        "look alike",
+        span,
+        "seen in more than one place",
+        notes=(f"sightings in {len(groups)} places more than {FAR_APART:g} m apart: {described}",),
+        help="check the sightings with `navlang landmark show`; crop a part that only this "
+        "object has",
+    )
