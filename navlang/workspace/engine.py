@@ -220,6 +220,7 @@ class Workspace:
 
     def _analyse(self, document: Document, world: WorldState | None) -> Analysis:
         from navlang.compile.execute import execute
+        from navlang.lang.names import ActionTable
         from navlang.lang.pipeline import front_end
         from navlang.lang.reader import decode
 
@@ -234,7 +235,11 @@ class Workspace:
         except DiagnosticError as exc:
             return _with(base, exc.diagnostics)
         table = world.table if world is not None else None
-        front = front_end(source, landmarks=table, max_steps=self.max_steps)
+        actions = None
+        if world is not None and world.config is not None:
+            # The actions `do` may name, as `navlang check` reads them from world.toml.
+            actions = ActionTable(world.config.path.as_posix(), world.config.action_spans())
+        front = front_end(source, landmarks=table, actions=actions, max_steps=self.max_steps)
         checkpoint()
         base = replace(base, source=source, program=front.program, graph=front.graph)
         if front.graph is None or world is None or world.config is None:

@@ -134,11 +134,14 @@ def test_explain_of_a_program_with_errors_shows_them(golden_tree: Path, capsys) 
     assert main(["explain", "world/programs/missing.nav"]) == 2
 
 
-def test_formats_without_actions_warn_with_the_dropped_ones(golden_tree: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+def test_formats_without_actions_warn_with_the_dropped_ones(
+    golden_tree: Path, capsys, golden
+) -> None:  # type: ignore[no-untyped-def]
     program = "world/programs/round2.nav"
     for fmt in ("nav2-yaml", "ros-path"):
         assert main(["compile", program, "--format", fmt, "--out-dir", "o"]) == 0
         err = capsys.readouterr().err
+        golden.check(GOLDEN / "formats" / f"round2.{fmt}.stderr", err)
         assert f"warning[W530]: `{fmt}` cannot carry actions: 4 dropped" in err
         assert '`wait 2 s` at 4:1, `do photo` at 6:1, `do "open door"` at 9:5' in err
     assert main(["compile", program, "--format", "csv", "-o", "r.csv"]) == 0
@@ -182,3 +185,18 @@ def test_navlang_test_takes_a_version_1_path_file_for_stale(golden_tree: Path, c
     assert "error" not in out.err.lower()
     assert main(["test", "--bless", "world/programs/tour.nav"]) == 0
     assert expected.read_text() == current
+
+
+def test_the_editor_engine_knows_actions_and_times_them(golden_tree: Path) -> None:
+    from navlang.workspace.engine import Workspace
+
+    workspace = Workspace()
+    program = golden_tree / "world" / "programs" / "edit.nav"
+    workspace.open(program, "start at door\ndo foto\n", 1)
+    analysis = workspace.analyse(program)
+    assert analysis is not None
+    assert [(d.code, d.help) for d in analysis.diagnostics] == [("E210", "did you mean `photo`?")]
+    workspace.change(program, "start at door\ndo photo\nwait 1 min\n", 2)
+    analysis = workspace.analyse(program)
+    assert analysis is not None and analysis.compiled is not None
+    assert analysis.compiled.duration == 63.0
