@@ -133,12 +133,20 @@ def _budget_placement(program: Program) -> Iterator[Diagnostic]:
 
 def _duration_problem(duration: Duration, what: str) -> Diagnostic | None:
     number = duration.number
-    if number.text.startswith("-") or not math.isfinite(duration.seconds):
+    if number.text.startswith("-"):
         return error(
             "E120",
-            f"{what} must be a non-negative duration, found `{duration.text}`",
+            f"{what} must be a non-negative duration, found `{quoted(duration.text)}`",
             duration.span,
             "not a usable duration",
+            help="write a duration like `5 s` or `1.5 min`",
+        )
+    if not math.isfinite(duration.seconds):
+        return error(
+            "E120",
+            f"{what} duration is too large to be a number of seconds",
+            duration.span,
+            "beyond the largest number",
             help="write a duration like `5 s` or `1.5 min`",
         )
     return None
