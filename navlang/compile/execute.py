@@ -24,7 +24,7 @@ from navlang.compile.timing import segment_durations
 from navlang.compile.turns import exits, heading, on_side, side, unit
 from navlang.compile.visit_order import best_order
 from navlang.diagnostics import Diagnostic, Label, Severity, error, suggestion_help, warning
-from navlang.lang.motion import Edge, Kind, MotionGraph, Node
+from navlang.lang.motion import MAX_VISIT, Edge, Kind, MotionGraph, Node
 from navlang.names import normal_name
 from navlang.roadmap.components import components
 from navlang.roadmap.model import Roadmap
@@ -530,6 +530,20 @@ class _Run:
     def visit(self, node: Node) -> None:
         state = self.state
         names = list(node.targets)
+        if len(names) > MAX_VISIT:
+            # The exact order needs 2^n n numbers; the front end and the graph reader refuse
+            # longer lists, so only a graph built in code gets here.
+            self.report(
+                error(
+                    "E513",
+                    f"malformed motion-command graph: `visit` lists {len(names)} landmarks, "
+                    f"more than {MAX_VISIT}",
+                    node.span,
+                    "too many to order exactly",
+                ),
+                node,
+            )
+            raise _Stop
         targets = [self.landmark(node, name) for name in names]
         if not self.has_position(node):
             state.pending = []

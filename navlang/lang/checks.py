@@ -21,7 +21,7 @@ from navlang.lang.ast import (
     Wait,
     walk,
 )
-from navlang.lang.motion import Kind
+from navlang.lang.motion import MAX_VISIT, Kind
 from navlang.source import Span
 from navlang.textlimits import quoted
 
@@ -29,8 +29,6 @@ from navlang.textlimits import quoted
 _MAX_COUNT_DIGITS = 18
 # Step counts are capped here, so nested huge loops never build enormous integers.
 _CAP = 10**18
-# `visit` tries every order exactly (Held-Karp: 2^n n^2 steps), so n stays small.
-MAX_VISIT = 12
 
 
 def check_structure(program: Program, *, max_steps: int = 100_000) -> list[Diagnostic]:

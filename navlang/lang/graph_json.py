@@ -16,7 +16,7 @@ import re
 from typing import Any
 
 from navlang.diagnostics import Diagnostic, DiagnosticError, error
-from navlang.lang.motion import Condition, Edge, Kind, MotionGraph, Node, Op
+from navlang.lang.motion import MAX_VISIT, Condition, Edge, Kind, MotionGraph, Node, Op
 from navlang.source import SourceFile, Span
 from navlang.textlimits import limit_error
 
@@ -240,6 +240,8 @@ class _Loader:
             self.fail(f"{path}.action", "is required for `do`")
         if kind is Kind.VISIT and not targets:
             self.fail(f"{path}.targets", "must list at least one landmark for `visit`")
+        elif kind is Kind.VISIT and targets and len(targets) > MAX_VISIT:
+            self.fail(f"{path}.targets", f"lists more than {MAX_VISIT} landmarks")
 
     def edge(self, raw: Any, path: str) -> Edge | None:
         if not isinstance(raw, dict):

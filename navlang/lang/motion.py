@@ -17,6 +17,10 @@ from functools import cached_property
 
 from navlang.source import Span
 
+# `visit` orders its landmarks exactly (Held-Karp: 2^n n^2 steps, 2^n n numbers), so n stays
+# small: the front end (E124), the graph reader and the executor all hold to this.
+MAX_VISIT = 12
+
 
 class Kind(StrEnum):
     START = "start at"

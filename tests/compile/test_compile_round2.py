@@ -6,6 +6,7 @@ from __future__ import annotations
 import itertools
 import json
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import networkx as nx
@@ -134,9 +135,9 @@ def test_explain_of_a_program_with_errors_shows_them(golden_tree: Path, capsys) 
     assert main(["explain", "world/programs/missing.nav"]) == 2
 
 
-def test_formats_without_actions_warn_with_the_dropped_ones(
+def test_formats_without_actions_warn_with_the_dropped_ones(  # type: ignore[no-untyped-def]
     golden_tree: Path, capsys, golden
-) -> None:  # type: ignore[no-untyped-def]
+) -> None:
     program = "world/programs/round2.nav"
     for fmt in ("nav2-yaml", "ros-path"):
         assert main(["compile", program, "--format", fmt, "--out-dir", "o"]) == 0
@@ -200,3 +201,19 @@ def test_the_editor_engine_knows_actions_and_times_them(golden_tree: Path) -> No
     analysis = workspace.analyse(program)
     assert analysis is not None and analysis.compiled is not None
     assert analysis.compiled.duration == 63.0
+
+
+def test_a_graph_with_a_visit_too_long_to_order_is_refused(golden_tree: Path) -> None:
+    text = "start at door\nvisit north, south\n"
+    graph = front_end(SourceFile("v.nav", text)).graph
+    assert graph is not None
+    data = json.loads(dump_graph(graph))
+    data["nodes"][1]["targets"] = [f"l{i}" for i in range(13)]
+    with pytest.raises(DiagnosticError, match="lists more than 12 landmarks"):
+        load_graph(json.dumps(data), "v.graph.json")
+    # Built in code past the reader, the executor refuses it before any search.
+    long = replace(graph.nodes[1], targets=tuple(f"l{i}" for i in range(13)))
+    built = replace(graph, nodes=(graph.nodes[0], long))
+    roadmap = make_roadmap([(0.0, 0.0, 0.0)], [])
+    result = execute(built, make_world({"door": 0}), roadmap)
+    assert result.path is None and [d.code for d in result.diagnostics] == ["E513"]
