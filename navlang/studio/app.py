@@ -101,8 +101,7 @@ class Studio:
                 continue
             allowed = True
             if method == request.method:
-                routed = Request(request.method, request.path, request.query, request.body)
-                response: Response = handler(routed, *found.groups())
+                response: Response = handler(request, *found.groups())
                 return response
         raise ApiError(405 if allowed else 404, "no such page" if not allowed else "wrong method")
 

@@ -43,7 +43,6 @@ class Request:
     path: str
     query: dict[str, str]
     body: bytes = b""
-    match: tuple[str, ...] = ()
 
     def json(self) -> dict[str, Any]:
         try:
@@ -68,7 +67,6 @@ class Response:
         return cls(status, data, "application/json; charset=utf-8")
 
 
-Route = Callable[[Request], Response]
 Router = Callable[[Request], Response]
 
 

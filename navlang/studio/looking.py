@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 import threading
 from collections import OrderedDict
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -16,8 +17,8 @@ from navlang.diagnostics import DiagnosticError
 from navlang.pano import show
 from navlang.pano.images import SUFFIXES, encode
 from navlang.pano.keyframe import open_keyframe
-from navlang.render.project import Plane
 from navlang.roadmap.model import Roadmap
+from navlang.studio.mapdata import plane_nodes
 from navlang.world.model import Landmark, World
 from navlang.world.settings import WorldConfig
 
@@ -63,8 +64,6 @@ class Panoramas:
             if keyframe in self._items:
                 self._items.move_to_end(keyframe)
                 return self._items[keyframe]
-        from pathlib import Path
-
         image = encode(open_keyframe(config, keyframe).build(PANORAMA_WIDTH), Path("p.jpg"))
         with self._lock:
             self._items[keyframe] = image
@@ -77,21 +76,22 @@ class Panoramas:
             self._items.clear()
 
 
-def heading(world: World, plane: Plane, node: int) -> float:
+def heading(world: World, roadmap: Roadmap, node: int) -> float:
     """The keypose's heading in the picture plane (radians, counter-clockwise): the direction
     the robot drove on to the next pose-graph vertex (from the previous one at the end). The
     loaded pose graph keeps positions only, and camera 0 looks along the heading."""
     ids = world.posegraph.ids
     rows = np.flatnonzero(ids == node)
-    if rows.size == 0 or len(ids) < 2:
+    if rows.size == 0:
         return 0.0
     row = int(rows[0])
-    points = plane.project(world.posegraph.positions)
+    points = plane_nodes(roadmap, world.up)
     for a, b in ((row, row + 1), (row - 1, row)):
-        if a >= 0 and b < len(points):
-            du, dv = points[b] - points[a]
-            if math.hypot(du, dv) > 1e-9:
-                return math.atan2(dv, du)
+        if a < 0 or b >= len(ids) or not (roadmap.has_node(ids[a]) and roadmap.has_node(ids[b])):
+            continue
+        du, dv = points[roadmap.index(int(ids[b]))] - points[roadmap.index(int(ids[a]))]
+        if math.hypot(du, dv) > 1e-9:
+            return math.atan2(dv, du)
     return 0.0
 
 
@@ -132,9 +132,8 @@ def neighbours(
         hop = _first_hop(previous, source, target)
         if hop not in best or distances[target] < best[hop][0]:
             best[hop] = (float(distances[target]), target)
-    plane = Plane.facing(world.up)
-    points = plane.project(roadmap.positions)
-    facing = heading(world, plane, node)
+    points = plane_nodes(roadmap, world.up)
+    facing = heading(world, roadmap, node)
     arrows = []
     for distance, target in sorted(best.values()):
         aim = _aim_point(previous, distances, source, target)

@@ -3,6 +3,7 @@ in the picture plane, with the colours of `navlang render` (the same palette and
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -14,8 +15,9 @@ from navlang.render.scene import RGB
 from navlang.roadmap.model import POSE_GRAPH, Roadmap
 from navlang.world.model import World
 
-# One map cell per image pixel at this scale; the browser zooms the image itself.
-CELLS_PER_PIXEL_SCALE = 1e9
+# A scale (pixels per metre) at which map_raster merges no cells: the image keeps one pixel
+# per cell and the browser zooms it itself.
+FULL_RESOLUTION = 1e9
 
 
 def colour(rgb: RGB) -> str:
@@ -44,6 +46,13 @@ def plane_of(world: World) -> Plane:
     return Plane.facing(world.up)
 
 
+@lru_cache(maxsize=4)
+def plane_nodes(roadmap: Roadmap, up: tuple[float, float, float]) -> Any:
+    """Every roadmap node in the picture plane (n, 2), once per roadmap (a roadmap is hashed by
+    identity): projecting 1e5 nodes on every request would cost more than a compile."""
+    return Plane.facing(up).project(roadmap.positions)
+
+
 def _rounded(values: Any) -> list[float]:
     """Millimetres are plenty on screen, and keep a 1e5-node answer a few megabytes."""
     return [float(v) for v in np.round(np.asarray(values, dtype=np.float64).ravel(), 3)]
@@ -52,8 +61,7 @@ def _rounded(values: Any) -> list[float]:
 def map_payload(world: World, roadmap: Roadmap, with_images: set[int]) -> dict[str, Any]:
     """Flat arrays, not objects per node: JSON for 1e5 nodes stays small and fast to read.
     `nodes` are (u, v) plane metres in roadmap order; `edges` index pairs into them."""
-    plane = plane_of(world)
-    points = plane.project(roadmap.positions)
+    points = plane_nodes(roadmap, world.up)
     a, b, kinds = roadmap.edge_arrays()
     landmarks = []
     for mark in world.landmarks.values():
@@ -73,7 +81,7 @@ def map_payload(world: World, roadmap: Roadmap, with_images: set[int]) -> dict[s
         )
     image = None
     if world.map is not None:
-        raster = map_raster(world.map, plane, CELLS_PER_PIXEL_SCALE)
+        raster = map_raster(world.map, plane_of(world), FULL_RESOLUTION)
         rows = int(raster.classes.shape[0])
         (a00, a01, a02), (a10, a11, a12) = raster.affine
         # The PNG's row 0 is the map's top row: flip the raster's row axis into the affine.
@@ -104,7 +112,7 @@ def map_png(world: World) -> bytes | None:
         return None
     import cv2
 
-    raster = map_raster(world.map, plane_of(world), CELLS_PER_PIXEL_SCALE)
+    raster = map_raster(world.map, plane_of(world), FULL_RESOLUTION)
     classes = np.flipud(np.asarray(raster.classes))
     rgba = np.zeros((*classes.shape, 4), dtype=np.uint8)
     for index, rgb in enumerate(raster.colours):

@@ -5,7 +5,6 @@ and the motion-command graph. The analysis itself is the workspace engine's."""
 from __future__ import annotations
 
 import re
-from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -13,10 +12,8 @@ from navlang.compile.path import CompiledPath
 from navlang.diagnostics import Diagnostic
 from navlang.lang.motion import MotionGraph
 from navlang.render.picture import _avoided, command_colours, commands
-from navlang.render.project import Plane
 from navlang.report import diagnostic_json
-from navlang.roadmap.model import Roadmap
-from navlang.studio.mapdata import colour, plane_of
+from navlang.studio.mapdata import colour, plane_nodes, plane_of
 from navlang.workspace.engine import Analysis
 
 SUGGESTED = re.compile(r"`([^`]+)`")
@@ -73,13 +70,6 @@ def _relative(item: dict[str, Any], folder: Path) -> dict[str, Any]:
     return item
 
 
-@lru_cache(maxsize=4)
-def _plane_nodes(roadmap: Roadmap, up: tuple[float, float, float]) -> Any:
-    """Every roadmap node in the picture plane, once per roadmap (a roadmap is hashed by
-    identity): projecting 1e5 nodes on every edit would cost more than the compile."""
-    return Plane.facing(up).project(roadmap.positions)
-
-
 def path_payload(analysis: Analysis, compiled: CompiledPath) -> dict[str, Any]:
     world = analysis.world.world if analysis.world is not None else None
     assert world is not None  # a compiled path needs a loaded world
@@ -109,7 +99,7 @@ def path_payload(analysis: Analysis, compiled: CompiledPath) -> dict[str, Any]:
     roadmap = analysis.world.roadmap
     # The rings `navlang render` draws around what the program avoids (its own helper, so
     # both pictures agree on which ring and how big).
-    rings = _avoided(world, roadmap, analysis.graph, _plane_nodes(roadmap, world.up))
+    rings = _avoided(world, roadmap, analysis.graph, plane_nodes(roadmap, world.up))
     return {
         "avoided": [
             {
