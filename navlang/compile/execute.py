@@ -33,6 +33,7 @@ from navlang.roadmap.search import (
     distances_from,
     edge_entries,
     incident_entries,
+    route_along,
     shortest_path,
     within,
 )
@@ -421,13 +422,17 @@ class _Run:
 
     def drive(self, node: Node, source: int, target: int, name: str, edits: list[_Edit]) -> None:
         """Search source -> target under `edits` and append the route as one segment."""
-        state = self.state
-        start = len(state.nodes) - 1
         route = self.route(source, target, _blocked(edits))
         if route is None:
             self.explain_no_path(node, source, target, edits, name)
             self.lose_track(target, name)
             return
+        self.append(node, route, name)
+
+    def append(self, node: Node, route: Route, name: str) -> None:
+        """Drive `route` (from the current node) as one segment ending at landmark `name`."""
+        state = self.state
+        start = len(state.nodes) - 1
         if len(state.nodes) + len(route.nodes) - 1 > self.max_waypoints:
             self.report(
                 error(
@@ -445,7 +450,7 @@ class _Run:
         state.nodes.extend(route.nodes[1:])
         state.labels.extend([None] * (len(route.nodes) - 2))
         state.labels.append(name)
-        state.current = target
+        state.current = route.nodes[-1]
         state.here = f"`{name}`"
         state.heading_known = True
         self.add_segment(node, start, len(state.nodes) - 1, float(route.length), name)
@@ -560,42 +565,40 @@ class _Run:
                 return
         source = state.current
         assert source is not None
-        order = self.visit_order(node, source, known, names, [*pending, *scoped], scoped)
+        # One search from the robot (with the pending edits) and one from each landmark (the
+        # scoped avoids only) give every leg's length and route.
+        first, first_tree = distances_from(self.roadmap, [source], _blocked([*pending, *scoped]))
+        between, trees = distances_from(self.roadmap, known, _blocked(scoped))
+        order = self.visit_order(node, known, names, first[0, known], between[:, known], pending)
         if order is None:
             self.lose_track(known[-1], names[-1])
             return
-        edits: list[_Edit] = [*pending, *scoped]
+        here, tree = source, first_tree[0]
         for j in order:
-            here = state.current
-            assert here is not None
             if here == known[j]:
                 start = len(state.nodes) - 1
                 state.labels[-1] = state.labels[-1] or names[j]
                 self.add_segment(node, start, start, 0.0, names[j])
             else:
-                self.drive(node, here, known[j], names[j], edits)
-            if not state.heading_known:
-                return
-            edits = scoped
+                self.append(node, route_along(self.roadmap, tree, here, known[j]), names[j])
+            here, tree = known[j], trees[j]
 
     def visit_order(
         self,
         node: Node,
-        source: int,
         targets: list[int],
         names: list[str],
-        first_edits: list[_Edit],
-        scoped: list[_Edit],
+        first: npt.NDArray[np.float64],
+        between: npt.NDArray[np.float64],
+        pending: list[_Edit],
     ) -> list[int] | None:
-        """The listed indices in visiting order (E532 when no order reaches them all)."""
-        first = distances_from(self.roadmap, [source], _blocked(first_edits))[0, targets]
+        """The listed indices in visiting order, from the first legs' and the later legs'
+        lengths (E532 when no order reaches them all)."""
+        first = first.copy()
         # The first leg may not end on a node that a pending avoid keeps clear.
         for j, target in enumerate(targets):
-            if any(
-                e.avoided is not None and bool(np.any(e.avoided == target)) for e in first_edits
-            ):
+            if any(e.avoided is not None and bool(np.any(e.avoided == target)) for e in pending):
                 first[j] = np.inf
-        between = distances_from(self.roadmap, targets, _blocked(scoped))[:, targets]
         found = best_order(first, between)
         if found is not None:
             return found[0]

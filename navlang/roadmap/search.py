@@ -92,7 +92,7 @@ def _search(roadmap: Roadmap, graph: object, source: int, target: int) -> Route 
             graph, directed=True, indices=source, return_predecessors=True, limit=limit
         )
         if np.isfinite(dist[target]):
-            return _route(roadmap, pred, source, target)
+            return route_along(roadmap, pred, source, target)
         if not np.isfinite(limit):
             return None
         reached = int(np.count_nonzero(np.isfinite(dist)))
@@ -108,7 +108,9 @@ def _search(roadmap: Roadmap, graph: object, source: int, target: int) -> Route 
             limit *= _GROWTH
 
 
-def _route(roadmap: Roadmap, pred: npt.NDArray[np.int32], source: int, target: int) -> Route:
+def route_along(roadmap: Roadmap, pred: npt.NDArray[np.int32], source: int, target: int) -> Route:
+    """The route to `target` in the shortest-path tree `pred` of a search from `source`
+    (target reachable)."""
     nodes = [target]
     while nodes[-1] != source:
         nodes.append(int(pred[nodes[-1]]))
@@ -186,13 +188,16 @@ def distances_from(
     roadmap: Roadmap,
     sources: list[int],
     blocked: npt.NDArray[np.int64] | None = None,
-) -> npt.NDArray[np.float64]:
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.int32]]:
     """Shortest route lengths from each source to every node (one row per source, inf where
-    unreachable), avoiding the `blocked` CSR entries. One scipy call for all sources, so the
-    pairwise lengths of a `visit` cost one single-source search per landmark."""
+    unreachable) and the shortest-path trees (`route_along` reads a route from a row),
+    avoiding the `blocked` CSR entries. One scipy call for all sources, so the pairwise lengths
+    and legs of a `visit` cost one single-source search per landmark."""
     from scipy.sparse.csgraph import dijkstra
 
     if not sources:
-        return np.zeros((0, roadmap.node_count))
+        n = roadmap.node_count
+        return np.zeros((0, n)), np.zeros((0, n), dtype=np.int32)
     with blocked_edges(roadmap, blocked) as graph:
-        return np.atleast_2d(dijkstra(graph, directed=True, indices=sources))
+        dist, pred = dijkstra(graph, directed=True, indices=sources, return_predecessors=True)
+    return np.atleast_2d(dist), np.atleast_2d(pred)
