@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 import threading
 from collections import OrderedDict
+from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -101,6 +102,7 @@ def yaw_towards(heading_angle: float, du: float, dv: float) -> float:
     return (yaw + 180.0) % 360.0 - 180.0
 
 
+@lru_cache(maxsize=4)
 def _graph(roadmap: Roadmap) -> Any:
     from scipy.sparse import csr_matrix
 
@@ -122,20 +124,19 @@ def neighbours(
     distances, previous = dijkstra(
         _graph(roadmap), indices=source, limit=REACH, return_predecessors=True
     )
-    best: dict[int, tuple[float, int]] = {}
-    for target_id in with_images:
-        if target_id == node or not roadmap.has_node(target_id):
-            continue
-        target = roadmap.index(target_id)
-        if not math.isfinite(distances[target]):
-            continue
-        hop = _first_hop(previous, source, target)
-        if hop not in best or distances[target] < best[hop][0]:
-            best[hop] = (float(distances[target]), target)
+    hops = _first_hops(distances, previous, source)
+    wanted = np.fromiter(with_images, dtype=np.int64, count=len(with_images))
+    targets = np.flatnonzero(np.isin(roadmap.ids, wanted))
+    targets = targets[(hops[targets] >= 0) & (targets != source)]
+    # The nearest target of each first hop: sorted by (hop, distance), the first of each hop.
+    order = targets[np.lexsort((distances[targets], hops[targets]))]
+    first = np.ones(order.shape[0], dtype=bool)
+    first[1:] = hops[order[1:]] != hops[order[:-1]]
+    best = [(float(distances[t]), int(t)) for t in order[first]]
     points = plane_nodes(roadmap, world.up)
     facing = heading(world, roadmap, node)
     arrows = []
-    for distance, target in sorted(best.values()):
+    for distance, target in sorted(best):
         aim = _aim_point(previous, distances, source, target)
         du, dv = points[aim] - points[source]
         arrows.append(
@@ -156,8 +157,25 @@ def _route(previous: npt.NDArray[np.int32], source: int, target: int) -> list[in
     return route[::-1]
 
 
-def _first_hop(previous: npt.NDArray[np.int32], source: int, target: int) -> int:
-    return _route(previous, source, target)[0]
+def _first_hops(
+    distances: npt.NDArray[np.float64], previous: npt.NDArray[np.int32], source: int
+) -> npt.NDArray[np.int64]:
+    """The first node after `source` on the shortest route to each reached node (-1 where
+    none): nearest first, every node takes its predecessor's, which is already known, so the
+    whole search area costs one pass however many keyposes have images."""
+    hops = np.full(distances.shape[0], -1, dtype=np.int64)
+    reached = np.flatnonzero(np.isfinite(distances))
+    for index in reached[np.argsort(distances[reached], kind="stable")].tolist():
+        if index == source:
+            continue
+        before = int(previous[index])
+        if before == source:
+            hops[index] = index
+        elif hops[before] >= 0:
+            hops[index] = hops[before]
+        else:  # a zero-length edge: the predecessor is as far and may come later in the order
+            hops[index] = _route(previous, source, index)[0]
+    return hops
 
 
 def _aim_point(
