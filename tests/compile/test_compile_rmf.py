@@ -1,7 +1,8 @@
 """The Open-RMF outputs against their real consumers: the task request validated with the RMF
-JSON schemas (../shared/schemas/rmf, every `$ref` resolved from those files, never over the
-network), and the navigation graph read by a port of `rmf_fleet_adapter`'s `parse_graph.cpp`
-(open-rmf/rmf_ros2, rmf_fleet_adapter/src/rmf_fleet_adapter/agv/parse_graph.cpp)."""
+JSON schemas (tests/data/rmf-schemas, copies of ../shared/schemas/rmf; every `$ref` resolved from
+those files, never over the network), and the navigation graph read by a port of the rules of
+`rmf_fleet_adapter`'s `parse_graph.cpp` (open-rmf/rmf_ros2,
+rmf_fleet_adapter/src/rmf_fleet_adapter/agv/parse_graph.cpp)."""
 
 from __future__ import annotations
 
@@ -20,7 +21,10 @@ from navlang.cli import main
 
 ROOT = Path(__file__).resolve().parents[2]
 GOLDEN = ROOT / "tests" / "golden" / "compile"
-SCHEMAS = ROOT.parent / "shared" / "schemas" / "rmf"
+# Copies of Open-RMF's schemas (see the README there); the shared set, when it is beside the
+# project, must be the same files.
+SCHEMAS = ROOT / "tests" / "data" / "rmf-schemas"
+SHARED = ROOT.parent / "shared" / "schemas" / "rmf"
 
 
 # --- the schemas, resolved locally -------------------------------------------------------------
@@ -62,13 +66,14 @@ def validate_task(task: dict[str, Any]) -> None:
             _validator(schema).validate(step["description"])
 
 
-@pytest.fixture(scope="module")
-def skip_without_schemas() -> None:
-    if not SCHEMAS.is_dir():
-        pytest.skip("the shared RMF schemas are not beside the project")
+def test_the_schema_copies_are_the_shared_ones() -> None:
+    if not SHARED.is_dir():
+        pytest.skip("no shared schema folder beside the project")
+    for path in sorted(SHARED.glob("*.json")):
+        assert (SCHEMAS / path.name).read_bytes() == path.read_bytes(), path.name
 
 
-def test_the_schemas_refuse_a_broken_task(skip_without_schemas: None) -> None:
+def test_the_schemas_refuse_a_broken_task() -> None:
     good = {"type": "dispatch_task_request", "request": {"category": "compose", "description": {}}}
     _validator("dispatch_task_request.json").validate(good)
     with pytest.raises(Exception, match="is not one of"):
@@ -196,7 +201,7 @@ def _places(task: dict[str, Any]) -> Iterator[str]:
                 yield step["description"]["waypoint"]
 
 
-def test_rmf_task_and_nav_graph(golden_tree: Path, golden, skip_without_schemas: None) -> None:  # type: ignore[no-untyped-def]
+def test_rmf_task_and_nav_graph(golden_tree: Path, golden) -> None:  # type: ignore[no-untyped-def]
     program = "world/programs/round2.nav"
     assert main(["compile", program, "--format", "rmf-task", "-o", "task.json"]) == 0
     text = (golden_tree / "task.json").read_text(encoding="utf-8")
