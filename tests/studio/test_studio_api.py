@@ -444,3 +444,37 @@ def test_landmarks_found_elsewhere_are_highlighted_where_seen(tmp_path: Path) ->
         assert set(seen) == {"sign", "corner"}
         u0, v0, u1, v1 = seen["corner"]["box"]
         assert 0.15 < u0 < u1 < 0.35 and 0.3 < v0 < v1 < 0.7  # camera 0 looks at u = 0.25
+
+
+def test_a_world_whose_keyframes_are_panoramas(tmp_path: Path) -> None:
+    """A 360° camera's world: keyframes are `keyframes/<id>.jpg`, boxes are panorama pixels."""
+    import shutil
+
+    from navlang.pano.images import encode
+    from navlang.pano.keyframe import open_keyframe
+    from navlang.world.config import load_config
+
+    copy = office_copy(tmp_path)
+    panorama = open_keyframe(load_config(copy / "world.toml"), 12).build(1024)
+    shutil.rmtree(copy / "keyframes")
+    (copy / "keyframes").mkdir()
+    (copy / "keyframes" / "12.jpg").write_bytes(encode(panorama, Path("12.jpg")))
+    toml = (copy / "world.toml").read_text(encoding="utf-8")
+    toml = toml.replace(
+        'keyframes = "keyframes"\n', 'keyframes = "keyframes"\nkeyframes_are_panoramas = true\n'
+    )
+    (copy / "world.toml").write_text(toml.replace('rig = "rig.yaml"\n', ""), encoding="utf-8")
+    (copy / "landmarks.yaml").write_text(
+        "landmarks:\n  sign:\n    keyframe: 12\n    bbox: [88, 180, 72, 120]\n", encoding="utf-8"
+    )
+    with serving(copy, "mcs1.nav") as c:
+        status, body = c.json("GET", "/api/map")
+        assert status == 200 and body["keyframes"] == [12]
+        status, body = c.json("GET", "/api/keyframe/12")
+        assert status == 200 and body["images"]
+        (sign,) = body["landmarks"]
+        assert [round(x, 3) for x in sign["box"]] == [0.086, 0.352, 0.156, 0.586]
+        box = {"name": "seam", "keyframe": 12, "box": [0.95, 0.4, 0.05, 0.6]}
+        status, reply = c.json("POST", "/api/landmarks", box)
+        assert status == 200, reply
+        assert reply["entry"]["camera"] is None and reply["entry"]["bbox"][0] == 972
