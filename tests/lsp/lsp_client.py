@@ -108,3 +108,16 @@ async def quick_fixes(
     )
     assert actions is not None
     return [a for a in actions if isinstance(a, types.CodeAction)]
+
+
+async def rename(
+    client: LanguageClient, path: Path, where: types.Position, new_name: str
+) -> types.WorkspaceEdit | None:
+    """The server's answer to renaming what is at `where` (raises when it refuses)."""
+    return await client.text_document_rename_async(
+        types.RenameParams(
+            text_document=types.TextDocumentIdentifier(uri(path)),
+            position=where,
+            new_name=new_name,
+        )
+    )

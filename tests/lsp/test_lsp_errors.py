@@ -5,8 +5,7 @@ from __future__ import annotations
 import json
 
 import pytest
-import pytest_lsp
-from lsp_client import CONFIG, ROOT, diagnostics_for, initialise, open_document, uri
+from lsp_client import ROOT, diagnostics_for, open_document, uri
 from lsprotocol import types
 from pytest_lsp import LanguageClient
 
@@ -55,13 +54,6 @@ def test_an_error_in_a_handler_is_logged_and_answered_with_nothing() -> None:
     text = str(params["message"])
     assert text.startswith("navlang: internal error while hovering: ZeroDivisionError")
     assert "Traceback" in text and "1 // 0" in text
-
-
-@pytest_lsp.fixture(config=CONFIG)
-async def client(lsp_client: LanguageClient):  # type: ignore[no-untyped-def]
-    await initialise(lsp_client)
-    yield
-    await lsp_client.shutdown_session()
 
 
 @pytest.mark.asyncio

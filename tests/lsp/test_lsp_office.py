@@ -1,23 +1,23 @@
 """`navlang lsp` end to end over stdio on the office sample: diagnostics as the text changes,
-completion, hover, definition, references, formatting, outline and inlay hints."""
+completion, hover, definition, references, rename, quick fixes, formatting, outline and inlay
+hints."""
 
 from __future__ import annotations
 
 import re
 
 import pytest
-import pytest_lsp
 from lsp_client import (
-    CONFIG,
     ROOT,
     diagnostics_for,
-    initialise,
     open_document,
     quick_fixes,
+    rename,
     replace_text,
     uri,
 )
 from lsprotocol import types
+from pygls.exceptions import JsonRpcException
 from pytest_lsp import LanguageClient
 
 OFFICE = ROOT / "programs" / "office"
@@ -29,13 +29,6 @@ LANDMARK_LINES = {  # 0-based line of each name in programs/office/landmarks.yam
     for n in ("door", "pillar", "sign", "exit", "corner")
     if line.strip() == f"{n}:"
 }
-
-
-@pytest_lsp.fixture(config=CONFIG)
-async def client(lsp_client: LanguageClient):  # type: ignore[no-untyped-def]
-    await initialise(lsp_client)
-    yield
-    await lsp_client.shutdown_session()
 
 
 def at(text: str, needle: str, offset: int = 0) -> types.Position:
@@ -188,3 +181,33 @@ async def test_formatting_outline_and_inlay_hints(client: LanguageClient) -> Non
     assert all(re.fullmatch(r"\d+\.\d m(, \d+\.\d s)?( \(2 runs\))?", label) for label in labels)
     assert labels[0].startswith("0.0 m")  # `start at` drives nowhere
     assert sum("(2 runs)" in label for label in labels) == 2
+
+
+@pytest.mark.asyncio
+async def test_rename_on_the_office_edits_every_program_and_the_landmark_file(
+    client: LanguageClient,
+) -> None:
+    open_document(client, MCS2, TEXT)
+    await diagnostics_for(client, MCS2, 1)
+    where = at(TEXT, "\navoid sign", 8)
+    prepared = await client.text_document_prepare_rename_async(
+        types.PrepareRenameParams(
+            text_document=types.TextDocumentIdentifier(uri(MCS2)), position=where
+        )
+    )
+    assert isinstance(prepared, types.PrepareRenamePlaceholder) and prepared.placeholder == "sign"
+    with pytest.raises(JsonRpcException, match="a landmark `door` already exists"):
+        await rename(client, MCS2, where, "door")
+    edit = await rename(client, MCS2, where, "fire sign")
+    assert edit is not None and edit.document_changes is not None
+    files = {}
+    for change in edit.document_changes:
+        assert isinstance(change, types.TextDocumentEdit)
+        files[change.text_document.uri.rsplit("/", 1)[1]] = change.edits
+    users = [p.name for p in sorted(OFFICE.glob("*.nav")) if "sign" in p.read_text("utf-8")]
+    assert sorted(files) == sorted([*users, "landmarks.yaml"])
+    assert all(e.new_text == '"fire sign"' for edits in files.values() for e in edits)
+    [key] = files["landmarks.yaml"]
+    assert key.range.start == types.Position(LANDMARK_LINES["sign"], 2)
+    # Nothing was written: the editor applies the edit.
+    assert "  sign:" in (OFFICE / "landmarks.yaml").read_text(encoding="utf-8")

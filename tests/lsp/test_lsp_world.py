@@ -7,13 +7,11 @@ import os
 from pathlib import Path
 
 import pytest
-import pytest_lsp
 from lsp_client import (
-    CONFIG,
     diagnostics_for,
-    initialise,
     open_document,
     quick_fixes,
+    rename,
     replace_text,
     uri,
 )
@@ -24,13 +22,6 @@ from pytest_lsp import LanguageClient
 from tests.workspace.workspace_worlds import write_world
 
 PROGRAM = 'start at dock\ngo to "🚀 pad"; go to "倉庫"; go to nowhere\nstop at gate\n'
-
-
-@pytest_lsp.fixture(config=CONFIG)
-async def client(lsp_client: LanguageClient):  # type: ignore[no-untyped-def]
-    await initialise(lsp_client)
-    yield
-    await lsp_client.shutdown_session()
 
 
 def utf16(text: str) -> int:
@@ -93,22 +84,10 @@ async def test_rename_across_the_world_and_the_landmark_file(
     open_document(client, program, text)
     assert await diagnostics_for(client, program, 1) == []
     where = types.Position(1, utf16('go to "倉'))
-    refused = client.text_document_rename_async(
-        types.RenameParams(
-            text_document=types.TextDocumentIdentifier(uri(program)),
-            position=where,
-            new_name="dock",
-        )
-    )
+    refused = rename(client, program, where, "dock")
     with pytest.raises(JsonRpcException, match="a landmark `dock` already exists"):
         await refused
-    edit = await client.text_document_rename_async(
-        types.RenameParams(
-            text_document=types.TextDocumentIdentifier(uri(program)),
-            position=where,
-            new_name="store room",
-        )
-    )
+    edit = await rename(client, program, where, "store room")
     assert edit is not None and edit.document_changes is not None
     changes = {
         c.text_document.uri: c
@@ -210,3 +189,61 @@ async def test_a_burst_of_edits_ends_with_the_last_version_only(
     assert versions[-1] == 50
     assert len(versions) < 50  # stale versions were dropped, not all published
     assert versions == sorted(versions)
+
+
+@pytest.mark.asyncio
+async def test_navigation_outline_formatting_and_hints_on_a_built_world(
+    client: LanguageClient, tmp_path: Path
+) -> None:
+    write_world(tmp_path)
+    program = tmp_path / "a.nav"
+    (tmp_path / "b.nav").write_text('go to "🚀 pad"\n', encoding="utf-8")
+    text = 'start at dock\navoid "café" within 0.5 m <\ngo to   "🚀 pad"\n>\nstop at "倉庫"\n'
+    open_document(client, program, text)
+    assert await diagnostics_for(client, program, 1) == []
+    rocket = types.Position(2, utf16('go to   "🚀'))
+    target = await client.text_document_definition_async(
+        types.DefinitionParams(
+            text_document=types.TextDocumentIdentifier(uri(program)), position=rocket
+        )
+    )
+    assert isinstance(target, types.Location) and target.uri == uri(tmp_path / "landmarks.yaml")
+    row = (
+        (tmp_path / "landmarks.yaml").read_text("utf-8").splitlines().index('  "🚀 pad":  # 🚀 pad')
+    )
+    assert target.range.start == types.Position(row, 2)
+    found = await client.text_document_references_async(
+        types.ReferenceParams(
+            context=types.ReferenceContext(include_declaration=False),
+            text_document=types.TextDocumentIdentifier(uri(program)),
+            position=rocket,
+        )
+    )
+    assert found is not None
+    assert sorted((f.uri.rsplit("/", 1)[1], f.range.start.line) for f in found) == [
+        ("a.nav", 2),
+        ("b.nav", 0),
+    ]
+    outline = await client.text_document_document_symbol_async(
+        types.DocumentSymbolParams(text_document=types.TextDocumentIdentifier(uri(program)))
+    )
+    assert outline is not None
+    top = [s for s in outline if isinstance(s, types.DocumentSymbol)]
+    assert [s.name for s in top] == ["start at dock", 'avoid "café" within 0.5 m', 'stop at "倉庫"']
+    assert [c.name for c in top[1].children or []] == ['go to "🚀 pad"']
+    edits = await client.text_document_formatting_async(
+        types.DocumentFormattingParams(
+            text_document=types.TextDocumentIdentifier(uri(program)),
+            options=types.FormattingOptions(tab_size=4, insert_spaces=True),
+        )
+    )
+    assert edits is not None and [e.new_text for e in edits] == ['    go to "🚀 pad"\n']
+    hints = await client.text_document_inlay_hint_async(
+        types.InlayHintParams(
+            text_document=types.TextDocumentIdentifier(uri(program)),
+            range=types.Range(types.Position(0, 0), types.Position(5, 0)),
+        )
+    )
+    assert hints is not None
+    ends = [(h.position.line, h.position.character) for h in hints]
+    assert ends == [(0, 13), (2, utf16('go to   "🚀 pad"')), (4, utf16('stop at "倉庫"'))]

@@ -8,7 +8,7 @@ import threading
 import time
 from pathlib import Path
 
-from workspace_worlds import write_world
+from workspace_worlds import opened, write_world
 
 from navlang.cli.compile import Session
 from navlang.workspace.engine import Workspace
@@ -34,10 +34,7 @@ def test_office_program_compiles_as_the_cli_compiles_it() -> None:
 
 
 def test_front_end_errors_come_without_a_compile(tmp_path: Path) -> None:
-    write_world(tmp_path)
-    workspace = Workspace()
-    program = tmp_path / "a.nav"
-    workspace.open(program, "start at dock\ngo to cafe\n", 3)
+    workspace, program = opened(tmp_path, "start at dock\ngo to cafe\n", 3)
     analysis = workspace.analyse(program)
     assert analysis is not None and analysis.version == 3
     assert [d.code for d in analysis.diagnostics] == ["E201"]
@@ -46,10 +43,7 @@ def test_front_end_errors_come_without_a_compile(tmp_path: Path) -> None:
 
 
 def test_unicode_names_compile_and_versions_replace_each_other(tmp_path: Path) -> None:
-    write_world(tmp_path)
-    workspace = Workspace()
-    program = tmp_path / "a.nav"
-    workspace.open(program, PROGRAM, 1)
+    workspace, program = opened(tmp_path, PROGRAM, 1)
     first = workspace.analyse(program)
     assert first is not None and first.compiled is not None, first
     assert [s.landmark for s in first.compiled.segments] == [

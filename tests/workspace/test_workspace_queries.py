@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from workspace_worlds import write_world
+from workspace_worlds import opened, write_world
 
 from navlang.source import SourceFile
 from navlang.workspace.engine import Workspace
@@ -24,10 +24,7 @@ def apply(text: str, edits: list[tuple[int, int, str]]) -> str:
 
 
 def test_positions_name_the_innermost_statement_and_its_segments(tmp_path: Path) -> None:
-    write_world(tmp_path)
-    workspace = Workspace()
-    program = tmp_path / "a.nav"
-    workspace.open(program, PROGRAM, 1)
+    workspace, program = opened(tmp_path, PROGRAM, 1)
     analysis = workspace.analyse(program)
     assert analysis is not None and analysis.program is not None
     name = name_at(analysis.program, 3, 12)
@@ -88,10 +85,7 @@ def test_rename_edits_programs_and_every_way_of_writing_the_key(tmp_path: Path) 
 
 
 def test_landmark_facts_need_the_loaded_world(tmp_path: Path) -> None:
-    write_world(tmp_path)
-    workspace = Workspace()
-    program = tmp_path / "a.nav"
-    workspace.open(program, "start at dock\n", 1)
+    workspace, program = opened(tmp_path, "start at dock\n", 1)
     state = workspace.world_of(program)
     assert state is not None and landmark_facts(state) == {}
     loaded = workspace.loaded_world(program)

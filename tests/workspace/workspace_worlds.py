@@ -5,6 +5,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from navlang.workspace.engine import Workspace
+
 COLUMNS = 12
 LANDMARKS = {"dock": 0, "café": 5, "倉庫": 11, "🚀 pad": 23, "gate": 17}
 
@@ -47,3 +49,12 @@ def write_world(folder: Path, landmarks: dict[str, int] | None = None) -> Path:
         landmark_yaml(LANDMARKS if landmarks is None else landmarks), encoding="utf-8"
     )
     return folder / "world.toml"
+
+
+def opened(folder: Path, text: str, version: int = 1) -> tuple[Workspace, Path]:
+    """A world in `folder`, and an engine with the program `a.nav` of it open."""
+    write_world(folder)
+    workspace = Workspace()
+    program = folder / "a.nav"
+    workspace.open(program, text, version)
+    return workspace, program
