@@ -26,7 +26,7 @@ if TYPE_CHECKING:
     from navlang.world.settings import WorldConfig
 
 DEFAULT_LANDMARK_FILE = "landmarks.yaml"
-LIST_KEYS = ("name", "label", "keyframe", "camera", "bbox", "node", "component")
+LIST_KEYS = ("name", "label", "keyframe", "camera", "bbox", "node", "component", "seen_from")
 
 
 def _numbers(text: str, count: int, kind: type) -> tuple[Any, ...]:
@@ -281,6 +281,16 @@ def _rows(config: WorldConfig) -> list[dict[str, Any]]:
                 "bbox": None if mark.bbox is None else [_plain(v) for v in mark.bbox],
                 "node": mark.node,
                 "component": int(labels[roadmap.index(mark.node)]),
+                "seen_from": [
+                    {
+                        "keyframe": seen.keyframe,
+                        "camera": seen.camera,
+                        "bbox": [_plain(v) for v in seen.bbox],
+                        "inliers": seen.inliers,
+                        "ratio": seen.ratio,
+                    }
+                    for seen in mark.seen_from
+                ],
             }
         )
     return rows
@@ -293,6 +303,8 @@ def _plain(value: float) -> int | float:
 def _cell(value: Any) -> str:
     if value is None:
         return "-"
+    if isinstance(value, list) and all(isinstance(v, dict) for v in value):
+        return str(len(value)) if value else "-"  # `seen_from`: how many images show it
     if isinstance(value, list):
         return "[" + ", ".join(str(v) for v in value) + "]"
     return str(value)

@@ -211,6 +211,7 @@ def _landmarks(
             camera=entry.camera,
             bbox=entry.bbox,
             thumbnail=entry.thumbnail,
+            seen_from=entry.seen_from,
         )
     return out
 

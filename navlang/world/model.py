@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from navlang.diagnostics import Diagnostic
+from navlang.world.seen_from import SeenFrom
 from navlang.world.settings import WorldConfig
 
 
@@ -69,6 +70,7 @@ class Landmark:
     camera: int | None = None
     bbox: tuple[float, float, float, float] | None = None
     thumbnail: str | None = None
+    seen_from: tuple[SeenFrom, ...] = ()  # where `landmark find --save` found it
 
 
 @dataclass(frozen=True)

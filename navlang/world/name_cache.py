@@ -139,9 +139,7 @@ def _fact(fact: Any, spans: dict[str, Span]) -> bool:
     )
 
 
-def _save(
-    entry: Path, key: dict[str, str], spans: dict[str, Span], same: list[list[Any]]
-) -> None:
+def _save(entry: Path, key: dict[str, str], spans: dict[str, Span], same: list[list[Any]]) -> None:
     import tempfile
 
     names: list[list[Any]] = [

@@ -266,7 +266,17 @@ def test_landmark_list_json_has_exactly_the_keys(navlang: Run, world: Path) -> N
     rows = json.loads(out)
     assert [r["name"] for r in rows] == ["door", "pillar"]
     for row in rows:
-        assert list(row) == ["name", "label", "keyframe", "camera", "bbox", "node", "component"]
+        assert list(row) == [
+            "name",
+            "label",
+            "keyframe",
+            "camera",
+            "bbox",
+            "node",
+            "component",
+            "seen_from",
+        ]
+        assert row["seen_from"] == []
     assert rows[0]["bbox"] == [10, 10, 40, 60] and rows[0]["label"] == "Front door"
     assert rows[0]["node"] == 0 and rows[1]["node"] == 1
     code, out, _ = navlang("landmark", "list")
