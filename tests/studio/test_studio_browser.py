@@ -232,3 +232,21 @@ def test_screenshots_show_the_map_and_the_look_around_view(
     page.find_element("id", "look-panel").screenshot(str(look_png))
     for shot in (map_png, look_png):
         assert shot.read_bytes().startswith(b"\x89PNG") and shot.stat().st_size > 10_000
+
+
+def test_rename_and_delete_a_landmark_from_the_list(page: Any, world: Path) -> None:
+    landmarks = world / "landmarks.yaml"
+    item = '#landmark-list li[data-name="{}"]'
+    page.find_element("css selector", item.format("poster") + " button.rename").click()
+    alert = page.switch_to.alert
+    alert.send_keys("notice")
+    alert.accept()
+    browser.wait_for(lambda: "  notice:" in landmarks.read_text(encoding="utf-8"), what="rename")
+    assert "  poster:" not in landmarks.read_text(encoding="utf-8")  # its thumbnail keeps the name
+    browser.wait_for(lambda: page.find_elements("css selector", item.format("notice")))
+    page.find_element("css selector", item.format("notice") + " button.delete").click()
+    page.switch_to.alert.accept()
+    browser.wait_for(
+        lambda: "  notice:" not in landmarks.read_text(encoding="utf-8"), what="delete"
+    )
+    assert landmarks.read_text(encoding="utf-8").startswith("# Landmarks of the generated office")
