@@ -51,6 +51,14 @@ class Diagnostic:
     def path(self) -> str | None:
         return self.primary.span.file if self.primary else self.file
 
+    def plain_text(self) -> str:
+        """The message, then each note and the help on lines of their own: the text of a
+        GitHub annotation or a SARIF result, where there is no room for snippets."""
+        lines = [self.message, *(f"note: {note}" for note in self.notes)]
+        if self.help:
+            lines.append(f"help: {self.help}")
+        return "\n".join(lines)
+
     def sort_key(self) -> tuple[str, int, int, int, str, str]:
         span = self.primary.span if self.primary else None
         return (

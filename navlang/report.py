@@ -258,8 +258,5 @@ def render_github(diagnostics: Sequence[Diagnostic]) -> str:
     for d in diagnostics:
         kind = {"error": "error", "warning": "warning", "note": "notice"}[d.severity.value]
         props = ",".join(f"{key}={_gh_property(value)}" for key, value in github_properties(d))
-        body = d.message
-        if d.help:
-            body += f"\nhelp: {d.help}"
-        out.append(f"::{kind} {props}::{_gh_data(body)}")
+        out.append(f"::{kind} {props}::{_gh_data(d.plain_text())}")
     return "".join(line + "\n" for line in out)

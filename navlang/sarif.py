@@ -161,12 +161,11 @@ def render_sarif(diagnostics: Sequence[Diagnostic], tool: Tool, sources: Texts) 
     rule_ids = sorted({d.code for d in diagnostics})
     results = []
     for d, fingerprint in zip(diagnostics, _fingerprints(diagnostics, sources, root), strict=True):
-        text = d.message + (f"\nhelp: {d.help}" if d.help else "")
         result: dict[str, object] = {
             "ruleId": d.code,
             "ruleIndex": rule_ids.index(d.code),
             "level": "note" if d.severity is Severity.NOTE else d.severity.value,
-            "message": {"text": text},
+            "message": {"text": d.plain_text()},
         }
         if d.primary:
             result["locations"] = [_location(d.primary, root)]

@@ -74,6 +74,24 @@ def test_file_name_and_message_round_trip_through_the_runner(name: str) -> None:
     assert data == message + "\nhelp: did you mean x?"
 
 
+def test_notes_and_help_follow_the_message_on_their_own_lines() -> None:
+    d = diagnostic(
+        Severity.WARNING,
+        "W521",
+        "drives through a wall",
+        Span("p.nav", 2, 1, 2, 8),
+        notes=["first blocked cell at (2.05, 0.55)", "driven 2 times"],
+        help="set drop_pose_edges_through_obstacles",
+    )
+    _, _, data = parse_v2(render([d], "github").rstrip("\n"))  # type: ignore[misc]
+    assert data.splitlines() == [
+        "drives through a wall",
+        "note: first blocked cell at (2.05, 0.55)",
+        "note: driven 2 times",
+        "help: set drop_pose_edges_through_obstacles",
+    ]
+
+
 def test_single_line_columns_are_inclusive() -> None:
     # Columns 3..6 hold the four characters of the span [3, 7).
     _, props, _ = _one("p.nav", "m", Span("p.nav", 2, 3, 2, 7))
