@@ -239,10 +239,12 @@ def github_properties(d: Diagnostic) -> list[tuple[str, str]]:
     """The annotation's properties, unescaped. GitHub's columns are 1-based and both ends
     inclusive (like the checks API's `start_column`/`end_column`), so the last column is the
     span's exclusive end minus one; a span over several lines gives `line`/`endLine` only,
-    since the runner would apply the columns to both lines."""
+    since the runner would apply the columns to both lines. `file` is absolute: the runner
+    makes a path under the workspace relative to it but reads a relative one from the
+    repository root, which is wrong whenever navlang ran in a subfolder."""
     props = []
     if d.path:
-        props.append(("file", d.path))
+        props.append(("file", os.path.abspath(d.path)))
     if d.primary:
         s = d.primary.span
         props.append(("line", str(s.line)))

@@ -5,6 +5,8 @@ inclusive (DECISIONS Round 2), and a span over several lines gives lines only.""
 
 from __future__ import annotations
 
+import os
+
 import pytest
 
 from navlang.diagnostics import Severity, diagnostic
@@ -70,7 +72,8 @@ def test_file_name_and_message_round_trip_through_the_runner(name: str) -> None:
     message = f"unknown landmark `{name}`: 100%, a::b\r\nnext"
     command, props, data = _one(name, message, Span(name, 2, 3, 2, 7), help="did you mean x?")
     assert command == "error"
-    assert props["file"] == name and props["title"] == "navlang E201"
+    # Absolute: the runner makes it relative to the workspace (IssueCommandExtension).
+    assert props["file"] == os.path.abspath(name) and props["title"] == "navlang E201"
     assert data == message + "\nhelp: did you mean x?"
 
 
@@ -113,6 +116,6 @@ def test_a_multi_line_span_gives_lines_only() -> None:
 
 def test_a_file_without_a_span_and_no_file_at_all() -> None:
     _, props, _ = _one("w,1.toml", "cannot read")
-    assert props == {"file": "w,1.toml", "title": "navlang E201"}
+    assert props == {"file": os.path.abspath("w,1.toml"), "title": "navlang E201"}
     text = render([diagnostic(Severity.WARNING, "W402", "m")], "github")
     assert parse_v2(text.rstrip("\n")) == ("warning", {"title": "navlang W402"}, "m")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 
 import pytest
 
@@ -66,8 +67,9 @@ def test_colour_only_on_a_tty_without_no_color(monkeypatch: pytest.MonkeyPatch) 
 
 def test_github_annotations_escape_properties_and_data() -> None:
     d = warning("W101", "50% done, a:b\nnext", Span("a,b:c.nav", 2, 3, 2, 7), help="x")
+    here = os.getcwd().replace("%", "%25").replace(":", "%3A").replace(",", "%2C")
     assert render([d], "github") == (
-        "::warning file=a%2Cb%3Ac.nav,line=2,col=3,endColumn=6,endLine=2,"
+        f"::warning file={here}/a%2Cb%3Ac.nav,line=2,col=3,endColumn=6,endLine=2,"
         "title=navlang W101::50%25 done, a:b%0Anext%0Ahelp: x\n"
     )
 
