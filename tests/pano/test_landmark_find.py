@@ -9,7 +9,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 import pytest
-from pano_rigs import rig_yaml, ring
+from pano_rigs import ring, write_world
 
 from navlang import cli
 from navlang.pano import feature_cache
@@ -94,22 +94,25 @@ def image(keyframe: int, camera: int) -> np.ndarray:
     return out
 
 
+@pytest.fixture(scope="module")
+def shared_cache(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """One feature cache for the tests of this module that are not about the cache: their
+    images are the same, so each is described once."""
+    return tmp_path_factory.mktemp("features")
+
+
 @pytest.fixture
-def world(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+def world(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, shared_cache: Path) -> Path:
+    monkeypatch.setenv("NAVLANG_CACHE_DIR", str(shared_cache))
     folder = tmp_path / "w"
+    write_world(folder, RIG, keyframes=())
+    (folder / "poses.g2o").write_text(POSES, encoding="utf-8")
+    (folder / "landmarks.yaml").write_text(LANDMARKS, encoding="utf-8")
     for keyframe in range(4):
         (folder / "keyframes" / str(keyframe)).mkdir(parents=True)
         for index, camera in enumerate(RIG.cameras):
             path = folder / "keyframes" / str(keyframe) / f"{camera.name}.png"
             cv2.imwrite(str(path), image(keyframe, index))
-    (folder / "world.toml").write_text(
-        '[world]\nposegraph = "poses.g2o"\nlandmarks = "landmarks.yaml"\n'
-        'rig = "rig.yaml"\nkeyframes = "keyframes"\n',
-        encoding="utf-8",
-    )
-    (folder / "poses.g2o").write_text(POSES, encoding="utf-8")
-    (folder / "rig.yaml").write_text(rig_yaml(RIG), encoding="utf-8")
-    (folder / "landmarks.yaml").write_text(LANDMARKS, encoding="utf-8")
     monkeypatch.chdir(folder)
     return folder
 
