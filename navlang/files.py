@@ -37,11 +37,12 @@ _OUR_TEMPORARY = re.compile(r"\..+\.[a-z0-9_]{8}\.tmp")
 _cleaned: set[str] = set()
 
 
-class ReadError(Exception):
+class ReadError(OSError):
     """An input that was not read. `reason` completes "`NAME` …" in the user's words
     ("is a folder, not a file", "does not exist"); `kind` is what callers may report
     differently: "missing" (nothing there), "type" (not a regular file), "size" (over the
-    limit) or "os" (the system refused, e.g. permission denied)."""
+    limit) or "os" (the system refused, e.g. permission denied). It is an OSError, so code
+    that reads files and handles OSError handles it too."""
 
     def __init__(self, reason: str, kind: str) -> None:
         super().__init__(reason)
@@ -107,6 +108,8 @@ def read_regular(path: Path, limit: int) -> bytes:
         if size > limit:
             raise ReadError(_too_large(limit), "size")
         return b"".join(chunks)
+    except ReadError:
+        raise
     except OSError as exc:
         raise _read_failure(path, exc) from None
     finally:

@@ -13,7 +13,9 @@ from lsprotocol import types
 from pygls.uris import from_fs_path
 
 from navlang.diagnostics import Diagnostic, Severity
+from navlang.files import read_regular
 from navlang.lsp.positions import span_range
+from navlang.report import SNIPPET_LIMIT
 from navlang.source import SourceFile, Span
 
 SEVERITIES = {
@@ -47,7 +49,8 @@ def file_texts() -> Texts:
     @functools.cache
     def read(name: str) -> SourceFile | None:
         try:
-            return SourceFile(name, Path(name).read_text(encoding="utf-8"))
+            # Only a regular file under the snippet limit: a FIFO named there must not hang.
+            return SourceFile(name, read_regular(Path(name), SNIPPET_LIMIT).decode("utf-8"))
         except (OSError, UnicodeDecodeError, ValueError):
             return None
 

@@ -17,6 +17,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from navlang.diagnostics import Diagnostic, DiagnosticError, Sink
+from navlang.files import read_regular
+from navlang.lang.reader import MAX_BYTES
 from navlang.workspace.routes import RouteCache
 from navlang.workspace.worlds import WorldState, load_parts, read_world
 from navlang.world.discover import FILENAME, find_world
@@ -183,7 +185,8 @@ class Workspace:
             if resolved in found or not path.is_file() or self.world_path(resolved) != key:
                 continue
             try:
-                found[resolved] = path.read_text(encoding="utf-8")
+                # Under the program size limit, as the reader of a single program would.
+                found[resolved] = read_regular(path, MAX_BYTES).decode("utf-8")
             except (OSError, UnicodeDecodeError):
                 continue
         return sorted(found.items())
