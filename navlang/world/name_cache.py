@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from navlang.diagnostics import Diagnostic
-from navlang.files import ReadError, read_regular
+from navlang.files import ReadError, WriteError, read_regular, write_atomic
 from navlang.source import SourceFile, Span
 from navlang.world.files import TEXT_LIMIT, display_name, read_text
 
@@ -140,21 +140,11 @@ def _fact(fact: Any, spans: dict[str, Span]) -> bool:
 
 
 def _save(entry: Path, key: dict[str, str], spans: dict[str, Span], same: list[list[Any]]) -> None:
-    import tempfile
-
     names: list[list[Any]] = [
         [name, s.line, s.column, s.end_line, s.end_column, s.start, s.end]
         for name, s in spans.items()
     ]
     try:
-        entry.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{entry.name}.", dir=entry.parent)
-        try:
-            with os.fdopen(fd, "w", encoding="utf-8") as handle:
-                json.dump({**key, "names": names, "same": same}, handle)
-            os.replace(tmp, entry)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
-    except OSError:
+        write_atomic(entry, json.dumps({**key, "names": names, "same": same}))
+    except WriteError:
         return  # a read-only or full cache folder only costs start-up time
