@@ -23,6 +23,7 @@ from navlang.world.files import display_name
 if TYPE_CHECKING:
     from navlang.pano.declare import Located
     from navlang.pano.keyframe import Keyframe
+    from navlang.world.landmarks import LandmarkEntry
     from navlang.world.settings import WorldConfig
 
 DEFAULT_LANDMARK_FILE = "landmarks.yaml"
@@ -99,6 +100,12 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     show = commands.add_parser("show", help="the panorama with a landmark highlighted")
     show.add_argument("name", help="landmark name")
     show.add_argument("--width", type=panorama_width, default=2048, help="panorama width")
+    show.add_argument(
+        "--seen-from",
+        type=int,
+        metavar="K",
+        help="show it in keyframe K's panorama, where `landmark find --save` found it",
+    )
     show.add_argument("-o", "--output", type=output_path, required=True, help="PNG or JPEG")
     add_world_option(show, over_programs=False)
     add_common(show)
@@ -332,7 +339,6 @@ def run_show(args: argparse.Namespace) -> int:
     from navlang.pano import show
     from navlang.pano.declare import landmark_file
     from navlang.pano.images import encode
-    from navlang.pano.keyframe import open_keyframe
     from navlang.world.landmarks import read_landmark_file
 
     try:
@@ -361,35 +367,86 @@ def run_show(args: argparse.Namespace) -> int:
                     )
                 ]
             )
-        keyframe = open_keyframe(config, mark.keyframe)
-        panorama = keyframe.build(args.width)
-        if keyframe.panorama is not None:
-            mask = show.panorama_region(mark.bbox, keyframe.panorama.shape[:2], args.width)
+        if args.seen_from is not None:
+            keyframe, mask = _seen_region(config, mark, args.seen_from, args.width)
         else:
-            rig = keyframe.rig
-            assert rig is not None
-            if mark.camera is None or not 0 <= mark.camera < len(rig.cameras):
-                raise DiagnosticError(
-                    [
-                        error(
-                            "E616",
-                            f"landmark `{args.name}` names no camera of the rig",
-                            mark.where("camera"),
-                            "needs `camera: INDEX`",
-                        )
-                    ]
-                )
-            mask = show.camera_region(rig, mark.camera, mark.bbox, args.width)
+            keyframe, mask = _declared_region(config, mark, args.width)
+        panorama = keyframe.build(args.width)
     except DiagnosticError as exc:
         return emit(args, exc.diagnostics, Sources())
     from navlang.pano.labels import drawable
 
     text = mark.name if not mark.label else f"{mark.name}: {mark.label}"
     write_atomic(args.output, encode(show.highlight(panorama, mask, text), args.output))
-    say(args, f"wrote {display_name(args.output)}: `{mark.name}` in keyframe {mark.keyframe}")
+    say(args, f"wrote {display_name(args.output)}: `{mark.name}` in keyframe {keyframe.id}")
     if drawable(text):
         return EXIT_OK
     return emit(args, [_no_font(text)], summary=False)
+
+
+def _declared_region(config: WorldConfig, mark: LandmarkEntry, width: int) -> tuple[Keyframe, Any]:
+    """The landmark's keyframe and its box there as a panorama mask."""
+    from navlang.pano import show
+    from navlang.pano.keyframe import open_keyframe
+
+    assert mark.keyframe is not None and mark.bbox is not None
+    keyframe = open_keyframe(config, mark.keyframe)
+    if keyframe.panorama is not None:
+        return keyframe, show.panorama_region(mark.bbox, keyframe.panorama.shape[:2], width)
+    rig = keyframe.rig
+    assert rig is not None
+    if mark.camera is None or not 0 <= mark.camera < len(rig.cameras):
+        raise DiagnosticError(
+            [
+                error(
+                    "E616",
+                    f"landmark `{mark.name}` names no camera of the rig",
+                    mark.where("camera"),
+                    "needs `camera: INDEX`",
+                )
+            ]
+        )
+    return keyframe, show.camera_region(rig, mark.camera, mark.bbox, width)
+
+
+def _seen_region(
+    config: WorldConfig, mark: LandmarkEntry, seen_from: int, width: int
+) -> tuple[Keyframe, Any]:
+    """Keyframe `seen_from` and the boxes of the landmark's sightings there (its `seen_from`
+    list) as one panorama mask; E630 when the list has none in that keyframe."""
+    import numpy as np
+
+    from navlang.pano import show
+    from navlang.pano.keyframe import open_keyframe
+
+    sightings = [s for s in mark.seen_from if s.keyframe == seen_from]
+    if not sightings:
+        seen = sorted({s.keyframe for s in mark.seen_from})
+        listed = ", ".join(str(k) for k in seen[:12]) + (", …" if len(seen) > 12 else "")
+        raise DiagnosticError(
+            [
+                error(
+                    "E630",
+                    f"landmark `{mark.name}` was not found in keyframe {seen_from}",
+                    mark.where("seen_from"),
+                    "its sightings" if seen else "no sightings",
+                    help=f"it is seen from keyframes {listed}"
+                    if seen
+                    else f"run `navlang landmark find {mark.name} --save` first",
+                )
+            ]
+        )
+    keyframe = open_keyframe(config, seen_from)
+    masks = []
+    for sighting in sightings:
+        if keyframe.panorama is not None:
+            size = keyframe.panorama.shape[:2]
+            masks.append(show.panorama_region(sighting.bbox, size, width))
+        elif keyframe.rig is not None and (sighting.camera or 0) < len(keyframe.rig.cameras):
+            region = show.camera_region(keyframe.rig, sighting.camera or 0, sighting.bbox, width)
+            masks.append(region)
+    height = width // 2
+    return keyframe, np.logical_or.reduce(masks) if masks else np.zeros((height, width), bool)
 
 
 def _no_font(text: str) -> Diagnostic:

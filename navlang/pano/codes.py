@@ -117,6 +117,13 @@ CODES: dict[str, CodeDoc] = {
         "camera sees that part; the landmark's box is clipped to the image.",
         "navlang landmark add shelf --keyframe 3 --camera 0 --box 900,500,100,200",
     ),
+    "E630": CodeDoc(
+        "landmark not found in that keyframe",
+        "`navlang landmark show NAME --seen-from K` highlights the landmark where `navlang "
+        "landmark find --save` found it in keyframe K (its `seen_from` list); the list has no "
+        "sighting in K. The message lists the keyframes it has.",
+        "navlang landmark show door --seen-from 3 -o door.png   # door was not found in 3",
+    ),
     "W630": CodeDoc(
         "landmark crop too plain to find",
         "`navlang landmark find` matches local image features (corners and blobs of texture) "

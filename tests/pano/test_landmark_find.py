@@ -234,3 +234,24 @@ def test_check_warns_when_two_names_share_one_object(
     assert code == 0
     assert "warning[W370]: landmarks `poster` and `painting` look like the same object" in err
     assert "`painting` is declared here" in err
+
+
+def test_show_highlights_a_sighting(world: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code, _, err = run(capsys, "poster", "--save")
+    assert code == 0, err
+    try:
+        code = cli.main(
+            ["landmark", "show", "poster", "--seen-from", "1", "--width", "256", "-o", "s.png"]
+        )
+    except SystemExit as exc:
+        code = int(exc.code or 0)
+    _, err = capsys.readouterr()
+    assert code == 0, err
+    shown = cv2.imread(str(world / "s.png"))
+    assert shown is not None and shown.shape == (128, 256, 3)
+    try:
+        code = cli.main(["landmark", "show", "poster", "--seen-from", "5", "-o", "t.png"])
+    except SystemExit as exc:
+        code = int(exc.code or 0)
+    _, err = capsys.readouterr()
+    assert code == 1 and "E630" in err and "it is seen from keyframes 0, 1, 2, 3" in err
