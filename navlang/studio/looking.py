@@ -191,11 +191,11 @@ def _aim_point(
 
 def sightings(mark: Landmark, keyframe: int) -> list[tuple[int | None, Box]]:
     """(camera, bbox) of each time `mark` is seen in `keyframe`: the crop it was declared
-    from, and the `seen_from` places `landmark find` saved (when the world records them)."""
+    from, and the `seen_from` places `landmark find --save` wrote."""
     found: list[tuple[int | None, Box]] = []
     if mark.keyframe == keyframe and mark.bbox is not None:
         found.append((mark.camera, mark.bbox))
-    for seen in getattr(mark, "seen_from", ()):
+    for seen in mark.seen_from:
         if seen.keyframe == keyframe:
             found.append((seen.camera, seen.bbox))
     return found

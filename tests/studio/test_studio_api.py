@@ -426,12 +426,6 @@ def test_a_broken_world_is_a_422_with_its_diagnostics(tmp_path: Path) -> None:
 
 def test_landmarks_found_elsewhere_are_highlighted_where_seen(tmp_path: Path) -> None:
     """`seen_from` (written by `landmark find --save`) marks a landmark in other keyframes."""
-    import dataclasses
-
-    from navlang.world.model import Landmark
-
-    if "seen_from" not in {f.name for f in dataclasses.fields(Landmark)}:
-        pytest.skip("this world model records no `seen_from`")
     copy = office_copy(tmp_path)
     landmarks = copy / "landmarks.yaml"
     text = landmarks.read_text(encoding="utf-8")
