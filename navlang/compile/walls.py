@@ -58,9 +58,7 @@ def wall_warnings(
         )
         cells = f"{crossing.cells} blocked cell{'s' if crossing.cells != 1 else ''}"
         x, y = (round(v, 6) + 0.0 for v in crossing.cell)
-        notes = [
-            f"the first blocked cell from node {start} is at ({x:g}, {y:g}) in `{path.frame}`"
-        ]
+        notes = [f"the first blocked cell from node {start} is at ({x:g}, {y:g}) in `{path.frame}`"]
         if len(segments) > 1:
             notes.append(f"this statement drives that edge {len(segments)} times")
         out.append(
