@@ -48,9 +48,9 @@ def test_several_programs_share_one_world_load(tree: Path, monkeypatch, capsys) 
     calls = {"load": 0, "build": 0}
     real_load, real_build = load.load_world, build.build_roadmap
 
-    def counting_load(config):  # type: ignore[no-untyped-def]
+    def counting_load(config, cache=None):  # type: ignore[no-untyped-def]
         calls["load"] += 1
-        return real_load(config)
+        return real_load(config, cache)
 
     def counting_build(world, **kw):  # type: ignore[no-untyped-def]
         calls["build"] += 1
