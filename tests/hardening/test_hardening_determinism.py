@@ -86,7 +86,8 @@ def test_the_run_covers_every_output(first: dict[str, bytes]) -> None:
     for fmt in ("text", "json", "github", "sarif"):
         assert first[f"broken-{fmt}.log"].startswith(b"1\n")
         assert b"E503" in first[f"broken-{fmt}.log"]
-    assert first["compile-json.log"].count(b"wrote ") == 7
+    compiled = len(list((ROOT / "programs").glob("*/*.nav"))) - 1  # all but broken.nav
+    assert first["compile-json.log"].count(b"wrote ") == compiled
 
 
 @pytest.mark.parametrize("seed", ["0", "1", "2", "3", "4"])
