@@ -255,3 +255,20 @@ def test_show_highlights_a_sighting(world: Path, capsys: pytest.CaptureFixture[s
         code = int(exc.code or 0)
     _, err = capsys.readouterr()
     assert code == 1 and "E630" in err and "it is seen from keyframes 0, 1, 2, 3" in err
+
+
+def test_a_bad_seen_from_item_is_named(tmp_path: Path) -> None:
+    from navlang.diagnostics import DiagnosticError
+    from navlang.world.landmarks import parse_landmark_file
+
+    text = (
+        "landmarks:\n  door:\n    keyframe: 1\n    seen_from:\n"
+        "      - {keyframe: 1, bbox: [1, 2, 3, 4]}\n      - {keyframe: 2, bbox: [1, 2, 0, 4]}\n"
+    )
+    with pytest.raises(DiagnosticError) as caught:
+        parse_landmark_file(tmp_path / "l.yaml", "l.yaml", text)
+    [problem] = caught.value.diagnostics
+    assert problem.code == "E332" and "(item 2)" in problem.message
+    assert problem.primary is not None and problem.primary.span.line == 5  # where the list starts
+    good = parse_landmark_file(tmp_path / "l.yaml", "l.yaml", text.replace("0, 4]", "5, 4]"))
+    assert [(s.keyframe, s.line) for s in good.entries["door"].seen_from] == [(1, 5), (2, 6)]
