@@ -92,3 +92,14 @@ def test_the_world_option_drops_them_and_the_path_goes_round(
     assert "W521" not in capsys.readouterr().err
     path = json.loads(Path("p.json").read_text(encoding="utf-8"))
     assert [w["node"] for w in path["waypoints"]] == [0, 1, 4, 5, 2, 3]
+
+
+def test_the_editor_engine_warns_too(world: Path) -> None:
+    from navlang.workspace.engine import Workspace
+
+    program = (world / "drive.nav").resolve()
+    engine = Workspace()
+    engine.open(program, program.read_text(encoding="utf-8"), 1)
+    analysis = engine.analyse(program)
+    assert analysis is not None and analysis.compiled is not None
+    assert [d.code for d in analysis.diagnostics] == ["W521"]

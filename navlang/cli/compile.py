@@ -126,14 +126,12 @@ class Session:
         self, program: Path, display: str, *, graph_input: bool = False, path_format: str = "json"
     ) -> Outcome:
         """`path_format` is the file format the path is for: a 2-D one needs the map plane."""
-        from navlang.compile.execute import execute
         from navlang.compile.formats import format_diagnostics
-        from navlang.compile.walls import wall_warnings
+        from navlang.compile.run import compile_graph
         from navlang.lang.graph_json import load_graph
         from navlang.lang.graph_source import graph_source
         from navlang.lang.pipeline import front_end
         from navlang.lang.reader import read_source
-        from navlang.roadmap.crossings import pose_graph_crossings
 
         found: list[Diagnostic] = []
         graph: MotionGraph | None
@@ -177,7 +175,7 @@ class Session:
         if entry.world is None or entry.roadmap is None:
             return Outcome(None, [*found, *entry.diagnostics], entry.path)
         start = _start_from(self.start_from, entry.world, entry.roadmap)
-        ran = execute(
+        ran = compile_graph(
             graph,
             entry.world,
             entry.roadmap,
@@ -186,9 +184,6 @@ class Session:
             max_waypoints=self.max_waypoints,
         )
         needs = format_diagnostics(entry.world, path_format)
-        if ran.path is not None:
-            crossings = pose_graph_crossings(entry.world)
-            needs += wall_warnings(ran.path, graph, crossings)
         diagnostics = [*found, *entry.diagnostics, *ran.diagnostics, *needs]
         if any(d.severity is Severity.ERROR for d in needs):
             return Outcome(None, diagnostics, entry.path, graph)

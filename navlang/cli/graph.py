@@ -32,7 +32,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         "graph",
         help="write a program's motion-command graph (JSON or DOT)",
         description="Check a program and write its motion-command graph: JSON "
-        "(navlang.graph/1, which `navlang compile` also reads) or Graphviz DOT.",
+        "(navlang.graph/2, which `navlang compile` also reads, as it does /1) or Graphviz DOT.",
     )
     parser.add_argument("program", metavar="PROGRAM", help="the .nav program")
     parser.add_argument(

@@ -62,8 +62,8 @@ def register(subparsers: Any) -> None:
         help="also write the roadmap: FILE.geojson (Nav2 route graph), FILE.nav_graph.yaml "
         "(Open-RMF navigation graph) or FILE.dot (Graphviz)",
     )
-    add_cache_options(parser)
     add_lookup_options(parser)
+    add_cache_options(parser)
     add_common(parser)
     parser.set_defaults(run=run)
 

@@ -222,7 +222,7 @@ class Workspace:
         return analysis
 
     def _analyse(self, document: Document, world: WorldState | None) -> Analysis:
-        from navlang.compile.execute import execute
+        from navlang.compile.run import compile_graph
         from navlang.lang.names import ActionTable
         from navlang.lang.pipeline import front_end
         from navlang.lang.reader import decode
@@ -252,7 +252,7 @@ class Workspace:
             load_parts(world, self.roadmap_cache)
             if world.world is None or world.roadmap is None:
                 return _with(base, [*front.diagnostics, *world.diagnostics])
-            ran = execute(
+            ran = compile_graph(
                 front.graph,
                 world.world,
                 world.roadmap,
