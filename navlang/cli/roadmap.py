@@ -145,6 +145,7 @@ def _export_text(roadmap: Any, world: World, export: Path) -> str:
     from navlang.roadmap.crossings import pose_graph_crossings
     from navlang.roadmap.export import DOT_MAX_NODES, dot, nav2_geojson, too_big_for_dot
     from navlang.roadmap.report import collision_check_state
+    from navlang.world.config import value_span
     from navlang.world.plane import require_map_plane
 
     if export.suffix.lower() == ".geojson":
@@ -155,6 +156,7 @@ def _export_text(roadmap: Any, world: World, export: Path) -> str:
             landmarks=landmarks_by_vertex(world),
             crossings=pose_graph_crossings(world),
             checked=collision_check_state(world) == "on",
+            ids_from=value_span(world.config.path, "world", "posegraph"),
         )
     if export.name.lower().endswith(".nav_graph.yaml"):
         from navlang.roadmap.rmf import nav_graph_yaml, place_names

@@ -25,6 +25,7 @@ import numpy.typing as npt
 from navlang.diagnostics import DiagnosticError, error
 from navlang.roadmap.crossings import Crossing
 from navlang.roadmap.model import EDGE_KINDS, Roadmap
+from navlang.source import Span
 from navlang.world.plane import GEOJSON_CRS
 
 NAV2_MAX_ID = 2**32 - 1
@@ -54,10 +55,12 @@ def nav2_geojson(
     landmarks: Mapping[int, Sequence[str]] | None = None,
     crossings: Sequence[Crossing] = (),
     checked: bool = False,
+    ids_from: Span | None = None,
 ) -> str:
     """The Nav2 route graph text; DiagnosticError (E403) when ids do not fit Nav2's range.
     `landmarks` names the landmarks on each vertex id (in landmark-file order); `crossings`
-    are the pose-graph edges through obstacles; `checked` says the collision check ran."""
+    are the pose-graph edges through obstacles; `checked` says the collision check ran;
+    `ids_from` is where the world names the pose graph the ids come from (E403 points there)."""
     ids = roadmap.ids
     first_edge = int(ids.max()) + 1 if ids.size else 0
     last_id = first_edge + roadmap.indices.shape[0] - 1
@@ -67,6 +70,8 @@ def nav2_geojson(
                 error(
                     "E403",
                     "the roadmap cannot be a Nav2 route graph: its ids do not fit 0..4294967295",
+                    ids_from,
+                    "the vertex ids come from this pose graph",
                     notes=[
                         f"vertex ids run from {int(ids.min())} to {int(ids.max())}; edge ids "
                         f"would run from {first_edge} to {last_id}"

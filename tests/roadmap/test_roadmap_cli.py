@@ -140,6 +140,19 @@ def test_geojson_export(tmp_path, capsys) -> None:
     assert target.read_bytes() == first
 
 
+def test_ids_past_nav2s_range_point_at_the_pose_graph_line(tmp_path, capsys) -> None:
+    world = make_world(tmp_path / "w", with_map=False)
+    graph = world.parent / "posegraph.g2o"
+    graph.write_text(graph.read_text().replace("VERTEX_SE2 20 ", "VERTEX_SE2 -7 "))
+    target = tmp_path / "graph.geojson"
+    code, _, err = run(capsys, "roadmap", "--world", str(world), "--export", str(target))
+    assert code == 1 and not target.exists()
+    assert "error[E403]" in err
+    assert f"--> {world.as_posix()}:2:13\n" in err
+    assert "the vertex ids come from this pose graph" in err
+    assert "vertex ids run from -7 to" in err
+
+
 def test_dot_export(tmp_path, capsys) -> None:
     world = make_world(tmp_path / "w")
     target = tmp_path / "graph.dot"
