@@ -1,5 +1,6 @@
 """Completion: the landmarks of the document's world (with node, keyframe and component), the
-language's keywords and snippets for its blocks. A name that needs quotes is inserted quoted,
+actions its `world.toml` declares for `do` (with duration), the language's keywords and snippets
+for its blocks. A name that needs quotes is inserted quoted,
 replacing the word (and any opening quote) under the cursor."""
 
 from __future__ import annotations
@@ -89,6 +90,21 @@ def complete(context: Context, params: types.CompletionParams) -> types.Completi
                     filter_text=quote(name),
                     sort_text=f"0{name}",
                     text_edit=types.TextEdit(replace, quote(name)),
+                )
+            )
+    if state is not None and state.config is not None:
+        for action in state.config.actions:
+            detail = f"action, {action.duration:g} s"
+            if action.description:
+                detail += f": {action.description}"
+            items.append(
+                types.CompletionItem(
+                    label=action.name,
+                    kind=types.CompletionItemKind.Function,
+                    detail=detail,
+                    filter_text=quote(action.name),
+                    sort_text=f"0{action.name}",
+                    text_edit=types.TextEdit(replace, quote(action.name)),
                 )
             )
     for word in dict.fromkeys(KEYWORDS):

@@ -72,6 +72,27 @@ async def test_positions_are_utf16_code_units(client: LanguageClient, tmp_path: 
 
 
 @pytest.mark.asyncio
+async def test_completion_offers_the_worlds_actions(client: LanguageClient, tmp_path: Path) -> None:
+    write_world(tmp_path)
+    program = tmp_path / "a.nav"
+    text = "start at dock\ndo \n"
+    open_document(client, program, text)
+    await diagnostics_for(client, program, 1)
+    result = await client.text_document_completion_async(
+        types.CompletionParams(
+            text_document=types.TextDocumentIdentifier(uri(program)),
+            position=types.Position(1, len("do ")),
+        )
+    )
+    assert isinstance(result, types.CompletionList)
+    actions = {i.label: i for i in result.items if i.kind == types.CompletionItemKind.Function}
+    assert sorted(actions) == ["open door", "photo"]
+    assert actions["photo"].detail == "action, 3 s: take a photo"
+    edit = actions["open door"].text_edit
+    assert isinstance(edit, types.TextEdit) and edit.new_text == '"open door"'
+
+
+@pytest.mark.asyncio
 async def test_rename_across_the_world_and_the_landmark_file(
     client: LanguageClient, tmp_path: Path
 ) -> None:

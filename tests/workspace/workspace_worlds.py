@@ -41,7 +41,9 @@ def write_world(folder: Path, landmarks: dict[str, int] | None = None) -> Path:
     folder.mkdir(parents=True, exist_ok=True)
     (folder / "world.toml").write_text(
         '[world]\nposegraph = "poses.g2o"\nlandmarks = "landmarks.yaml"\n\n'
-        "[roadmap]\nk = 3\nradius = 1.1\ncollision_check = false\n",
+        "[roadmap]\nk = 3\nradius = 1.1\ncollision_check = false\n\n"
+        '[actions.photo]\nduration = 3\ndescription = "take a photo"\n\n'
+        '[actions."open door"]\nduration = 1.5\n',
         encoding="utf-8",
     )
     (folder / "poses.g2o").write_text(posegraph(), encoding="utf-8")
