@@ -56,7 +56,7 @@ def test_the_harness_reports_an_internal_error(
     def broken(*args: object, **kwargs: object) -> None:
         raise ZeroDivisionError("bug")
 
-    monkeypatch.setattr("navlang.compile.execute.execute", broken)
+    monkeypatch.setattr("navlang.compile.run.execute", broken)
     outcome = harness.run(fuzz.Case("known good", program=harness.pristine["mcs2.nav"]))
     assert not outcome.ok and "ZeroDivisionError: bug" in outcome.detail
 

@@ -147,7 +147,7 @@ STAGES = {
     "compile-front-end": ("navlang.lang.pipeline", "front_end", ["compile", "mcs1.nav"]),
     "compile-world": ("navlang.world.load", "load_world", ["compile", "mcs1.nav"]),
     "compile-roadmap": ("navlang.roadmap.build", "build_roadmap", ["compile", "mcs1.nav"]),
-    "compile-execute": ("navlang.compile.execute", "execute", ["compile", "mcs1.nav"]),
+    "compile-execute": ("navlang.compile.run", "execute", ["compile", "mcs1.nav"]),
     "roadmap": ("navlang.roadmap.build", "build_roadmap", ["roadmap"]),
 }
 
