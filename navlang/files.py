@@ -121,6 +121,8 @@ def what_is(path: Path) -> str | None:
     symlink loop"), symlinks followed; None when nothing is there."""
     try:
         return "a regular file" if stat.S_ISREG(mode := os.stat(path).st_mode) else kind_of(mode)
+    except ValueError:  # a NUL in the name: no file can be there
+        return None
     except OSError as exc:
         if exc.errno == errno.ELOOP:
             return "a symlink loop"
@@ -132,6 +134,9 @@ def what_is(path: Path) -> str | None:
 def _regular_status(path: Path) -> os.stat_result:
     try:
         status = os.stat(path)
+    except ValueError:
+        # os.stat refuses a NUL in the name before asking the system; no file can be named so.
+        raise ReadError("cannot be a file: its name holds a NUL character", "missing") from None
     except OSError as exc:
         raise _read_failure(path, exc) from None
     if not stat.S_ISREG(status.st_mode):

@@ -244,3 +244,11 @@ def test_a_full_stdout_is_a_stdout_error(tmp_path: Path) -> None:
     guarded = files.GuardedStream(Full())  # type: ignore[arg-type]
     with pytest.raises(files.StdoutError, match="cannot write to standard output"):
         guarded.write("x")
+
+
+def test_a_name_with_a_nul_is_no_file(tmp_path: Path) -> None:
+    # Fuzz finding 12: a graph JSON's `program` holding "\u0000" made os.stat raise ValueError.
+    named = tmp_path / "a\x00b.nav"
+    with pytest.raises(ReadError, match="NUL"):
+        read_regular(named, 100)
+    assert what_is(named) is None
