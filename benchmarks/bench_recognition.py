@@ -39,7 +39,7 @@ import numpy as np
 from navlang.files import write_atomic
 from navlang.pano import sphere
 from navlang.pano.feature_cache import FeatureCache
-from navlang.pano.features import IMAGE_SCALE, describe
+from navlang.pano.features import IMAGE_FEATURES, IMAGE_SCALE, describe
 from navlang.pano.recognise import find, make_crop
 from navlang.pano.search import search
 from navlang.pano.view import sample_panorama, view_directions
@@ -180,7 +180,9 @@ def real_panorama() -> dict[str, Score]:
     for yaw in VIEW_YAWS:
         for fov in VIEW_FOVS:
             directions = view_directions(yaw, 0.0, fov, *VIEW_SIZE)
-            views[(yaw, int(fov))] = describe(sample_panorama(panorama, directions), IMAGE_SCALE)
+            views[(yaw, int(fov))] = describe(
+                sample_panorama(panorama, directions), IMAGE_SCALE, IMAGE_FEATURES
+            )
     scores: dict[str, Score] = {}
     for index, box in enumerate(REAL_OBJECTS):
         u0, v0, u1, v1 = box

@@ -98,6 +98,10 @@ class DiagnosticError(Exception):
         self.diagnostics = tuple(diagnostics)
         super().__init__("; ".join(d.message for d in self.diagnostics))
 
+    def __reduce__(self) -> tuple[type[DiagnosticError], tuple[tuple[Diagnostic, ...]]]:
+        # Pickled (a worker process's outcome) by its diagnostics, not by the joined message.
+        return DiagnosticError, (self.diagnostics,)
+
 
 @dataclass
 class Sink:

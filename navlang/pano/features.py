@@ -4,9 +4,11 @@ descriptors, and the colour around each keypoint.
 SIFT runs on the HSV value channel (the largest of B, G, R), not on grey: a saturated object
 keeps the contrast of its texture there (a dark-blue door is ~85 of 255 in grey but ~200 in
 value), and its low-contrast texture is what tells one place of it from another. The contrast
-threshold is a quarter of OpenCV's default for the same reason. Keyframe images are described
-at half size, which keeps a cold search of a 1000-image world within a minute; the landmark's
-crop at full size, so it also meets the object seen closer than where it was declared.
+threshold is half of OpenCV's default for the same reason. Keyframe images are described at
+half size and keep their 800 strongest keypoints, which bounds both the cold search (SIFT's
+descriptors cost as much as its detection) and the cache entry a warm search reads; the
+landmark's crop at full size, so it also meets the object seen closer than where it was
+declared.
 
 Each keypoint also gets a colour bin (rg chromaticity in steps of 0.05, darkened towards grey
 so that black pixels have no hue): matches are only sought between keypoints of about the same
@@ -23,10 +25,14 @@ import numpy as np
 import numpy.typing as npt
 
 # Part of the cache key (see feature_cache): change it with any change to what is computed.
-VERSION = "sift-value/1"
+VERSION = "sift-value/2"
 IMAGE_SCALE = 0.5
 CROP_SCALE = 1.0
-CONTRAST = 0.01
+CONTRAST = 0.02
+# The most keypoints kept (OpenCV keeps the strongest; 0 keeps all): per keyframe image, and
+# per described copy of a crop.
+IMAGE_FEATURES = 800
+CROP_FEATURES = 300
 CHROMA_STEP = 0.05
 CHROMA_BINS = 32  # bins per chromaticity axis; r, g lie in 0 … 1
 # Added to R + G + B before dividing, so dark pixels (noisy hue) fall near grey.
@@ -64,13 +70,14 @@ def colour_map(image: npt.NDArray[Any]) -> npt.NDArray[np.int16]:
     return _bins(blocks.reshape(-1, 3)).reshape(size[1], size[0])
 
 
-def describe(image: npt.NDArray[Any], scale: float) -> Features:
-    """Features of a BGR image, described at `scale` of its size."""
+def describe(image: npt.NDArray[Any], scale: float, limit: int) -> Features:
+    """Features of a BGR image, described at `scale` of its size: its `limit` strongest
+    keypoints (all when 0)."""
     height, width = image.shape[:2]
     size = (max(1, round(width * scale)), max(1, round(height * scale)))
     small = image if scale == 1.0 else cv2.resize(image, size, interpolation=cv2.INTER_AREA)
     value = np.ascontiguousarray(small.max(axis=2))
-    sift = cv2.SIFT.create(contrastThreshold=CONTRAST)
+    sift = cv2.SIFT.create(nfeatures=limit, contrastThreshold=CONTRAST)
     keypoints, descriptors = sift.detectAndCompute(value, None)
     blocks = colour_map(image)
     if descriptors is None or not keypoints:

@@ -12,12 +12,16 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
+from navlang.pano import features as fe
 from navlang.pano.features import CELL, CHROMA_BINS, CROP_SCALE, Features, describe, near_colours
 
 # A ground robot mostly sees a landmark again from the side: its image is narrower, as if
 # squeezed horizontally. The crop is also described squeezed by these factors (affine
 # simulation, as in ASIFT, along the one axis that matters), so such views still match.
 TILTS = (1.0, 2.0, 4.0)
+# The crop is also described at these sizes: a keyframe far from the landmark shows it smaller
+# than SIFT's scale invariance carries the crop's finest detail.
+SCALES = (1.0, 0.5, 0.25)
 RATIO = 0.85  # Lowe's test: best distance below this share of the second best
 MIN_INLIERS = 8
 MIN_INLIER_RATIO = 0.05  # inliers / matches that passed the ratio test
@@ -67,16 +71,18 @@ def make_crop(image: np.ndarray) -> Crop:
     in the crop's own pixels."""
     height, width = image.shape[:2]
     parts = []
-    for tilt in TILTS:
-        narrow = max(1, round(width / tilt))
-        squeezed = (
-            image
-            if narrow == width
-            else cv2.resize(image, (narrow, height), interpolation=cv2.INTER_AREA)
-        )
-        part = describe(squeezed, CROP_SCALE)
-        factor = np.array([width / narrow, 1.0], np.float32)
-        parts.append(((part.points + 0.5) * factor - 0.5, part))
+    for scale in SCALES:
+        for tilt in TILTS:
+            narrow = max(1, round(width * scale / tilt))
+            low = max(1, round(height * scale))
+            squeezed = (
+                image
+                if (narrow, low) == (width, height)
+                else cv2.resize(image, (narrow, low), interpolation=cv2.INTER_AREA)
+            )
+            part = describe(squeezed, CROP_SCALE, fe.CROP_FEATURES)
+            factor = np.array([width / narrow, height / low], np.float32)
+            parts.append(((part.points + 0.5) * factor - 0.5, part))
     features = Features(
         np.concatenate([points for points, _ in parts]).astype(np.float32),
         np.concatenate([part.descriptors for _, part in parts]),

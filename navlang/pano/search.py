@@ -10,7 +10,6 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
@@ -18,11 +17,10 @@ from navlang.diagnostics import Diagnostic, DiagnosticError, warning
 from navlang.pano import boxes
 from navlang.pano import images as img
 from navlang.pano.feature_cache import FeatureCache
-from navlang.pano.features import IMAGE_SCALE, Features, describe
+from navlang.pano.image_features import KeyframeImage, features_in_order, pixels
 from navlang.pano.keyframe import world_rig
 from navlang.pano.recognise import MIN_CROP_FEATURES, Crop, find, make_crop
 from navlang.source import Span
-from navlang.world.files import IMAGE_LIMIT, read_bytes
 from navlang.world.model import Landmark, Rig, World
 
 # Sightings from keyposes further apart than this (metres, with no sighting between) are
@@ -54,72 +52,42 @@ class Result:
     diagnostics: list[Diagnostic] = field(default_factory=list)
 
 
-@dataclass(frozen=True)
-class _Image:
-    keyframe: int
-    camera: int | None
-    path: Path
-
-
-def _images(world: World, rig: Rig | None, problems: list[Diagnostic]) -> Iterator[_Image]:
+def _images(world: World, rig: Rig | None, problems: list[Diagnostic]) -> Iterator[KeyframeImage]:
     folder = world.config.keyframes
     assert folder is not None  # checked by the caller
     for keyframe in sorted(int(k) for k in world.posegraph.ids):
         if rig is None:
             path = img.find_image(folder / str(keyframe))
             if path is not None:
-                yield _Image(keyframe, None, path)
+                yield KeyframeImage(keyframe, None, path)
             continue
         if not (folder / str(keyframe)).is_dir():
             continue
         for index, camera in enumerate(rig.cameras):
             path = img.find_image(folder / str(keyframe) / camera.name)
             if path is not None:
-                yield _Image(keyframe, index, path)
+                yield KeyframeImage(keyframe, index, path)
                 continue
             try:  # says which file is missing, as every panorama tool does
-                _pixels(world, rig, keyframe, index)
+                pixels(folder, rig, keyframe, index)
             except DiagnosticError as exc:
                 problems.extend(exc.diagnostics)
-
-
-def _pixels(world: World, rig: Rig | None, keyframe: int, camera: int | None) -> np.ndarray:
-    """One keyframe image, checked as the panorama tools check it (DiagnosticError)."""
-    folder = world.config.keyframes
-    assert folder is not None
-    if rig is None or camera is None:
-        return img.panorama_image(folder, keyframe)
-    one = Rig(rig.source, (rig.cameras[camera],), rig.sphere_radius)
-    return img.camera_images(folder, one, keyframe)[0]
-
-
-def _features(world: World, rig: Rig | None, image: _Image, cache: FeatureCache | None) -> Features:
-    """Raises DiagnosticError for an image that cannot be read."""
-    key = None
-    if cache is not None:
-        key = cache.key(read_bytes(image.path, img.shown(image.path), IMAGE_LIMIT))
-        found = cache.load(key)
-        if found is not None:
-            return found
-    features = describe(_pixels(world, rig, image.keyframe, image.camera), IMAGE_SCALE)
-    if cache is not None and key is not None:
-        cache.save(key, features)
-    return features
 
 
 def landmark_crop(world: World, rig: Rig | None, mark: Landmark) -> np.ndarray | None:
     """The pixels of the landmark's box in its keyframe image, or None when the entry has
     no keyframe and box (raises DiagnosticError when that image cannot be read)."""
+    folder = world.config.keyframes
+    assert folder is not None  # checked by the caller
     if mark.keyframe is None or mark.bbox is None:
         return None
     x, y, w, h = (round(v) for v in mark.bbox)
     if rig is None:
-        return boxes.crop(_pixels(world, rig, mark.keyframe, None), (x, y, w, h), wrap=True)
+        return boxes.crop(pixels(folder, rig, mark.keyframe, None), (x, y, w, h), wrap=True)
     index = mark.camera or 0
     if index >= len(rig.cameras):
         return None
-    pixels = _pixels(world, rig, mark.keyframe, index)
-    return boxes.crop(pixels, (max(0, x), max(0, y), w, h))
+    return boxes.crop(pixels(folder, rig, mark.keyframe, index), (max(0, x), max(0, y), w, h))
 
 
 def search(
@@ -148,11 +116,12 @@ def search(
     found: dict[str, list[Sighting]] = {name: [] for name in crops}
     position = _positions(world)
     seen_keyframes = set()
-    for image in _images(world, rig, result.diagnostics):
-        try:
-            features = _features(world, rig, image, cache)
-        except DiagnosticError as exc:
-            result.diagnostics.extend(exc.diagnostics)
+    folder = world.config.keyframes
+    assert folder is not None  # checked by the caller
+    listed = _images(world, rig, result.diagnostics)
+    for image, features in features_in_order(folder, rig, listed, cache):
+        if isinstance(features, DiagnosticError):
+            result.diagnostics.extend(features.diagnostics)
             continue
         result.images += 1
         seen_keyframes.add(image.keyframe)

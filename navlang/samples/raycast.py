@@ -11,6 +11,7 @@ boxes are computed.
 
 from __future__ import annotations
 
+import zlib
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,8 +26,9 @@ Colour = tuple[int, int, int]  # BGR, as OpenCV writes
 @dataclass(frozen=True)
 class Material:
     colour: Colour
-    alternate: Colour  # the second colour of its checker texture
-    cell: float  # checker cell size, metres
+    alternate: Colour  # the second colour of its texture
+    cell: float  # checker cell size, metres (structure only)
+    printed: bool = False  # a landmark: an irregular print of its own instead of a checker
 
 
 FLOOR = "floor"
@@ -39,16 +41,25 @@ MATERIALS: dict[str, Material] = {
     WALL: Material((200, 210, 216), (186, 196, 202), 0.5),
     CONCRETE: Material((150, 150, 150), (128, 128, 128), 0.3),
     CURB: Material((80, 80, 80), (110, 110, 110), 0.25),
-    "door": Material((200, 90, 30), (150, 62, 18), 0.15),
-    "exit": Material((50, 180, 40), (28, 130, 22), 0.15),
-    "pillar": Material((20, 120, 240), (12, 84, 190), 0.2),
-    "sign": Material((20, 220, 240), (12, 168, 196), 0.1),
-    "corner": Material((200, 40, 200), (150, 22, 150), 0.2),
-    "object": Material((40, 40, 220), (22, 22, 160), 0.2),
-    "ramp": Material((220, 200, 40), (170, 148, 22), 0.35),
+    "door": Material((200, 90, 30), (150, 62, 18), 0.15, printed=True),
+    "exit": Material((50, 180, 40), (28, 130, 22), 0.15, printed=True),
+    "pillar": Material((20, 120, 240), (12, 84, 190), 0.2, printed=True),
+    "sign": Material((20, 220, 240), (12, 168, 196), 0.1, printed=True),
+    "corner": Material((200, 40, 200), (150, 22, 150), 0.2, printed=True),
+    "object": Material((40, 40, 220), (22, 22, 160), 0.2, printed=True),
+    "ramp": Material((220, 200, 40), (170, 148, 22), 0.35, printed=True),
 }
 NOISE_SIZE = 64
 NOISE_TEXELS_PER_METRE = 32
+# A landmark's print: value noise (smoothly interpolated random lattices) at these
+# frequencies (cycles per metre) and weights, pushed towards its two colours by PRINT_GAIN.
+# Irregular at every scale like the paint, labels and wear of a real object, where a checker
+# is the same corner everywhere (no local feature can tell one part of it from another);
+# each lattice repeats only after PRINT_LATTICE cells, beyond any object's size.
+PRINT_FREQUENCIES = (2.0, 4.0, 8.0, 16.0, 32.0)
+PRINT_WEIGHTS = (1.0, 0.7, 0.5, 0.4, 0.3)
+PRINT_LATTICE = 64
+PRINT_GAIN = 2.0
 # Faces lit differently so edges read; far surfaces a little darker.
 SHADE = {"x": 0.8, "y": 1.0, "top": 1.1, "bottom": 0.75}
 DISTANCE_FADE = 0.04
@@ -71,6 +82,8 @@ class Scene:
     names: tuple[str, ...]
     ceiling: float
     noise: Array  # (NOISE_SIZE, NOISE_SIZE) brightness factors
+    # (materials, octaves, PRINT_LATTICE, PRINT_LATTICE); zeros for unprinted materials
+    prints: Array
 
 
 MATERIAL_NAMES = tuple(MATERIALS)
@@ -90,7 +103,26 @@ def scene(plan: FloorPlan, rng: np.random.Generator) -> Scene:
         names=names,
         ceiling=plan.ceiling,
         noise=rng.uniform(0.95, 1.05, size=(NOISE_SIZE, NOISE_SIZE)),
+        prints=_PRINTS,
     )
+
+
+def _print_lattices(material: str) -> Array:
+    """The material's print lattices, the same in every world: seeded by its name, not drawn
+    from the world's Generator (whose draws the drive and visibility replay in order)."""
+    rng = np.random.default_rng(zlib.crc32(material.encode("utf-8")))
+    shape = (len(PRINT_FREQUENCIES), PRINT_LATTICE, PRINT_LATTICE)
+    return rng.uniform(-1.0, 1.0, size=shape)
+
+
+_PRINTS = np.stack(
+    [
+        _print_lattices(name)
+        if MATERIALS[name].printed
+        else np.zeros((len(PRINT_FREQUENCIES), PRINT_LATTICE, PRINT_LATTICE))
+        for name in MATERIAL_NAMES
+    ]
+)
 
 
 @dataclass(frozen=True)
@@ -211,6 +243,7 @@ _COLOURS = np.array(
 )
 _CELLS = np.array([MATERIALS[m].cell for m in MATERIAL_NAMES])
 _LIGHT = np.array([1.0, 1.0, SHADE["x"], SHADE["y"], SHADE["top"], SHADE["bottom"]])
+_PRINTED = np.array([MATERIALS[m].printed for m in MATERIAL_NAMES])
 _FLAT_MATERIAL = np.array([MATERIAL_NAMES.index(FLOOR), MATERIAL_NAMES.index(CEILING)])
 
 
@@ -232,10 +265,58 @@ def shade(scene: Scene, hits: Hits) -> npt.NDArray[np.uint8]:
     cell = _CELLS[material]
     checker = (np.floor(u / cell) + np.floor(v / cell)).astype(np.int64) & 1
     colour = _COLOURS[2 * material + checker]
+    printed = _PRINTED[material]
+    if printed.any():
+        m = material[printed]
+        across = _across(scene, hits, printed, px[printed], py[printed], u[printed])
+        share = np.clip(0.5 + PRINT_GAIN * _print(scene.prints, m, across, v[printed]), 0, 1)
+        light, dark = _COLOURS[2 * m], _COLOURS[2 * m + 1]
+        colour[printed] = dark + share[:, None] * (light - dark)
     tu = np.floor(u * NOISE_TEXELS_PER_METRE).astype(np.int64) % NOISE_SIZE
     tv = np.floor(v * NOISE_TEXELS_PER_METRE).astype(np.int64) % NOISE_SIZE
     factor = scene.noise[tu, tv] * _LIGHT[face] / (1.0 + DISTANCE_FADE * t)
     return np.clip(np.floor(colour * factor[:, :, None] + 0.5), 0, 255).astype(np.uint8)
+
+
+def _across(
+    scene: Scene, hits: Hits, where: npt.NDArray[np.bool_], px: Array, py: Array, u: Array
+) -> Array:
+    """The print's horizontal coordinate on the pixels `where`: on a side, metres from the
+    side's left edge as seen from outside, so every side of a box shows the same print the
+    same way round (a crate's label on each side, a pillar's marking on every face); on tops
+    and bottoms, `u` unchanged."""
+    box = np.maximum(hits.box[where], 0)
+    face = hits.face[where]
+    columns = np.broadcast_to(np.arange(hits.direction.shape[0]), hits.t.shape)[where]
+    heading = hits.direction[columns]
+    lo, hi = scene.lo[box], scene.hi[box]
+    # Looking along +x the right hand points to -y; along +y, to +x (and so on round).
+    along_x = np.where(heading[:, 0] > 0, hi[:, 1] - py, py - lo[:, 1])
+    along_y = np.where(heading[:, 1] > 0, px - lo[:, 0], hi[:, 0] - px)
+    return np.where(face == F_X, along_x, np.where(face == F_Y, along_y, u))
+
+
+def _print(prints: Array, material: npt.NDArray[np.int64], u: Array, v: Array) -> Array:
+    """Value noise of each point's material lattices at surface coordinates (u, v) metres:
+    each octave bilinear between lattice values with a smoothstep, so the print has no seams
+    or blocks."""
+    total = np.zeros(u.shape)
+    for octave, (frequency, weight) in enumerate(
+        zip(PRINT_FREQUENCIES, PRINT_WEIGHTS, strict=True)
+    ):
+        x, y = u * frequency, v * frequency
+        x0, y0 = np.floor(x), np.floor(y)
+        fx, fy = x - x0, y - y0
+        fx, fy = fx * fx * (3.0 - 2.0 * fx), fy * fy * (3.0 - 2.0 * fy)
+        i0 = x0.astype(np.int64) % PRINT_LATTICE
+        j0 = y0.astype(np.int64) % PRINT_LATTICE
+        i1, j1 = (i0 + 1) % PRINT_LATTICE, (j0 + 1) % PRINT_LATTICE
+        grid = prints[:, octave]
+        a, b = grid[material, i0, j0], grid[material, i1, j0]
+        c, d = grid[material, i0, j1], grid[material, i1, j1]
+        top, bottom = a + fx * (b - a), c + fx * (d - c)
+        total += weight * (top + fy * (bottom - top))
+    return total
 
 
 def bounding_box(

@@ -196,6 +196,40 @@ def test_the_output_is_the_same_cold_warm_and_without_cache(
     assert len(list((world.parent / "cache" / feature_cache.FOLDER).glob("*.npz"))) == 8
 
 
+def test_a_pool_of_processes_finds_the_same_and_fills_the_cache(
+    world: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Many missing images are described by worker processes; the sightings, their order,
+    the diagnostics (an unreadable image's among them) and the cache entries are those of a
+    search in this process."""
+    from navlang.pano import image_features
+
+    (world / "keyframes" / "2" / "cam1.png").write_bytes(b"not an image")
+    loaded = load_world_file(world / "world.toml")
+    spans = read_landmark_file(world / "landmarks.yaml").spans
+    alone = search(loaded, ["poster"], spans, FeatureCache(tmp_path / "alone"))
+    assert alone.diagnostics, "the broken image is reported"
+    monkeypatch.setattr(image_features, "POOL_FROM", 2)
+    monkeypatch.setattr(image_features, "_workers", lambda: 2)
+    started = []
+    real_pool = image_features.ProcessPoolExecutor
+
+    def pool(*args: object) -> object:
+        started.append(args)
+        return real_pool(*args)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(image_features, "ProcessPoolExecutor", pool)
+    cache = FeatureCache(tmp_path / "pooled")
+    pooled = search(loaded, ["poster"], spans, cache)
+    assert started, "the pool was used"
+    assert pooled.sightings == alone.sightings
+    assert pooled.diagnostics == alone.diagnostics
+    assert (cache.hits, cache.misses) == (0, 8)
+    names = sorted(p.name for p in (tmp_path / "pooled").glob("*.npz"))
+    assert names == sorted(p.name for p in (tmp_path / "alone").glob("*"))
+    assert len(names) == 7
+
+
 def test_the_cache_misses_a_changed_image_and_survives_a_damaged_entry(
     world: Path, tmp_path: Path
 ) -> None:
