@@ -1,7 +1,8 @@
-"""One entry of the cache folder (`navlang.cachedir`) as bytes: named arrays and a JSON text in
-one `.npz`, under a header that repeats the entry's format and key and carries a digest of the
-contents. `unpack` gives None for anything that is not exactly such an entry (another key or
-format, a truncated or altered file), so a damaged entry is a miss, never a wrong answer."""
+"""One entry of a cache folder (`navlang.cachedir`, the feature cache) as bytes: named arrays
+and a JSON text in one `.npz`, under a header that repeats the entry's format and key and
+carries a digest of the contents. `unpack` gives None for anything that is not exactly such an
+entry (another key or format, a truncated or altered file), so a damaged entry is a miss,
+never a wrong answer."""
 
 from __future__ import annotations
 
@@ -38,11 +39,29 @@ def _contents_digest(meta: str, arrays: dict[str, Any], names: tuple[str, ...]) 
     return digest.hexdigest()
 
 
+# Numbers only: an entry never holds objects (np.load would need pickle for them).
+_KINDS = frozenset("biuf")
+
+
 def pack(fmt: str, key: str, meta: str, arrays: dict[str, Any]) -> bytes:
+    """The entry's bytes: a `.npz` of the header, `meta` and one byte array holding every
+    array back to back (the header says where), so reading it parses three `.npy` headers
+    however many arrays there are (a warm feature search reads a thousand entries)."""
     names = tuple(arrays)
-    header = {"format": fmt, "key": key, "digest": _contents_digest(meta, arrays, names)}
+    parts = [np.ascontiguousarray(arrays[name]) for name in names]
+    layout, offset = [], 0
+    for name, part in zip(names, parts, strict=True):
+        layout.append([name, part.dtype.str, list(part.shape), offset])
+        offset += part.nbytes
+    blob = np.frombuffer(b"".join(part.tobytes() for part in parts), np.uint8)
+    header = {
+        "format": fmt,
+        "key": key,
+        "digest": _contents_digest(meta, dict(zip(names, parts, strict=True)), names),
+        "layout": layout,
+    }
     buffer = io.BytesIO()
-    np.savez(buffer, header=np.array(json.dumps(header)), meta=np.array(meta), **arrays)
+    np.savez(buffer, header=np.array(json.dumps(header)), meta=np.array(meta), data=blob)
     return buffer.getvalue()
 
 
@@ -54,9 +73,36 @@ def unpack(
         with np.load(io.BytesIO(data), allow_pickle=False) as archive:
             header = json.loads(str(archive["header"]))
             meta = str(archive["meta"])
-            arrays = {name: archive[name] for name in names}
+            blob = archive["data"]
+        arrays = _arrays(header["layout"], blob, names)
     except (OSError, ValueError, KeyError, EOFError, TypeError, zipfile.BadZipFile):
         return None
-    if header != {"format": fmt, "key": key, "digest": _contents_digest(meta, arrays, names)}:
+    if arrays is None or header != {
+        "format": fmt,
+        "key": key,
+        "digest": _contents_digest(meta, arrays, names),
+        "layout": header["layout"],
+    }:
         return None
     return meta, arrays
+
+
+def _arrays(layout: Any, blob: Any, names: tuple[str, ...]) -> dict[str, Any] | None:
+    """The arrays the layout places in `blob` (a writable copy each), exactly `names`, or
+    None when the layout does not describe the blob."""
+    if not isinstance(layout, list) or blob.dtype != np.uint8 or blob.ndim != 1:
+        return None
+    arrays: dict[str, Any] = {}
+    end = 0
+    for name, dtype_text, shape, offset in layout:
+        dtype = np.dtype(dtype_text)
+        if dtype.kind not in _KINDS or offset != end or any(d < 0 for d in shape):
+            return None
+        size = int(np.prod(shape, dtype=np.int64)) * dtype.itemsize
+        end = offset + size
+        if end > blob.size:
+            return None
+        arrays[name] = blob[offset:end].view(dtype).reshape(shape).copy()
+    if end != blob.size or tuple(arrays) != names:
+        return None
+    return arrays

@@ -5,26 +5,26 @@ An entry is named by a SHA-256 over the image file's bytes, the feature code and
 keys mean the same input to the same deterministic computation. The entry repeats its key and
 carries a digest of its arrays; anything that does not match (another key, a truncated or
 damaged file) is a miss and is computed again, never an error. Entries are written through
-the one write path (temporary file and rename), so a reader never sees half an entry.
+the one write path (temporary file and rename), so a reader never sees half an entry; the
+entry's layout is the cache folder's (`navlang.cache_entry`).
 """
 
 from __future__ import annotations
 
 import hashlib
-import io
 import json
-import zipfile
 from pathlib import Path
 from typing import Any
 
 import cv2
 import numpy as np
 
+from navlang.cache_entry import pack, unpack
 from navlang.files import ReadError, WriteError, read_regular, write_atomic
 from navlang.pano import features as fe
 from navlang.pano.features import Features
 
-FORMAT = "navlang.features/1"
+FORMAT = "navlang.features/2"
 FOLDER = "features"
 _ARRAYS = ("points", "descriptors", "colours", "colour_map", "size")
 
@@ -78,15 +78,6 @@ class FeatureCache:
             return  # a read-only or full cache folder only costs time
 
 
-def _digest(arrays: dict[str, Any]) -> str:
-    digest = hashlib.sha256()
-    for name in _ARRAYS:
-        data = np.ascontiguousarray(arrays[name])
-        digest.update(f"{name}{data.dtype.str}{data.shape}".encode())
-        digest.update(data.tobytes())
-    return digest.hexdigest()
-
-
 def encode(features: Features, key: str) -> bytes:
     arrays: dict[str, Any] = {
         "points": features.points,
@@ -96,22 +87,15 @@ def encode(features: Features, key: str) -> bytes:
         "colour_map": features.colour_map,
         "size": np.array(features.size, np.int64),
     }
-    header = json.dumps({"format": FORMAT, "key": key, "digest": _digest(arrays)})
-    buffer = io.BytesIO()
-    np.savez(buffer, header=np.array(header), **arrays)
-    return buffer.getvalue()
+    return pack(FORMAT, key, "", arrays)
 
 
 def decode(data: bytes, key: str) -> Features | None:
     """The features of an entry, or None when `data` is not a sound entry for `key`."""
-    try:
-        with np.load(io.BytesIO(data), allow_pickle=False) as archive:
-            header = json.loads(str(archive["header"]))
-            arrays = {name: archive[name] for name in _ARRAYS}
-    except (OSError, ValueError, KeyError, EOFError, TypeError, zipfile.BadZipFile):
+    found = unpack(data, FORMAT, key, _ARRAYS)
+    if found is None:
         return None
-    if header != {"format": FORMAT, "key": key, "digest": _digest(arrays)}:
-        return None
+    arrays = found[1]
     points, descriptors = arrays["points"], arrays["descriptors"]
     colours, colour_map, size = arrays["colours"], arrays["colour_map"], arrays["size"]
     n = points.shape[0] if points.ndim == 2 else -1

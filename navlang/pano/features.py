@@ -18,6 +18,7 @@ colour, which keeps a grey wall's texture from matching the same texture on a bl
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import cv2
@@ -32,7 +33,7 @@ CONTRAST = 0.02
 # The most keypoints kept (OpenCV keeps the strongest; 0 keeps all): per keyframe image, and
 # per described copy of a crop.
 IMAGE_FEATURES = 800
-CROP_FEATURES = 300
+CROP_FEATURES = 120
 CHROMA_STEP = 0.05
 CHROMA_BINS = 32  # bins per chromaticity axis; r, g lie in 0 … 1
 # Added to R + G + B before dividing, so dark pixels (noisy hue) fall near grey.
@@ -60,6 +61,12 @@ class Features:
 
     def __len__(self) -> int:
         return int(self.points.shape[0])
+
+    @cached_property
+    def colour_cells(self) -> npt.NDArray[np.int64]:
+        """How many cells of the colour map each colour bin has (one count per bin)."""
+        bins = self.colour_map.astype(np.int64).ravel()
+        return np.bincount(bins, minlength=CHROMA_BINS * CHROMA_BINS)
 
 
 def colour_map(image: npt.NDArray[Any]) -> npt.NDArray[np.int16]:

@@ -6,7 +6,9 @@ its work; the images are independent, so one process per core (each with one Ope
 describes them side by side. Results come back in image order through a window of a few
 images per process, so the search's output and its memory do not depend on the pool: features
 are matched and dropped as they arrive. The pool is started with `spawn` (no fork of a process
-that holds OpenCV's threads) and only when enough images are missing to repay its start-up.
+that holds OpenCV's threads) and only when enough images are missing to repay its start-up;
+as with any `spawn` pool, a script that calls the search keeps its own work under
+`if __name__ == "__main__":` (a worker that cannot start leaves its images to this process).
 """
 
 from __future__ import annotations
@@ -15,7 +17,8 @@ import os
 from collections import deque
 from collections.abc import Iterable, Iterator
 from concurrent.futures import Future, ProcessPoolExecutor
-from dataclasses import dataclass
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass, replace
 from multiprocessing import get_context
 from pathlib import Path
 
@@ -54,6 +57,14 @@ def _describe(folder: Path, rig: Rig | None, image: KeyframeImage) -> Features:
     return describe(pixels(folder, rig, image.keyframe, image.camera), IMAGE_SCALE, IMAGE_FEATURES)
 
 
+def _describe_for_pool(folder: Path, rig: Rig | None, image: KeyframeImage) -> Features:
+    """`_describe` with the descriptors as bytes for the trip back (whole numbers 0 … 255,
+    see feature_cache): a quarter of the pickled size, which is most of a cold search's
+    traffic between processes."""
+    features = _describe(folder, rig, image)
+    return replace(features, descriptors=features.descriptors.astype(np.uint8))
+
+
 def _one_thread() -> None:
     import cv2
 
@@ -86,7 +97,10 @@ def features_in_order(
             if found is None and workers > 1 and len(todo) - index >= POOL_FROM and pool is None:
                 pool = ProcessPoolExecutor(workers, get_context("spawn"), _one_thread)
             if found is None and pool is not None:
-                job = pool.submit(_describe, folder, rig, image)
+                try:
+                    job = pool.submit(_describe_for_pool, folder, rig, image)
+                except BrokenProcessPool:
+                    workers = 1  # the rest here, and no new pool
             pending.append((image, key, job))
             while pending and (
                 len(pending) > workers * WINDOW_PER_WORKER or not isinstance(pending[0][2], Future)
@@ -120,7 +134,16 @@ def _finish(
     if job is not None and not isinstance(job, Future):
         return image, job
     try:
-        features = job.result() if job is not None else _describe(folder, rig, image)
+        try:
+            if job is None:
+                features = _describe(folder, rig, image)
+            else:
+                packed = job.result()
+                features = replace(packed, descriptors=packed.descriptors.astype(np.float32))
+        except BrokenProcessPool:
+            # A worker died (killed, out of memory, or a script without a `__main__` guard
+            # that `spawn` cannot import): the same features are computed here, only slower.
+            features = _describe(folder, rig, image)
     except DiagnosticError as exc:
         return image, exc
     if cache is not None and key is not None:

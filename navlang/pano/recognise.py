@@ -28,13 +28,14 @@ MIN_INLIER_RATIO = 0.05  # inliers / matches that passed the ratio test
 # A crop with fewer features is too plain (a blank wall) to be found reliably.
 MIN_CROP_FEATURES = 40
 REPROJECTION = 4.0  # pixels of the full-size image
+ITERATIONS = 2000
 SEED = 16
 # The crop may appear at most this many times larger or smaller (in area) than declared.
 MAX_AREA_CHANGE = 64.0
 # The found region's colours must overlap the crop's by this share (histogram intersection).
 MIN_COLOUR_AGREEMENT = 0.5
 # Cells (CELL × CELL pixels) of the crop's dominant colours an image needs to be searched.
-MIN_COLOUR_CELLS = 16
+MIN_COLOUR_CELLS = 48
 # Inliers must spread over this share of the crop's width or height, not sit in one spot.
 MIN_SPREAD = 0.2
 
@@ -60,6 +61,7 @@ class Crop:
     width: int
     height: int
     dominant: np.ndarray
+    near: np.ndarray  # the colour bins within one step of one of its keypoints' colours
 
     @property
     def textured(self) -> bool:
@@ -90,7 +92,8 @@ def make_crop(image: np.ndarray) -> Crop:
         parts[0][1].colour_map,
         (width, height),
     )
-    return Crop(features, width, height, near_colours(_dominant(features.colour_map)))
+    dominant = near_colours(_dominant(features.colour_map))
+    return Crop(features, width, height, dominant, near_colours(features.colours))
 
 
 def _dominant(colour_map: np.ndarray) -> np.ndarray:
@@ -105,20 +108,20 @@ def find(crop: Crop, image: Features) -> Match | None:
     """The crop in the image whose features are `image`, or None."""
     if not crop.textured:
         return None
-    if int(np.isin(image.colour_map, crop.dominant).sum()) < MIN_COLOUR_CELLS:
+    if int(image.colour_cells[crop.dominant].sum()) < MIN_COLOUR_CELLS:
         return None
-    allowed = np.isin(image.colours, near_colours(crop.features.colours))
-    candidates = np.flatnonzero(allowed)
+    candidates = np.flatnonzero(np.isin(image.colours, crop.near))
     if candidates.size < 2:
         return None
-    matcher = cv2.BFMatcher(cv2.NORM_L2)
-    pairs = matcher.knnMatch(crop.features.descriptors, image.descriptors[candidates], k=2)
-    good = _one_to_one(
-        [
-            (best.distance, best.queryIdx, int(candidates[best.trainIdx]))
-            for best, *rest in (p for p in pairs if p)
-            if rest and best.distance < RATIO * rest[0].distance
-        ]
+    # Only crop keypoints with an image keypoint of about their colour can match at all; the
+    # others would only cost distances (most of a warm search's time is this matching).
+    queries = np.flatnonzero(
+        np.isin(crop.features.colours, near_colours(image.colours[candidates]))
+    )
+    if queries.size < MIN_INLIERS:
+        return None
+    good = _ratio_matches(
+        crop.features.descriptors[queries], image.descriptors[candidates], queries, candidates
     )
     if len(good) < MIN_INLIERS:
         return None
@@ -126,7 +129,7 @@ def find(crop: Crop, image: Features) -> Match | None:
     target = image.points[[t for _, t in good]]
     cv2.setRNGSeed(SEED)
     homography, mask = cv2.findHomography(
-        source, target, cv2.USAC_MAGSAC, REPROJECTION, maxIters=2000, confidence=0.999
+        source, target, cv2.USAC_MAGSAC, REPROJECTION, maxIters=ITERATIONS, confidence=0.999
     )
     if homography is None or mask is None:
         return None
@@ -135,15 +138,51 @@ def find(crop: Crop, image: Features) -> Match | None:
     ratio = inliers / len(good)
     if inliers < MIN_INLIERS or ratio < MIN_INLIER_RATIO:
         return None
-    if not (_spread(source[inside], crop) and _spread(target[inside], crop)):
-        return None
     quad = _outline(homography, crop)
-    if quad is None or colour_agreement(crop, image, quad) < MIN_COLOUR_AGREEMENT:
+    if quad is None:
+        return None
+    # In the crop and in the outline the crop has in the image: a far sighting is small, and
+    # an outline far larger than its inliers is a homography extrapolated from one spot.
+    outline = quad.max(axis=0) - quad.min(axis=0)
+    if not (
+        _spread(source[inside], (crop.width, crop.height))
+        and _spread(target[inside], (float(outline[0]), float(outline[1])))
+    ):
+        return None
+    if colour_agreement(crop, image, quad) < MIN_COLOUR_AGREEMENT:
         return None
     bbox = _clipped_box(quad, image.size)
     if bbox is None:
         return None
     return Match(bbox, inliers, round(ratio, 3))
+
+
+def _ratio_matches(
+    query: np.ndarray, train: np.ndarray, query_ids: np.ndarray, train_ids: np.ndarray
+) -> list[tuple[int, int]]:
+    """(query id, train id) of the query descriptors whose nearest train descriptor passes
+    Lowe's ratio test against the second nearest, one to one.
+
+    Brute force by one matrix product: SIFT descriptors are whole numbers up to 255, so every
+    squared distance (at most 128 · 255² < 2²⁴) is exact in float32 whatever the order of the
+    sums, and the result is the same on every machine; it is several times faster than
+    OpenCV's BFMatcher at these sizes, and matching is most of a warm search."""
+    none = np.zeros((0, 0), np.float32)  # gemm's added term, unused with beta 0
+    squared = np.asarray(cv2.gemm(query, train, -2.0, none, 0.0, flags=cv2.GEMM_2_T))
+    squared += np.einsum("ij,ij->i", query, query)[:, None]
+    squared += np.einsum("ij,ij->i", train, train)[None, :]
+    rows = np.arange(query.shape[0])
+    # The two nearest (argmin takes the lowest index among equals, so ties break the same way).
+    first = squared.argmin(axis=1)
+    best = np.sqrt(squared[rows, first])
+    squared[rows, first] = np.inf
+    passed = best < RATIO * np.sqrt(squared.min(axis=1))
+    return _one_to_one(
+        [
+            (float(d), int(query_ids[q]), int(train_ids[t]))
+            for d, q, t in zip(best[passed], rows[passed], first[passed], strict=True)
+        ]
+    )
 
 
 def _one_to_one(matches: list[tuple[float, int, int]]) -> list[tuple[int, int]]:
@@ -156,10 +195,11 @@ def _one_to_one(matches: list[tuple[float, int, int]]) -> list[tuple[int, int]]:
     return sorted((query, train) for train, (_, query) in best.items())
 
 
-def _spread(points: np.ndarray, crop: Crop) -> bool:
-    """Inliers on a real sighting cover part of the object, not a handful of pixels."""
+def _spread(points: np.ndarray, size: tuple[float, float]) -> bool:
+    """Inliers on a real sighting cover part of the object (of `size` width and height),
+    not a handful of pixels."""
     extent = points.max(axis=0) - points.min(axis=0)
-    return bool(extent[0] >= MIN_SPREAD * crop.width or extent[1] >= MIN_SPREAD * crop.height)
+    return bool(extent[0] >= MIN_SPREAD * size[0] or extent[1] >= MIN_SPREAD * size[1])
 
 
 def _outline(homography: np.ndarray, crop: Crop) -> np.ndarray | None:

@@ -25,7 +25,7 @@ from navlang.cache_entry import add_array, navlang_version, pack, unpack
 from navlang.roadmap.model import Roadmap
 from navlang.world.model import World
 
-FORMAT = "navlang.roadmap-cache/2"
+FORMAT = "navlang.roadmap-cache/3"
 # The modules whose code decides the roadmap's arrays, relative to the navlang package.
 _CODE = (
     "roadmap/blocks.py",

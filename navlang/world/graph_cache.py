@@ -24,7 +24,7 @@ from navlang.files import ReadError, read_regular
 from navlang.world.files import POSEGRAPH_LIMIT
 from navlang.world.model import PoseGraph
 
-FORMAT = "navlang.posegraph-cache/1"
+FORMAT = "navlang.posegraph-cache/2"
 KIND = "posegraph"
 _ARRAYS = ("ids", "positions", "edges")
 _DTYPES = {"ids": np.int64, "positions": np.float64, "edges": np.int64}

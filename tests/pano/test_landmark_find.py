@@ -230,6 +230,27 @@ def test_a_pool_of_processes_finds_the_same_and_fills_the_cache(
     assert len(names) == 7
 
 
+def test_workers_that_die_leave_the_search_to_this_process(
+    world: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Every worker exits as it starts (as one killed for memory would): the search still
+    describes every image, here, and finds what a search without a pool finds."""
+    import functools
+    import os
+
+    from navlang.pano import image_features
+
+    loaded = load_world_file(world / "world.toml")
+    spans = read_landmark_file(world / "landmarks.yaml").spans
+    alone = search(loaded, ["poster"], spans, None)
+    monkeypatch.setattr(image_features, "POOL_FROM", 2)
+    monkeypatch.setattr(image_features, "_workers", lambda: 2)
+    monkeypatch.setattr(image_features, "_one_thread", functools.partial(os._exit, 3))
+    cache = FeatureCache(tmp_path / "features")
+    assert search(loaded, ["poster"], spans, cache).sightings == alone.sightings
+    assert cache.misses == 8 and len(list((tmp_path / "features").glob("*.npz"))) == 8
+
+
 def test_the_cache_misses_a_changed_image_and_survives_a_damaged_entry(
     world: Path, tmp_path: Path
 ) -> None:
