@@ -8,7 +8,8 @@ Sample worlds: every keyframe of the office (45 keyposes) and the garage (181) i
 and the ray caster's object-id buffer (navlang.samples.visibility) says which landmark each
 camera image shows. `search` runs over the whole world twice: cold (an empty feature cache)
 and warm (the cache of the first run); then each landmark alone, warm, for the time per
-landmark.
+landmark; then the whole `navlang landmark find --all` command, cold and warm, as a user runs
+it (process start-up and world loading included).
 
 Real images: objects cropped from the real equirectangular panorama in
 ../shared/datasets/panoramas/ are looked for in rectilinear views of it (as `navlang pano
@@ -26,7 +27,9 @@ for precision only). Targets (issue 16): precision >= 0.95, recall >= 0.8, garag
 from __future__ import annotations
 
 import argparse
+import os
 import shutil
+import subprocess
 import sys
 import time
 from collections import defaultdict
@@ -51,6 +54,7 @@ from navlang.world.load import load_world_file
 
 ROOT = Path(__file__).resolve().parent.parent
 PANORAMA = ROOT.parent / "shared" / "datasets" / "panoramas" / "pannellum" / "examplepano.jpg"
+CLI = "import sys; from navlang.cli import main; sys.exit(main(sys.argv[1:]))"
 MIN_COVERAGE = 0.02
 SAME_BOX = 0.3
 VIEW_SIZE = (960, 600)
@@ -140,7 +144,34 @@ def sample_world(kind: str, work: Path) -> dict[str, Score]:
         scores[f"{kind}/{name}"] = result
     scores[f"{kind} --all (cold, warm s)"] = Score(seconds=cold_seconds)
     scores[f"{kind} --all warm"] = Score(seconds=warm_seconds)
+    cli_cold, cli_warm = command_seconds(folder, work / f"{kind}-cli-cache")
+    print(
+        f"{kind}: `navlang landmark find --all` process, cold {cli_cold:.1f} s, "
+        f"warm {cli_warm:.1f} s"
+    )
+    scores[f"{kind} --all, whole command cold"] = Score(seconds=cli_cold)
+    scores[f"{kind} --all, whole command warm"] = Score(seconds=cli_warm)
     return scores
+
+
+def command_seconds(folder: Path, cache: Path) -> tuple[float, float]:
+    """Wall time of the whole `navlang landmark find --all` process in `folder`, with an empty
+    cache folder and then with the one it filled (start-up and world loading included)."""
+    shutil.rmtree(cache, ignore_errors=True)
+    times = []
+    for _ in range(2):
+        start = time.perf_counter()
+        done = subprocess.run(
+            [sys.executable, "-c", CLI, "landmark", "find", "--all"],
+            cwd=folder,
+            capture_output=True,
+            text=True,
+            env={**os.environ, "NAVLANG_CACHE_DIR": str(cache)},
+        )
+        times.append(time.perf_counter() - start)
+        if done.returncode != 0:
+            raise SystemExit(f"landmark find --all failed:\n{done.stdout}{done.stderr}")
+    return times[0], times[1]
 
 
 def _view_truth(
