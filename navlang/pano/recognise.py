@@ -12,8 +12,15 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from navlang.pano import features as fe
-from navlang.pano.features import CELL, CHROMA_BINS, CROP_SCALE, Features, describe, near_colours
+from navlang.pano.features import (
+    CELL,
+    CHROMA_BINS,
+    CROP_FEATURES,
+    CROP_SCALE,
+    Features,
+    describe,
+    near_colours,
+)
 
 # A ground robot mostly sees a landmark again from the side: its image is narrower, as if
 # squeezed horizontally. The crop is also described squeezed by these factors (affine
@@ -28,6 +35,7 @@ MIN_INLIER_RATIO = 0.05  # inliers / matches that passed the ratio test
 # A crop with fewer features is too plain (a blank wall) to be found reliably.
 MIN_CROP_FEATURES = 40
 REPROJECTION = 4.0  # pixels of the full-size image
+# MAGSAC++ iterations per fit: 10,000 found one more sighting in 210 and cost precision.
 ITERATIONS = 2000
 SEED = 16
 # The crop may appear at most this many times larger or smaller (in area) than declared.
@@ -82,7 +90,7 @@ def make_crop(image: np.ndarray) -> Crop:
                 if (narrow, low) == (width, height)
                 else cv2.resize(image, (narrow, low), interpolation=cv2.INTER_AREA)
             )
-            part = describe(squeezed, CROP_SCALE, fe.CROP_FEATURES)
+            part = describe(squeezed, CROP_SCALE, CROP_FEATURES)
             factor = np.array([width / narrow, height / low], np.float32)
             parts.append(((part.points + 0.5) * factor - 0.5, part))
     features = Features(
