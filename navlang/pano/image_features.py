@@ -22,6 +22,7 @@ from dataclasses import dataclass, replace
 from multiprocessing import get_context
 from pathlib import Path
 
+import cv2
 import numpy as np
 
 from navlang.diagnostics import DiagnosticError
@@ -66,8 +67,6 @@ def _describe_for_pool(folder: Path, rig: Rig | None, image: KeyframeImage) -> F
 
 
 def _one_thread() -> None:
-    import cv2
-
     cv2.setNumThreads(1)  # the pool is the parallelism: one thread per worker process
 
 
@@ -89,6 +88,7 @@ def features_in_order(
     todo = list(images)
     workers = _workers()
     pool: ProcessPoolExecutor | None = None
+    threads = cv2.getNumThreads()
     pending: deque[tuple[KeyframeImage, str | None, Outcome | Future[Features] | None]] = deque()
     try:
         for index, image in enumerate(todo):
@@ -96,6 +96,8 @@ def features_in_order(
             job: Outcome | Future[Features] | None = found
             if found is None and workers > 1 and len(todo) - index >= POOL_FROM and pool is None:
                 pool = ProcessPoolExecutor(workers, get_context("spawn"), _one_thread)
+                # The workers have every core; OpenCV's threads here would only contend.
+                cv2.setNumThreads(1)
             if found is None and pool is not None:
                 try:
                     job = pool.submit(_describe_for_pool, folder, rig, image)
@@ -111,6 +113,7 @@ def features_in_order(
     finally:
         if pool is not None:
             pool.shutdown(cancel_futures=True)
+            cv2.setNumThreads(threads)
 
 
 def _cached(image: KeyframeImage, cache: FeatureCache | None) -> tuple[str | None, Outcome | None]:

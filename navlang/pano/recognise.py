@@ -23,9 +23,10 @@ from navlang.pano.features import (
 )
 
 # A ground robot mostly sees a landmark again from the side: its image is narrower, as if
-# squeezed horizontally. The crop is also described squeezed by these factors (affine
-# simulation, as in ASIFT, along the one axis that matters), so such views still match.
-TILTS = (1.0, 2.0, 4.0)
+# squeezed horizontally. The crop is also described squeezed by these factors, across and
+# down (affine simulation, as in ASIFT): by 2 and 4 across for side views; by 2 down for a
+# crop taken close up, looking up or down at the object, which a far keypose sees level.
+TILTS = ((1.0, 1.0), (2.0, 1.0), (4.0, 1.0), (1.0, 2.0))
 # The crop is also described at these sizes: a keyframe far from the landmark shows it smaller
 # than SIFT's scale invariance carries the crop's finest detail.
 SCALES = (1.0, 0.5, 0.25)
@@ -82,9 +83,9 @@ def make_crop(image: np.ndarray) -> Crop:
     height, width = image.shape[:2]
     parts = []
     for scale in SCALES:
-        for tilt in TILTS:
-            narrow = max(1, round(width * scale / tilt))
-            low = max(1, round(height * scale))
+        for across, down in TILTS:
+            narrow = max(1, round(width * scale / across))
+            low = max(1, round(height * scale / down))
             squeezed = (
                 image
                 if (narrow, low) == (width, height)
