@@ -12,7 +12,9 @@ avoid), and `navlang test --bless` writes their expected files. Then, every run 
   * the world-loading part (`load_world` + the roadmap, every world, in this process) with an
     empty cache folder against the same folder filled by that run: >= 3x faster warm; the
     whole `pytest --navlang --navlang-cache-dir` run cold and warm is reported too.
-Two cores are assumed (the targets are set for them); the machine's load average is printed with
+Every process finds navlang's bytecode cached (a folder in the temporary one, filled by the
+blessing and one collecting run), as any installed navlang has it. Two cores are assumed (the
+targets are set for them); the machine's load average is printed with
 the table, since other work on the machine distorts every ratio. Exit 1 when a judged target
 fails.
 """
@@ -65,10 +67,18 @@ def make_fleet(root: Path, worlds: int, nodes: int, programs: int) -> Path:
     return fleet
 
 
+_PYCACHE: list[str] = []  # the run's bytecode folder, set by main
+
+
 def _env() -> dict[str, str]:
-    # No cache unless a run asks for one; no hash-seed effects on timing.
+    # No cache unless a run asks for one; no hash-seed effects on timing. Bytecode is cached
+    # (in the run's temporary folder) as every installed or once-imported navlang has it:
+    # PYTHONDONTWRITEBYTECODE in this machine's environment would otherwise make each process
+    # compile navlang from source (~0.3 s, lark's tables alone 0.1 s), a start-up no user pays.
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     return {
-        **os.environ,
+        **env,
+        "PYTHONPYCACHEPREFIX": _PYCACHE[0],
         "NAVLANG_CACHE_DIR": "",
         "PYTHONHASHSEED": "0",
         "PYTEST_DISABLE_PLUGIN_AUTOLOAD": "1",
@@ -131,7 +141,10 @@ def main() -> int:
     judged = not args.smoke
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
+        _PYCACHE.append(str(root / "pycache"))
         fleet = make_fleet(root, args.worlds, int(args.nodes), args.programs)
+        # Blessing compiled the compiler's modules; one collecting run adds the plugin's.
+        pytest_seconds(root, "--collect-only")
         print(
             f"{args.programs} programs over {args.worlds} worlds of {int(args.nodes)} nodes; "
             f"{os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f} at the start"
