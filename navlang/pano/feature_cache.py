@@ -6,13 +6,16 @@ keys mean the same input to the same deterministic computation. The entry repeat
 carries a digest of its arrays; anything that does not match (another key, a truncated or
 damaged file) is a miss and is computed again, never an error. Entries are written through
 the one write path (temporary file and rename), so a reader never sees half an entry; the
-entry's layout is the cache folder's (`navlang.cache_entry`).
+entry's layout and naming are the cache folder's (`navlang.cache_entry`, `navlang.cachedir`),
+and so is its bound: after each search, least-recently-used entries go until the rest fit.
 """
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
+import os
 from pathlib import Path
 from typing import Any
 
@@ -20,12 +23,14 @@ import cv2
 import numpy as np
 
 from navlang.cache_entry import pack, unpack
+from navlang.cachedir import DEFAULT_MAX_MB, CacheFolder, evict
 from navlang.files import ReadError, WriteError, read_regular, write_atomic
 from navlang.pano import features as fe
 from navlang.pano.features import Features
 
 FORMAT = "navlang.features/2"
 FOLDER = "features"
+KIND = "features"  # entries are `features-<key>.npz`, the cache folder's naming
 _ARRAYS = ("points", "descriptors", "colours", "colour_map", "size")
 
 
@@ -34,10 +39,12 @@ def _code_digest() -> str:
 
 
 class FeatureCache:
-    """Entries under `folder`; `hits` and `misses` count this run's look-ups."""
+    """Entries under `folder`, at most `max_bytes` of them after `trim` (least recently used
+    go first, as in the cache folder); `hits` and `misses` count this run's look-ups."""
 
-    def __init__(self, folder: Path) -> None:
+    def __init__(self, folder: Path, max_bytes: int = DEFAULT_MAX_MB * 1024 * 1024) -> None:
         self.folder = folder
+        self.max_bytes = max_bytes
         self.hits = 0
         self.misses = 0
         params = {
@@ -55,7 +62,7 @@ class FeatureCache:
         return digest.hexdigest()
 
     def _path(self, key: str) -> Path:
-        return self.folder / f"{key}.npz"
+        return CacheFolder(self.folder).entry(KIND, key)
 
     def load(self, key: str) -> Features | None:
         try:
@@ -69,6 +76,8 @@ class FeatureCache:
             self.misses += 1
         else:
             self.hits += 1
+            with contextlib.suppress(OSError):  # the entry's last use, which `trim` goes by
+                os.utime(self._path(key))
         return found
 
     def save(self, key: str, features: Features) -> None:
@@ -76,6 +85,11 @@ class FeatureCache:
             write_atomic(self._path(key), encode(features, key))
         except WriteError:
             return  # a read-only or full cache folder only costs time
+
+    def trim(self) -> None:
+        """Remove least-recently-used entries beyond `max_bytes`: once per search, not per
+        entry, since a search stores one entry per image and each trim lists the folder."""
+        evict(self.folder, self.max_bytes)
 
 
 def encode(features: Features, key: str) -> bytes:

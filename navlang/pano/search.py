@@ -141,6 +141,8 @@ def search(
                     round(distance, 2) + 0.0,
                 )
             )
+    if cache is not None:
+        cache.trim()
     result.keyframes = len(seen_keyframes)
     result.sightings = found
     for name in crops:

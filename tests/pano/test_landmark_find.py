@@ -4,6 +4,7 @@ poster pasted through known homographies into textured grey camera images."""
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 
 import cv2
@@ -249,6 +250,29 @@ def test_workers_that_die_leave_the_search_to_this_process(
     cache = FeatureCache(tmp_path / "features")
     assert search(loaded, ["poster"], spans, cache).sightings == alone.sightings
     assert cache.misses == 8 and len(list((tmp_path / "features").glob("*.npz"))) == 8
+
+
+def test_the_feature_cache_keeps_to_its_size_dropping_the_least_recently_used(
+    world: Path, tmp_path: Path
+) -> None:
+    loaded = load_world_file(world / "world.toml")
+    spans = read_landmark_file(world / "landmarks.yaml").spans
+    folder = tmp_path / "features"
+    search(loaded, ["poster"], spans, FeatureCache(folder))
+    entries = sorted(folder.glob("features-*.npz"))
+    assert len(entries) == 8
+    for age, path in enumerate(entries):  # last used at 0 s, 1 s, ... after the epoch
+        os.utime(path, ns=(age * 10**9, age * 10**9))
+    keep = [entries[0], entries[6], entries[7]]
+    cache = FeatureCache(folder, max_bytes=sum(p.stat().st_size for p in keep))
+    # A hit is a use: the oldest entry, read now, becomes the newest.
+    assert cache.load(entries[0].name[len("features-") : -len(".npz")]) is not None
+    cache.trim()
+    assert sorted(folder.glob("features-*.npz")) == keep
+    cache = FeatureCache(folder)
+    search(loaded, ["poster"], spans, cache)
+    assert (cache.hits, cache.misses) == (3, 5)
+    assert len(list(folder.glob("features-*.npz"))) == 8
 
 
 def test_the_cache_misses_a_changed_image_and_survives_a_damaged_entry(
