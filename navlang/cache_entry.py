@@ -1,15 +1,17 @@
-"""One entry of a cache folder (`navlang.cachedir`, the feature cache) as bytes: named arrays
-and a JSON text in one `.npz`, under a header that repeats the entry's format and key and
-carries a digest of the contents. `unpack` gives None for anything that is not exactly such an
-entry (another key or format, a truncated or altered file), so a damaged entry is a miss,
-never a wrong answer."""
+"""One entry of a cache folder (`navlang.cachedir`, the feature cache) as bytes: a magic line,
+a JSON header (the entry's format and key, a digest of the contents, where each array lies, a
+JSON text of the entry's own) and the arrays back to back. `unpack` gives None for anything
+that is not exactly such an entry (another key or format, a truncated or altered file), so a
+damaged entry is a miss, never a wrong answer.
+
+Not `.npz`: a warm feature search reads a thousand entries, and opening each as a zip archive
+of `.npy` files cost more than the search's matching (about 1.3 ms an entry against 0.2).
+"""
 
 from __future__ import annotations
 
 import hashlib
-import io
 import json
-import zipfile
 from typing import Any
 
 import numpy as np
@@ -43,46 +45,54 @@ def _contents_digest(meta: str, arrays: dict[str, Any], names: tuple[str, ...]) 
 _KINDS = frozenset("biuf")
 
 
+MAGIC = b"navlang cache entry 1\n"
+_LENGTH = 8  # bytes of the header's length, little-endian
+
+
 def pack(fmt: str, key: str, meta: str, arrays: dict[str, Any]) -> bytes:
-    """The entry's bytes: a `.npz` of the header, `meta` and one byte array holding every
-    array back to back (the header says where), so reading it parses three `.npy` headers
-    however many arrays there are (a warm feature search reads a thousand entries)."""
+    """The entry's bytes: the magic line, the header's length and the header, then every
+    array's bytes in the order of `arrays`."""
     names = tuple(arrays)
     parts = [np.ascontiguousarray(arrays[name]) for name in names]
     layout, offset = [], 0
     for name, part in zip(names, parts, strict=True):
         layout.append([name, part.dtype.str, list(part.shape), offset])
         offset += part.nbytes
-    blob = np.frombuffer(b"".join(part.tobytes() for part in parts), np.uint8)
     header = {
         "format": fmt,
         "key": key,
         "digest": _contents_digest(meta, dict(zip(names, parts, strict=True)), names),
         "layout": layout,
+        "meta": meta,
     }
-    buffer = io.BytesIO()
-    np.savez(buffer, header=np.array(json.dumps(header)), meta=np.array(meta), data=blob)
-    return buffer.getvalue()
+    text = json.dumps(header, sort_keys=True).encode()
+    return b"".join(
+        [MAGIC, len(text).to_bytes(_LENGTH, "little"), text, *(part.tobytes() for part in parts)]
+    )
 
 
 def unpack(
     data: bytes, fmt: str, key: str, names: tuple[str, ...]
 ) -> tuple[str, dict[str, Any]] | None:
     """(meta text, arrays by name) of a sound entry of `fmt` for `key`, else None."""
-    try:
-        with np.load(io.BytesIO(data), allow_pickle=False) as archive:
-            header = json.loads(str(archive["header"]))
-            meta = str(archive["meta"])
-            blob = archive["data"]
-        arrays = _arrays(header["layout"], blob, names)
-    except (OSError, ValueError, KeyError, EOFError, TypeError, zipfile.BadZipFile):
+    start = len(MAGIC) + _LENGTH
+    if not data.startswith(MAGIC) or len(data) < start:
         return None
-    if arrays is None or header != {
-        "format": fmt,
-        "key": key,
-        "digest": _contents_digest(meta, arrays, names),
-        "layout": header["layout"],
-    }:
+    end = start + int.from_bytes(data[len(MAGIC) : start], "little")
+    try:
+        header = json.loads(data[start:end])
+        if not isinstance(header, dict) or header.get("format") != fmt or header.get("key") != key:
+            return None
+        meta = header["meta"]
+        arrays = _arrays(header["layout"], np.frombuffer(data, np.uint8, offset=end), names)
+    except (ValueError, KeyError, TypeError):
+        return None
+    if (
+        arrays is None
+        or not isinstance(meta, str)
+        or set(header) != {"format", "key", "digest", "layout", "meta"}
+        or header["digest"] != _contents_digest(meta, arrays, names)
+    ):
         return None
     return meta, arrays
 
@@ -90,7 +100,7 @@ def unpack(
 def _arrays(layout: Any, blob: Any, names: tuple[str, ...]) -> dict[str, Any] | None:
     """The arrays the layout places in `blob` (a writable copy each), exactly `names`, or
     None when the layout does not describe the blob."""
-    if not isinstance(layout, list) or blob.dtype != np.uint8 or blob.ndim != 1:
+    if not isinstance(layout, list):
         return None
     arrays: dict[str, Any] = {}
     end = 0

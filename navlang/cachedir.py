@@ -1,6 +1,6 @@
 """A cache folder shared by processes, pytest-xdist workers and CI jobs (`--cache-dir`).
 
-It holds `<kind>-<key>.npz` entries (the pose graphs of `navlang.world.graph_cache` and the
+It holds `<kind>-<key>.bin` entries (the pose graphs of `navlang.world.graph_cache` and the
 roadmaps of `navlang.roadmap.store`), each keyed by the content of its inputs and navlang's code,
 so an entry is never stale. Concurrent writers are safe: an entry is written to a temporary file
 in the folder and renamed over its name, so a reader sees a whole entry or none, and readers
@@ -22,7 +22,10 @@ from typing import TypeVar
 from navlang.files import ReadError, WriteError, read_regular, write_atomic
 
 DEFAULT_MAX_MB = 1024
-SUFFIX = ".npz"
+SUFFIX = ".bin"
+# Entries of earlier navlang versions: never read again, so they count towards the bound and,
+# being the least recently used, go first.
+OLD_SUFFIXES = (".npz",)
 # An entry is a few arrays per node and edge; past this it cannot be one of ours.
 ENTRY_LIMIT = 2**31
 
@@ -107,4 +110,5 @@ def evict(folder: Path, max_bytes: int, keep: Path | None = None) -> None:
 
 def _is_entry(name: str) -> bool:
     kind, dash, rest = name.partition("-")
-    return bool(dash) and kind.isalpha() and name.endswith(SUFFIX) and len(rest) > len(SUFFIX)
+    suffix = next((s for s in (SUFFIX, *OLD_SUFFIXES) if name.endswith(s)), None)
+    return bool(dash) and kind.isalpha() and suffix is not None and len(rest) > len(suffix)

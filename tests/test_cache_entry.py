@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-import io
 import json
+from typing import Any
 
 import numpy as np
 import pytest
 
-from navlang.cache_entry import pack, unpack
+from navlang.cache_entry import MAGIC, pack, unpack
 
 NAMES = ("points", "ids", "empty")
 
@@ -40,11 +40,21 @@ def test_another_format_key_or_set_of_arrays_is_a_miss(
     assert unpack(pack("f/1", "k", "", arrays()), fmt, key, names) is None
 
 
+def split(data: bytes) -> tuple[dict[str, Any], bytes]:
+    """An entry's header and the bytes after it."""
+    start = len(MAGIC) + 8
+    end = start + int.from_bytes(data[len(MAGIC) : start], "little")
+    return json.loads(data[start:end]), data[end:]
+
+
+def joined(header: dict[str, Any], data: bytes) -> bytes:
+    text = json.dumps(header).encode()
+    return MAGIC + len(text).to_bytes(8, "little") + text + data
+
+
 def rewritten(change: str) -> bytes:
     """A sound entry with its header's layout or its data altered as `change` says."""
-    with np.load(io.BytesIO(pack("f/1", "k", "", arrays()))) as archive:
-        header = json.loads(str(archive["header"]))
-        meta, data = archive["meta"], archive["data"]
+    header, data = split(pack("f/1", "k", "", arrays()))
     if change == "object dtype":
         header["layout"][1][1] = "|O"
     elif change == "gap":
@@ -54,17 +64,28 @@ def rewritten(change: str) -> bytes:
     elif change == "negative":
         header["layout"][0][2] = [-4, 3]
     elif change == "one byte more":
-        data = np.concatenate([data, np.zeros(1, np.uint8)])
+        data += b"\0"
     elif change == "flipped byte":
-        data = data.copy()
-        data[3] ^= 1
-    buffer = io.BytesIO()
-    np.savez(buffer, header=np.array(json.dumps(header)), meta=meta, data=data)
-    return buffer.getvalue()
+        data = data[:3] + bytes([data[3] ^ 1]) + data[4:]
+    elif change == "other meta":
+        header["meta"] = "x"
+    elif change == "extra key":
+        header["extra"] = 1
+    return joined(header, data)
 
 
 @pytest.mark.parametrize(
-    "change", ["object dtype", "gap", "too long", "negative", "one byte more", "flipped byte"]
+    "change",
+    [
+        "object dtype",
+        "gap",
+        "too long",
+        "negative",
+        "one byte more",
+        "flipped byte",
+        "other meta",
+        "extra key",
+    ],
 )
 def test_a_layout_that_lies_or_altered_data_is_a_miss(change: str) -> None:
     assert unpack(rewritten("none"), "f/1", "k", NAMES) is not None
@@ -75,3 +96,13 @@ def test_truncated_bytes_are_a_miss() -> None:
     data = pack("f/1", "k", "", arrays())
     for end in (0, 10, len(data) // 2, len(data) - 1):
         assert unpack(data[:end], "f/1", "k", NAMES) is None
+
+
+def test_another_magic_or_a_header_length_that_lies_is_a_miss() -> None:
+    data = pack("f/1", "k", "", arrays())
+    header, rest = split(data)
+    text = json.dumps(header).encode()
+    assert unpack(b"x" + data[1:], "f/1", "k", NAMES) is None
+    for length in (0, len(text) - 1, len(text) + 1, 2**62):
+        lying = MAGIC + length.to_bytes(8, "little") + text + rest
+        assert unpack(lying, "f/1", "k", NAMES) is None

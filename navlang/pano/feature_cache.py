@@ -30,7 +30,7 @@ from navlang.pano.features import Features
 
 FORMAT = "navlang.features/2"
 FOLDER = "features"
-KIND = "features"  # entries are `features-<key>.npz`, the cache folder's naming
+KIND = "features"  # entries are `features-<key>.bin`, the cache folder's naming
 _ARRAYS = ("points", "descriptors", "colours", "colour_map", "size")
 
 

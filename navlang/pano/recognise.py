@@ -27,6 +27,9 @@ from navlang.pano.features import (
 # down (affine simulation, as in ASIFT): by 2 and 4 across for side views; by 2 down for a
 # crop taken close up, looking up or down at the object, which a far keypose sees level.
 TILTS = ((1.0, 1.0), (2.0, 1.0), (4.0, 1.0), (1.0, 2.0))
+# A sighting used as a crop (expand.py) was seen from further and more from the side already:
+# without the 4× and the vertical squeeze it found as much, in two thirds of the time.
+SIGHTING_TILTS = TILTS[:2]
 # The crop is also described at these sizes: a keyframe far from the landmark shows it smaller
 # than SIFT's scale invariance carries the crop's finest detail.
 SCALES = (1.0, 0.5, 0.25)
@@ -77,13 +80,13 @@ class Crop:
         return len(self.features) >= MIN_CROP_FEATURES
 
 
-def make_crop(image: np.ndarray) -> Crop:
-    """The crop's features: of the crop itself and of its squeezed copies (see TILTS), all
-    in the crop's own pixels."""
+def make_crop(image: np.ndarray, tilts: tuple[tuple[float, float], ...] = TILTS) -> Crop:
+    """The crop's features: of the crop itself and of its copies squeezed by `tilts`, all in
+    the crop's own pixels."""
     height, width = image.shape[:2]
     parts = []
     for scale in SCALES:
-        for across, down in TILTS:
+        for across, down in tilts:
             narrow = max(1, round(width * scale / across))
             low = max(1, round(height * scale / down))
             squeezed = (
@@ -113,11 +116,27 @@ def _dominant(colour_map: np.ndarray) -> np.ndarray:
     return bins[order[:enough]].astype(np.int16)
 
 
+def sighting_crop(image: np.ndarray, declared: Crop) -> Crop:
+    """A sighting's pixels as another crop of the declared one's landmark: only its keypoints
+    of the declared crop's colours (the box around a sighting also holds what is behind the
+    object), and the declared crop's colours decide which images can hold it."""
+    crop = make_crop(image, SIGHTING_TILTS)
+    keep = np.isin(crop.features.colours, declared.near)
+    part = crop.features
+    features = Features(
+        part.points[keep], part.descriptors[keep], part.colours[keep], part.colour_map, part.size
+    )
+    return Crop(features, crop.width, crop.height, declared.dominant, declared.near)
+
+
+def may_hold(crop: Crop, image: Features) -> bool:
+    """Whether the image has enough of the crop's dominant colours to hold it at all."""
+    return int(image.colour_cells[crop.dominant].sum()) >= MIN_COLOUR_CELLS
+
+
 def find(crop: Crop, image: Features) -> Match | None:
     """The crop in the image whose features are `image`, or None."""
-    if not crop.textured:
-        return None
-    if int(image.colour_cells[crop.dominant].sum()) < MIN_COLOUR_CELLS:
+    if not crop.textured or not may_hold(crop, image):
         return None
     candidates = np.flatnonzero(np.isin(image.colours, crop.near))
     if candidates.size < 2:

@@ -16,10 +16,21 @@ import numpy as np
 from navlang.diagnostics import Diagnostic, DiagnosticError, warning
 from navlang.pano import boxes
 from navlang.pano import images as img
+from navlang.pano.expand import Candidate, choose_seeds, restrict
 from navlang.pano.feature_cache import FeatureCache
+from navlang.pano.features import Features
 from navlang.pano.image_features import KeyframeImage, features_in_order, pixels
 from navlang.pano.keyframe import world_rig
-from navlang.pano.recognise import MIN_CROP_FEATURES, Crop, find, make_crop
+from navlang.pano.recognise import (
+    MIN_CROP_FEATURES,
+    Box,
+    Crop,
+    Match,
+    find,
+    make_crop,
+    may_hold,
+    sighting_crop,
+)
 from navlang.source import Span
 from navlang.world.model import Landmark, Rig, World
 
@@ -77,17 +88,33 @@ def _images(world: World, rig: Rig | None, problems: list[Diagnostic]) -> Iterat
 def landmark_crop(world: World, rig: Rig | None, mark: Landmark) -> np.ndarray | None:
     """The pixels of the landmark's box in its keyframe image, or None when the entry has
     no keyframe and box (raises DiagnosticError when that image cannot be read)."""
-    folder = world.config.keyframes
-    assert folder is not None  # checked by the caller
     if mark.keyframe is None or mark.bbox is None:
         return None
-    x, y, w, h = (round(v) for v in mark.bbox)
-    if rig is None:
-        return boxes.crop(pixels(folder, rig, mark.keyframe, None), (x, y, w, h), wrap=True)
-    index = mark.camera or 0
-    if index >= len(rig.cameras):
+    if rig is not None and (mark.camera or 0) >= len(rig.cameras):
         return None
-    return boxes.crop(pixels(folder, rig, mark.keyframe, index), (max(0, x), max(0, y), w, h))
+    camera = None if rig is None else mark.camera or 0
+    box = tuple(round(v) for v in mark.bbox)
+    return _box_pixels(world, rig, mark.keyframe, camera, (box[0], box[1], box[2], box[3]))
+
+
+def _box_pixels(
+    world: World, rig: Rig | None, keyframe: int, camera: int | None, bbox: Box
+) -> np.ndarray:
+    folder = world.config.keyframes
+    assert folder is not None  # checked by the caller
+    x, y, w, h = bbox
+    if rig is None:
+        return boxes.crop(pixels(folder, rig, keyframe, None), (x, y, w, h), wrap=True)
+    return boxes.crop(pixels(folder, rig, keyframe, camera), (max(0, x), max(0, y), w, h))
+
+
+@dataclass
+class _Searched:
+    """What the first round keeps for the second: each image's size, and the images some
+    crop may be in but was not found in, with only their keypoints of the crops' colours."""
+
+    sizes: dict[tuple[int, int | None], tuple[int, int]] = field(default_factory=dict)
+    unfound: list[tuple[KeyframeImage, Features, frozenset[str]]] = field(default_factory=list)
 
 
 def search(
@@ -115,9 +142,33 @@ def search(
         crops[name] = crop
     found: dict[str, list[Sighting]] = {name: [] for name in crops}
     position = _positions(world)
-    seen_keyframes = set()
+    searched = _first_round(world, rig, crops, cache, result, found, position)
+    if cache is not None:
+        cache.trim()
+    _second_round(world, rig, crops, searched, result, found, position)
+    result.sightings = {name: sorted(s, key=_where) for name, s in found.items()}
+    for name in crops:
+        far = far_apart(found[name], position)
+        if far is not None:
+            result.diagnostics.append(_far(world.landmarks[name], spans.get(name), far))
+    return result
+
+
+def _first_round(
+    world: World,
+    rig: Rig | None,
+    crops: dict[str, Crop],
+    cache: FeatureCache | None,
+    result: Result,
+    found: dict[str, list[Sighting]],
+    position: dict[int, np.ndarray],
+) -> _Searched:
+    """Each declared crop in every image, as the images' features arrive."""
     folder = world.config.keyframes
     assert folder is not None  # checked by the caller
+    colours = np.unique(np.concatenate([c.near for c in crops.values()] or [np.zeros(0)]))
+    searched = _Searched()
+    seen_keyframes = set()
     listed = _images(world, rig, result.diagnostics)
     for image, features in features_in_order(folder, rig, listed, cache):
         if isinstance(features, DiagnosticError):
@@ -125,31 +176,70 @@ def search(
             continue
         result.images += 1
         seen_keyframes.add(image.keyframe)
+        searched.sizes[(image.keyframe, image.camera)] = features.size
+        unfound = set()
         for name, crop in crops.items():
             match = find(crop, features)
-            if match is None:
-                continue
-            node = world.landmarks[name].node
-            distance = float(np.linalg.norm(position[image.keyframe] - position[node]))
-            found[name].append(
-                Sighting(
-                    image.keyframe,
-                    image.camera,
-                    match.bbox,
-                    match.inliers,
-                    match.ratio,
-                    round(distance, 2) + 0.0,
-                )
-            )
-    if cache is not None:
-        cache.trim()
+            if match is not None:
+                found[name].append(_sighting(world, name, image, match, position))
+            elif may_hold(crop, features):
+                unfound.add(name)
+        if unfound:
+            searched.unfound.append((image, restrict(features, colours), frozenset(unfound)))
     result.keyframes = len(seen_keyframes)
-    result.sightings = found
-    for name in crops:
-        far = far_apart(found[name], position)
-        if far is not None:
-            result.diagnostics.append(_far(world.landmarks[name], spans.get(name), far))
-    return result
+    return searched
+
+
+def _second_round(
+    world: World,
+    rig: Rig | None,
+    crops: dict[str, Crop],
+    searched: _Searched,
+    result: Result,
+    found: dict[str, list[Sighting]],
+    position: dict[int, np.ndarray],
+) -> None:
+    """The crops of each landmark's seeds (expand.py) in the images the first round may have
+    missed it in."""
+    for name, declared in crops.items():
+        mark = world.landmarks[name]
+        assert mark.keyframe is not None  # it has a crop
+        candidates = [Candidate(s.keyframe, s.camera, s.bbox, s.inliers) for s in found[name]]
+        for seed in choose_seeds(candidates, mark.keyframe, position, searched.sizes):
+            try:
+                pixels = _box_pixels(world, rig, seed.keyframe, seed.camera, seed.bbox)
+            except DiagnosticError as exc:  # read once already; changed since
+                result.diagnostics.extend(exc.diagnostics)
+                continue
+            crop = sighting_crop(pixels, declared)
+            if not crop.textured:
+                continue
+            done = {(s.keyframe, s.camera) for s in found[name]}
+            for image, features, unfound in searched.unfound:
+                if name not in unfound or (image.keyframe, image.camera) in done:
+                    continue
+                match = find(crop, features)
+                if match is not None:
+                    found[name].append(_sighting(world, name, image, match, position))
+
+
+def _sighting(
+    world: World, name: str, image: KeyframeImage, match: Match, position: dict[int, np.ndarray]
+) -> Sighting:
+    node = world.landmarks[name].node
+    distance = float(np.linalg.norm(position[image.keyframe] - position[node]))
+    return Sighting(
+        image.keyframe,
+        image.camera,
+        match.bbox,
+        match.inliers,
+        match.ratio,
+        round(distance, 2) + 0.0,
+    )
+
+
+def _where(sighting: Sighting) -> tuple[int, int]:
+    return sighting.keyframe, -1 if sighting.camera is None else sighting.camera
 
 
 def _positions(world: World) -> dict[int, np.ndarray]:

@@ -1,4 +1,4 @@
-"""Roadmaps in the shared cache folder (`navlang.cachedir`): `roadmap-<key>.npz`, keyed and
+"""Roadmaps in the shared cache folder (`navlang.cachedir`): `roadmap-<key>.bin`, keyed and
 checked by `navlang.roadmap.cache`, so a hit is the roadmap a fresh build would give."""
 
 from __future__ import annotations

@@ -1,5 +1,5 @@
 """Pose graphs as read, kept in the shared cache folder (`navlang.cachedir`) as
-`posegraph-<key>.npz`: reading a large g2o file is most of loading a world, so a warm cache
+`posegraph-<key>.bin`: reading a large g2o file is most of loading a world, so a warm cache
 makes world loading several times faster for every pytest worker and CI job.
 
 The key is a SHA-256 over the file's exact bytes, the format asked for, the source of every

@@ -194,7 +194,7 @@ def test_the_output_is_the_same_cold_warm_and_without_cache(
         assert code == 0
         outputs.append(out)
     assert outputs[0] == outputs[1] == outputs[2]
-    assert len(list((world.parent / "cache" / feature_cache.FOLDER).glob("*.npz"))) == 8
+    assert len(list((world.parent / "cache" / feature_cache.FOLDER).glob("*.bin"))) == 8
 
 
 def test_a_pool_of_processes_finds_the_same_and_fills_the_cache(
@@ -226,7 +226,7 @@ def test_a_pool_of_processes_finds_the_same_and_fills_the_cache(
     assert pooled.sightings == alone.sightings
     assert pooled.diagnostics == alone.diagnostics
     assert (cache.hits, cache.misses) == (0, 8)
-    names = sorted(p.name for p in (tmp_path / "pooled").glob("*.npz"))
+    names = sorted(p.name for p in (tmp_path / "pooled").glob("*.bin"))
     assert names == sorted(p.name for p in (tmp_path / "alone").glob("*"))
     assert len(names) == 7
 
@@ -249,7 +249,7 @@ def test_workers_that_die_leave_the_search_to_this_process(
     monkeypatch.setattr(image_features, "_one_thread", functools.partial(os._exit, 3))
     cache = FeatureCache(tmp_path / "features")
     assert search(loaded, ["poster"], spans, cache).sightings == alone.sightings
-    assert cache.misses == 8 and len(list((tmp_path / "features").glob("*.npz"))) == 8
+    assert cache.misses == 8 and len(list((tmp_path / "features").glob("*.bin"))) == 8
 
 
 def test_the_feature_cache_keeps_to_its_size_dropping_the_least_recently_used(
@@ -259,20 +259,20 @@ def test_the_feature_cache_keeps_to_its_size_dropping_the_least_recently_used(
     spans = read_landmark_file(world / "landmarks.yaml").spans
     folder = tmp_path / "features"
     search(loaded, ["poster"], spans, FeatureCache(folder))
-    entries = sorted(folder.glob("features-*.npz"))
+    entries = sorted(folder.glob("features-*.bin"))
     assert len(entries) == 8
     for age, path in enumerate(entries):  # last used at 0 s, 1 s, ... after the epoch
         os.utime(path, ns=(age * 10**9, age * 10**9))
     keep = [entries[0], entries[6], entries[7]]
     cache = FeatureCache(folder, max_bytes=sum(p.stat().st_size for p in keep))
     # A hit is a use: the oldest entry, read now, becomes the newest.
-    assert cache.load(entries[0].name[len("features-") : -len(".npz")]) is not None
+    assert cache.load(entries[0].name[len("features-") : -len(".bin")]) is not None
     cache.trim()
-    assert sorted(folder.glob("features-*.npz")) == keep
+    assert sorted(folder.glob("features-*.bin")) == keep
     cache = FeatureCache(folder)
     search(loaded, ["poster"], spans, cache)
     assert (cache.hits, cache.misses) == (3, 5)
-    assert len(list(folder.glob("features-*.npz"))) == 8
+    assert len(list(folder.glob("features-*.bin"))) == 8
 
 
 def test_the_cache_misses_a_changed_image_and_survives_a_damaged_entry(
@@ -288,7 +288,7 @@ def test_the_cache_misses_a_changed_image_and_survives_a_damaged_entry(
     assert (cache.hits, cache.misses) == (8, 0)
     # Keyframe 1 no longer shows the poster; one entry is cut short.
     cv2.imwrite(str(world / "keyframes" / "1" / "cam0.png"), background(99))
-    entry = sorted((tmp_path / "features").glob("*.npz"))[0]
+    entry = sorted((tmp_path / "features").glob("*.bin"))[0]
     entry.write_bytes(entry.read_bytes()[:100])
     cache = FeatureCache(tmp_path / "features")
     again = search(loaded, ["poster"], spans, cache)

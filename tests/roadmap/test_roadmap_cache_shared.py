@@ -27,14 +27,14 @@ def test_eviction_removes_the_least_recently_used(tmp_path: Path) -> None:
     folder.mkdir()
     now = time.time()
     for age, name in enumerate(["c", "b", "a"]):  # a is the oldest use
-        entry = folder / f"roadmap-{name}.npz"
+        entry = folder / f"roadmap-{name}.bin"
         entry.write_bytes(b"x" * 100)
         os.utime(entry, (now - 100 * age, now - 100 * age))
     (folder / "other.txt").write_bytes(b"y" * 1000)  # not an entry: never counted or removed
     evict(folder, 250)
-    assert [p.name for p in entries(folder)] == ["roadmap-b.npz", "roadmap-c.npz"]
-    evict(folder, 100, keep=folder / "roadmap-b.npz")
-    assert [p.name for p in entries(folder)] == ["roadmap-b.npz"]
+    assert [p.name for p in entries(folder)] == ["roadmap-b.bin", "roadmap-c.bin"]
+    evict(folder, 100, keep=folder / "roadmap-b.bin")
+    assert [p.name for p in entries(folder)] == ["roadmap-b.bin"]
     assert (folder / "other.txt").exists()
 
 
@@ -48,7 +48,7 @@ def test_a_hit_is_a_use(tmp_path: Path) -> None:
     assert entry.stat().st_mtime > 1e9
 
 
-def test_the_bound_holds_after_a_store(tmp_path: Path) -> None:
+def test_the_bound_holds_after_a_store_and_old_entries_go_first(tmp_path: Path) -> None:
     cache = CacheFolder(tmp_path / "cache", max_bytes=1024 * 1024)
     cache.folder.mkdir()
     stale = cache.folder / "roadmap-old.npz"
@@ -56,7 +56,7 @@ def test_the_bound_holds_after_a_store(tmp_path: Path) -> None:
     os.utime(stale, (0, 0))
     world = load_world_file(make_world(tmp_path / "w"))
     cached_roadmap(world, cache)
-    assert [p.name for p in entries(cache.folder)] == [f"roadmap-{cache_key(world)}.npz"]
+    assert [p.name for p in entries(cache.folder)] == [f"roadmap-{cache_key(world)}.bin"]
 
 
 RACER = """
