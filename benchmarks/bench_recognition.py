@@ -156,22 +156,28 @@ def sample_world(kind: str, work: Path) -> dict[str, Score]:
 
 def command_seconds(folder: Path, cache: Path) -> tuple[float, float]:
     """Wall time of the whole `navlang landmark find --all` process in `folder`, with an empty
-    cache folder and then with the one it filled (start-up and world loading included)."""
+    cache folder and then (the median of three runs) with the one it filled (start-up and
+    world loading included). Processes keep bytecode, as an installed navlang has it: this
+    machine's PYTHONDONTWRITEBYTECODE would make each compile navlang from source."""
     shutil.rmtree(cache, ignore_errors=True)
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    env.update(NAVLANG_CACHE_DIR=str(cache), PYTHONPYCACHEPREFIX=str(cache.parent / "pycache"))
+    prime = "import navlang.cli.landmark_find, navlang.pano.search"
+    subprocess.run([sys.executable, "-c", prime], env=env, check=True)
     times = []
-    for _ in range(2):
+    for _ in range(4):
         start = time.perf_counter()
         done = subprocess.run(
             [sys.executable, "-c", CLI, "landmark", "find", "--all"],
             cwd=folder,
             capture_output=True,
             text=True,
-            env={**os.environ, "NAVLANG_CACHE_DIR": str(cache)},
+            env=env,
         )
         times.append(time.perf_counter() - start)
         if done.returncode != 0:
             raise SystemExit(f"landmark find --all failed:\n{done.stdout}{done.stderr}")
-    return times[0], times[1]
+    return times[0], sorted(times[1:])[1]
 
 
 def _view_truth(
