@@ -24,11 +24,13 @@ from navlang.pano.features import (
 
 # A ground robot mostly sees a landmark again from the side: its image is narrower, as if
 # squeezed horizontally. The crop is also described squeezed by these factors, across and
-# down (affine simulation, as in ASIFT): by 2 and 4 across for side views; by 2 down for a
-# crop taken close up, looking up or down at the object, which a far keypose sees level.
-TILTS = ((1.0, 1.0), (2.0, 1.0), (4.0, 1.0), (1.0, 2.0))
+# down (affine simulation, as in ASIFT): by 2 across for side views; by 2 down for a crop
+# taken close up, looking up or down at the object, which a far keypose sees level. (A 4×
+# squeeze found one sighting more in 210 for a quarter more matching time once the second
+# round, expand.py, finds the very oblique views from nearer ones.)
+TILTS = ((1.0, 1.0), (2.0, 1.0), (1.0, 2.0))
 # A sighting used as a crop (expand.py) was seen from further and more from the side already:
-# without the 4× and the vertical squeeze it found as much, in two thirds of the time.
+# without the vertical squeeze it found as much, in less time.
 SIGHTING_TILTS = TILTS[:2]
 # The crop is also described at these sizes: a keyframe far from the landmark shows it smaller
 # than SIFT's scale invariance carries the crop's finest detail.
