@@ -119,12 +119,11 @@ def _bins(bgr: npt.NDArray[np.float32]) -> npt.NDArray[np.int16]:
 
 def near_colours(colours: npt.NDArray[np.int16]) -> npt.NDArray[np.int16]:
     """Every colour bin within one step (on each axis) of one of `colours`, sorted."""
-    bins = np.unique(colours.astype(np.int64))
-    red, green = bins // CHROMA_BINS, bins % CHROMA_BINS
-    near = set()
-    for dr in (-1, 0, 1):
-        for dg in (-1, 0, 1):
-            r, g = red + dr, green + dg
-            keep = (r >= 0) & (r < CHROMA_BINS) & (g >= 0) & (g < CHROMA_BINS)
-            near.update((r[keep] * CHROMA_BINS + g[keep]).tolist())
-    return np.array(sorted(near), np.int16)
+    grid = np.zeros((CHROMA_BINS + 2, CHROMA_BINS + 2), bool)  # a margin of one bin
+    bins = colours.astype(np.int64)
+    grid[bins // CHROMA_BINS + 1, bins % CHROMA_BINS + 1] = True
+    near = np.zeros((CHROMA_BINS, CHROMA_BINS), bool)
+    for dr in (0, 1, 2):
+        for dg in (0, 1, 2):
+            near |= grid[dr : dr + CHROMA_BINS, dg : dg + CHROMA_BINS]
+    return np.flatnonzero(near).astype(np.int16)

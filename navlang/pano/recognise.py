@@ -194,19 +194,20 @@ def _ratio_matches(
     Lowe's ratio test against the second nearest, one to one.
 
     Brute force by one matrix product: SIFT descriptors are whole numbers up to 255, so every
-    squared distance (at most 128 · 255² < 2²⁴) is exact in float32 whatever the order of the
-    sums, and the result is the same on every machine; it is several times faster than
+    sum here (at most 2 · 128 · 255² < 2²⁴ in size) is exact in float32 whatever the order of
+    the sums, and the result is the same on every machine; it is several times faster than
     OpenCV's BFMatcher at these sizes, and matching is most of a warm search."""
     none = np.zeros((0, 0), np.float32)  # gemm's added term, unused with beta 0
-    squared = np.asarray(cv2.gemm(query, train, -2.0, none, 0.0, flags=cv2.GEMM_2_T))
-    squared += np.einsum("ij,ij->i", query, query)[:, None]
-    squared += np.einsum("ij,ij->i", train, train)[None, :]
+    # |t|² - 2 q·t: a query's own |q|² orders nothing, so it is added to its two nearest only.
+    partial = np.asarray(cv2.gemm(query, train, -2.0, none, 0.0, flags=cv2.GEMM_2_T))
+    partial += np.einsum("ij,ij->i", train, train)[None, :]
+    own = np.einsum("ij,ij->i", query, query)
     rows = np.arange(query.shape[0])
     # The two nearest (argmin takes the lowest index among equals, so ties break the same way).
-    first = squared.argmin(axis=1)
-    best = np.sqrt(squared[rows, first])
-    squared[rows, first] = np.inf
-    passed = best < RATIO * np.sqrt(squared.min(axis=1))
+    first = partial.argmin(axis=1)
+    best = np.sqrt(own + partial[rows, first])
+    partial[rows, first] = np.inf
+    passed = best < RATIO * np.sqrt(own + partial.min(axis=1))
     return _one_to_one(
         [
             (float(d), int(query_ids[q]), int(train_ids[t]))
