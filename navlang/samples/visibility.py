@@ -8,6 +8,7 @@ Generator, drawn in the same order), so the buffers belong to the images `genera
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
@@ -30,16 +31,19 @@ class Seen:
     bbox: tuple[int, int, int, int]
 
 
-def visibility(kind: str, seed: int = DEFAULT_SEED) -> list[Seen]:
+def visibility(
+    kind: str, seed: int = DEFAULT_SEED, keyframes: Iterable[int] | None = None
+) -> list[Seen]:
     """Every (landmark, keyframe, camera) where the landmark shows, in that order of loops
-    (keyframe, camera, landmark)."""
+    (keyframe, camera, landmark); only in `keyframes` when given."""
     plan = PLANS[kind]()
     rng = np.random.default_rng(seed)
     result = drive(plan, rng)
     world = scene(plan, rng)
     cameras = ring()
     out = []
-    for keyframe in range(result.truth.shape[0]):
+    every = range(result.truth.shape[0])
+    for keyframe in every if keyframes is None else sorted(set(keyframes) & set(every)):
         x, y, heading = (float(v) for v in result.truth[keyframe])
         for index, camera in enumerate(cameras):
             hits = trace(world, (x, y, heading), plan.camera_height, camera)
