@@ -146,6 +146,10 @@ class NavFailure(Exception):
     """A navlang item failed; the text is what pytest shows."""
 
 
+class NavlangWarning(UserWarning):
+    """A warning of a program whose golden test ran (`W521`: the path crosses an obstacle, …)."""
+
+
 class NavItem(pytest.Item):
     def __init__(self, *, world_key: str, **kwargs: Any) -> None:
         super().__init__(**kwargs)
@@ -163,6 +167,17 @@ class NavItem(pytest.Item):
         # `navlang test` run here would.
         program = Path(os.path.relpath(self.path))
         result = run_case(_compiler(self.config), program, bless_it=bless)
+        if result.warnings:
+            import warnings
+
+            from navlang.report import render
+
+            # A path file holds no warnings; pytest's summary shows them at the program's line,
+            # and `-W error` fails on them.
+            for found in result.warnings:
+                line = found.primary.span.line if found.primary else 1
+                text = render([found], "text").rstrip()
+                warnings.warn_explicit(NavlangWarning(text), NavlangWarning, str(self.path), line)
         status = result.verdict.status
         if result.blessed or status is Status.PASSED:
             return

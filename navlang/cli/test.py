@@ -88,6 +88,9 @@ def run(args: argparse.Namespace) -> int:
         problem = _report(result, program in named, out, counts)
         if problem is not None:
             problems.append(problem)
+        # A path file holds no warnings: shown here (once each: a world's own warning would
+        # otherwise come with every program of it), so a passing test does not hide them.
+        problems.extend(w for w in result.warnings if w not in problems)
         cases.append(_junit_case(result, problem))
     if args.junit_xml:
         from navlang.goldens.junit import junit_xml

@@ -11,11 +11,11 @@ from __future__ import annotations
 
 import os
 from collections.abc import Sequence
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from navlang.diagnostics import Diagnostic, DiagnosticError, Label, Sink, error
+from navlang.diagnostics import Diagnostic, DiagnosticError, Label, Severity, Sink, error
 from navlang.goldens.expected import expected_files
 from navlang.report import Sources, render, summary_line
 from navlang.source import SourceFile
@@ -57,6 +57,11 @@ class GoldenCompiler:
     def actual(self, program: Path) -> tuple[Path, str]:
         """The expected file the outcome is compared with (`X.path.json` when the program
         compiles, else `X.stderr`) and the actual text. Raises `UnreadableProgram`."""
+        outcome = self.outcome(program)
+        return outcome.target, outcome.text
+
+    def outcome(self, program: Path) -> Outcome:
+        """`actual`, and the warnings of a program that compiles (a path file holds none)."""
         from navlang.compile.writers import WriteContext, write_json
         from navlang.lang.reader import read_source
 
@@ -64,7 +69,7 @@ class GoldenCompiler:
         try:
             source = read_source(program, program.name)
         except DiagnosticError as exc:
-            return stderr_file, _text(program, exc.diagnostics, program.name, None)
+            return Outcome(stderr_file, _text(program, exc.diagnostics, program.name, None))
         except OSError as exc:
             raise UnreadableProgram(_unreadable(program, exc)) from None
         resolved = program.resolve()
@@ -76,12 +81,29 @@ class GoldenCompiler:
         assert analysis is not None  # opened just above, in this thread
         if analysis.world is None:
             found = [*analysis.diagnostics, _no_world(program)]
-            return stderr_file, _text(program, found, str(resolved), source)
+            return Outcome(stderr_file, _text(program, found, str(resolved), source))
         if analysis.compiled is not None:
             world = _relative(analysis.world.path, program.parent)
-            return path_file, write_json(analysis.compiled, WriteContext(program.name, world))
+            text = write_json(analysis.compiled, WriteContext(program.name, world))
+            warned = [d for d in analysis.diagnostics if d.severity is Severity.WARNING]
+            # Named as the run names the program, and the world's files from the current folder.
+            shown, _ = _relocated(
+                warned, program, str(resolved), source, program.as_posix(), Path.cwd()
+            )
+            return Outcome(path_file, text, tuple(shown))
         # The engine names the program by its resolved path; the expected file by its name.
-        return stderr_file, _text(program, analysis.diagnostics, str(resolved), source)
+        return Outcome(stderr_file, _text(program, analysis.diagnostics, str(resolved), source))
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What a program gives for its golden test: the expected file it is compared with, the
+    actual text, and (for a program that compiles) its warnings, with the program named as
+    the run names it."""
+
+    target: Path
+    text: str
+    warnings: tuple[Diagnostic, ...] = ()
 
 
 def _text(
@@ -92,7 +114,7 @@ def _text(
     sink = Sink()
     sink.extend(diagnostics)
     shown, omitted = sink.capped()
-    shown, sources = _relocated(shown, program, named, own)
+    shown, sources = _relocated(shown, program, named, own, program.name, program.parent)
     text = render(shown, "text", sources, colour=False, omitted=omitted)
     line = summary_line(sink.error_count(), sink.warning_count())
     return text + (f"{line}\n" if line else "")
@@ -121,22 +143,27 @@ def _unreadable(program: Path, exc: OSError) -> Diagnostic:
 
 
 def _relocated(
-    diagnostics: Sequence[Diagnostic], program: Path, named: str, own: SourceFile | None
+    diagnostics: Sequence[Diagnostic],
+    program: Path,
+    named: str,
+    own: SourceFile | None,
+    shown: str,
+    folder: Path,
 ) -> tuple[list[Diagnostic], Sources]:
-    """The diagnostics with the program (`named` in them) called by its file name and every
-    other file (the world's) relative to the program's folder, in spans and in backticked names
-    in the text, and the sources under those names."""
-    names: dict[str, str] = {named: program.name, program.name: program.name}
+    """The diagnostics with the program (`named` in them) called `shown` and every other file
+    (the world's) relative to `folder`, in spans and in backticked names in the text, and the
+    sources under those names."""
+    names: dict[str, str] = {named: shown, program.name: shown}
     disk = Sources()
     moved = Sources()
     # A program that could not be decoded has no SourceFile; its spans point into the bytes.
     mine = own if own is not None else disk.get(str(program))
     if mine is not None:
-        moved.add(SourceFile(program.name, mine.text))
+        moved.add(SourceFile(shown, mine.text))
 
     def name(old: str) -> str:
         if old not in names:
-            names[old] = _relative(Path(old), program.parent)
+            names[old] = _relative(Path(old), folder)
             found = disk.get(old)
             if found is not None:
                 moved.add(SourceFile(names[old], found.text))

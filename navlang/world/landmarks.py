@@ -22,7 +22,7 @@ from navlang.names import normal_name
 from navlang.source import SourceFile, Span
 from navlang.textlimits import quoted
 from navlang.world.files import display_name, read_text
-from navlang.world.seen_from import SeenFrom, check_seen_from
+from navlang.world.seen_from import SeenFrom, bad_item, check_seen_from
 from navlang.world.yaml_bounds import bounded_yaml
 
 ENTRY_KEYS = ("keyframe", "node", "label", "camera", "bbox", "thumbnail", "seen_from")
@@ -204,6 +204,18 @@ class _Reader:
         value = (text[:cut] if cut >= 0 else text).rstrip()
         return _mark_span(self.source, line0, col0, len(value))
 
+    def _item_span(self, items: Any, index: int | None) -> Span | None:
+        """The text of one item of a list on its line (a flow mapping), when known."""
+        where = getattr(items, "lc", None)
+        if index is None or where is None:
+            return None
+        line0, col0 = where.item(index)
+        text = self.source.line_text(line0 + 1)[col0:]
+        cut = text.find(" #")
+        return _mark_span(
+            self.source, line0, col0, len((text[:cut] if cut >= 0 else text).rstrip())
+        )
+
     def _whole(self) -> Span:
         return Span.whole_line(self.source.name, 1, len(self.source.line_text(1)))
 
@@ -311,13 +323,14 @@ class _Reader:
             where = self._value_span(body, key)
             problem, value = _CHECKS[key](body[key])
             if problem:
+                label = f"found {_kind(body[key])}"
+                item = (
+                    self._item_span(body[key], bad_item(body[key])) if key == "seen_from" else None
+                )
+                if item is not None:
+                    where, label = item, "this sighting"
                 self.sink.add(
-                    error(
-                        "E332",
-                        f"`{key}` of landmark `{name}` {problem}",
-                        where,
-                        f"found {_kind(body[key])}",
-                    )
+                    error("E332", f"`{key}` of landmark `{name}` {problem}", where, label)
                 )
                 continue
             values[key] = value

@@ -73,11 +73,23 @@ def check_seen_from(value: Any) -> tuple[str | None, Any]:
         return "must be a list of sightings", None
     out = []
     for index, item in enumerate(value):
-        # ruamel's round-trip lists know each item's line; a plain list (tests) does not.
-        where = getattr(value, "lc", None)
-        line = int(where.item(index)[0]) + 1 if where is not None else 0
-        problem, sighting = _item(item, line)
+        problem, sighting = _item(item, _line(value, index))
         if problem:
             return f"{problem} (item {index + 1})", None
         out.append(sighting)
     return None, tuple(out)
+
+
+def bad_item(value: Any) -> int | None:
+    """The index of the first item of a `seen_from` list that `check_seen_from` rejects."""
+    if not isinstance(value, list):
+        return None
+    return next(
+        (i for i, item in enumerate(value) if _item(item, _line(value, i))[0] is not None), None
+    )
+
+
+def _line(items: Any, index: int) -> int:
+    # ruamel's round-trip lists know each item's line; a plain list (tests) does not.
+    where = getattr(items, "lc", None)
+    return int(where.item(index)[0]) + 1 if where is not None else 0

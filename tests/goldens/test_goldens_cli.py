@@ -197,3 +197,22 @@ def test_a_fifo_as_expected_file_fails_without_hanging(
     assert "`world/programs/tour.path.json` is a FIFO (named pipe), not a regular file" in (
         captured.err
     )
+
+
+def test_a_passing_program_shows_its_warnings(
+    tree: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A path file holds no warnings, so a passing test would otherwise hide `W521` and kin."""
+    (programs_of(tree) / "again.nav").write_text("start at door\ngo to door\n")
+    assert main(["test", "--bless", "world/programs/again.nav"]) == 0
+    capsys.readouterr()
+    assert main(["test", "world/programs/again.nav"]) == 0
+    captured = capsys.readouterr()
+    assert captured.out == "1 passed, 0 failed\n"
+    assert captured.err.count("warning[W501]: the robot is already at `door`") == 1
+    assert "--> world/programs/again.nav:2:1" in captured.err
+    assert main(["test", "world/programs/again.nav", "--error-format", "json"]) == 0
+    shown = json.loads(capsys.readouterr().out)
+    assert [(d["code"], d["file"]) for d in shown["diagnostics"]] == [
+        ("W501", "world/programs/again.nav")
+    ]

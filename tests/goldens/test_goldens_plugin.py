@@ -116,3 +116,16 @@ def test_the_cache_folder_is_shared_by_runs(tree: Path) -> None:
         assert ran.returncode == 0, ran.stdout
     kinds = sorted(p.name.split("-")[0] for p in cache.iterdir())
     assert kinds == ["posegraph", "roadmap"]  # one world: one entry of each, reused
+
+
+def test_a_program_warning_is_a_pytest_warning_at_its_line(tree: Path) -> None:
+    program = tree / "world" / "programs" / "again.nav"
+    program.write_text("start at door\ngo to door\n")
+    assert pytest_run(tree, "-q", "--navlang", "--navlang-bless", str(program)).returncode == 0
+    ran = pytest_run(tree, "-q", "--navlang", "world/programs/again.nav")
+    assert ran.returncode == 0 and "1 passed, 1 warning" in ran.stdout, ran.stdout
+    assert (
+        "again.nav:2: NavlangWarning: warning[W501]: the robot is already at `door`" in ran.stdout
+    )
+    strict = ("-W", "error::navlang.pytest_plugin.NavlangWarning")
+    assert pytest_run(tree, "-q", "--navlang", *strict, "world/programs/again.nav").returncode == 1

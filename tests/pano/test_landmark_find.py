@@ -348,6 +348,9 @@ def test_a_bad_seen_from_item_is_named(tmp_path: Path) -> None:
         parse_landmark_file(tmp_path / "l.yaml", "l.yaml", text)
     [problem] = caught.value.diagnostics
     assert problem.code == "E332" and "(item 2)" in problem.message
-    assert problem.primary is not None and problem.primary.span.line == 5  # where the list starts
+    assert problem.primary is not None
+    span = problem.primary.span
+    assert problem.primary.message == "this sighting"
+    assert (span.line, span.column, span.end_column) == (6, 9, 42)  # the second item
     good = parse_landmark_file(tmp_path / "l.yaml", "l.yaml", text.replace("0, 4]", "5, 4]"))
     assert [(s.keyframe, s.line) for s in good.entries["door"].seen_from] == [(1, 5), (2, 6)]
