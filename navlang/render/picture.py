@@ -133,7 +133,7 @@ def _scene(
     plane = Plane.facing(world.up)
     nodes = plane.project(roadmap.positions)
     waypoints = plane.project([w.position for w in path.waypoints] if path else [])
-    avoided = _avoided(world, roadmap, graph, nodes)
+    avoided = avoided_rings(world, roadmap, graph, nodes)
     listed = commands(path, command_colours(graph, path)) if path is not None else []
     lo, hi = _bounds(world, plane, nodes, waypoints, avoided)
     step = layout.grid_step(layout.scale_for(lo, hi))
@@ -316,7 +316,7 @@ def _landmark_points(world: World, roadmap: Roadmap, nodes: Array) -> list[tuple
     ]
 
 
-def _avoided(
+def avoided_rings(
     world: World, roadmap: Roadmap, graph: MotionGraph | None, nodes: Array
 ) -> list[Avoided]:
     """One ring per distinct (landmark, radius) the program avoids, sorted, naming the

@@ -242,6 +242,11 @@ class Studio:
         text, version = body.get("text"), body.get("version")
         if not isinstance(text, str) or not isinstance(version, int):
             raise ApiError(400, "`text` must be a string and `version` an integer")
+        # The page edits one program at a time: the one it left would stay open in the engine
+        # (its text, its analysis) for as long as the studio runs.
+        for document in self.engine.documents():
+            if document.path != path.resolve():
+                self.engine.close(document.path)
         self.engine.change(path, text, version)
         analysis = self.engine.analyse(path)
         assert analysis is not None  # just opened

@@ -11,7 +11,7 @@ from typing import Any
 from navlang.compile.path import CompiledPath
 from navlang.diagnostics import Diagnostic
 from navlang.lang.motion import MotionGraph
-from navlang.render.picture import _avoided, command_colours, commands
+from navlang.render.picture import avoided_rings, command_colours, commands
 from navlang.report import diagnostic_json
 from navlang.studio.mapdata import colour, plane_nodes, plane_of
 from navlang.workspace.engine import Analysis
@@ -99,7 +99,7 @@ def path_payload(analysis: Analysis, compiled: CompiledPath) -> dict[str, Any]:
     roadmap = analysis.world.roadmap
     # The rings `navlang render` draws around what the program avoids (its own helper, so
     # both pictures agree on which ring and how big).
-    rings = _avoided(world, roadmap, analysis.graph, plane_nodes(roadmap, world.up))
+    rings = avoided_rings(world, roadmap, analysis.graph, plane_nodes(roadmap, world.up))
     return {
         "avoided": [
             {

@@ -472,3 +472,15 @@ def test_a_world_whose_keyframes_are_panoramas(tmp_path: Path) -> None:
         status, reply = c.json("POST", "/api/landmarks", box)
         assert status == 200, reply
         assert reply["entry"]["camera"] is None and reply["entry"]["bbox"][0] == 972
+
+
+def test_the_engine_keeps_only_the_program_being_edited(client: Client) -> None:
+    """Switching programs closes the one left, so a long session does not pile them up."""
+    from navlang.studio.app import Studio
+
+    router = client.server.router
+    assert isinstance(router, Studio)
+    for name in ("mcs1.nav", "mcs2.nav", "mcs1.nav"):
+        body = {"path": name, "text": "start at door\n", "version": 1}
+        assert client.json("POST", "/api/analyse", body)[0] == 200
+        assert [d.path.name for d in router.engine.documents()] == [name]
