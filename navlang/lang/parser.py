@@ -85,6 +85,39 @@ def parse(source: SourceFile, *, max_depth: int = 200) -> Parsed:
         return _Builder(source, max_depth).build(tree)
 
 
+# The words before a landmark name at a statement's start (`visit` also takes `, name`s).
+_BEFORE_NAME = {("START", "AT"), ("STOP", "AT"), ("LEFT", "AT"), ("RIGHT", "AT"), ("GO", "TO")}
+_STATEMENT_BOUNDARY = _SEPARATORS | {"OPEN", "CLOSE"}
+
+
+def landmark_uses(source: SourceFile) -> list[Name]:
+    """The landmark names a program uses, found by its tokens alone: for a program that does
+    not parse, so that an editor still finds (and renames) the uses in its sound statements.
+    A name counts where it follows a command's words at a statement's start."""
+    tokens = list(lark_parser().lex(source.text))
+    types = [t.type for t in tokens]
+    found: list[Name] = []
+    for i in range(len(tokens)):
+        if i > 0 and types[i - 1] not in _STATEMENT_BOUNDARY:
+            continue
+        if tuple(types[i : i + 2]) in _BEFORE_NAME:
+            at = [i + 2]
+        elif types[i] == "AVOID":
+            at = [i + 1]
+        elif types[i] == "VISIT":
+            at = [i + 1]
+            while at[-1] + 2 < len(tokens) and types[at[-1] + 1] == "_COMMA":
+                at.append(at[-1] + 2)
+        else:
+            continue
+        found += [
+            Name(_name_text(tokens[j]), _token_span(source, tokens[j]))
+            for j in at
+            if j < len(tokens) and types[j] in _NAME_TERMINALS
+        ]
+    return found
+
+
 @contextmanager
 def without_gc() -> Iterator[None]:
     """The cyclic garbage collector paused. Parsing allocates several objects per token

@@ -8,7 +8,7 @@ from pathlib import Path
 
 from navlang.compile.path import CompiledPath, Segment
 from navlang.lang.ast import AvoidBlock, Loop, Name, Program, Statement, names, walk
-from navlang.lang.parser import parse
+from navlang.lang.parser import landmark_uses, parse
 from navlang.names import normal_name
 from navlang.source import SourceFile, Span
 
@@ -54,16 +54,12 @@ def segments_of(compiled: CompiledPath | None, statement: Statement) -> list[Seg
 
 def occurrences(programs: list[tuple[Path, str]], name: str) -> list[Occurrence]:
     """Every use of `name` (compared after NFC normalisation) in the given programs, in order.
-    A program with syntax errors has no tree and is left out."""
+    A program with syntax errors has no tree: its uses are found by its tokens."""
     wanted = normal_name(name)
     found: list[Occurrence] = []
     for path, text in programs:
-        program = parse(SourceFile(str(path), text)).program
-        if program is None:
-            continue
-        found += [
-            Occurrence(path, n.span)
-            for n in names(program.statements)
-            if normal_name(n.text) == wanted
-        ]
+        source = SourceFile(str(path), text)
+        program = parse(source).program
+        used = names(program.statements) if program is not None else landmark_uses(source)
+        found += [Occurrence(path, n.span) for n in used if normal_name(n.text) == wanted]
     return found

@@ -8,10 +8,11 @@ from hypothesis import strategies as st
 
 from navlang.diagnostics import DiagnosticError
 from navlang.lang.ast import KEYWORDS, Avoid, AvoidBlock, Command, Loop, Program, Statement
+from navlang.lang.ast import names as names_of
 from navlang.lang.formatter import format_program
 from navlang.lang.lower import lower
 from navlang.lang.motion import MotionGraph
-from navlang.lang.parser import parse
+from navlang.lang.parser import landmark_uses, parse
 from navlang.lang.pipeline import front_end
 from navlang.lang.reader import decode
 from navlang.source import SourceFile
@@ -169,3 +170,15 @@ def _execute(graph: MotionGraph) -> list[str]:
 def test_lowered_graph_runs_like_the_program(text: str) -> None:
     program = _parse(text)
     assert _execute(lower(program)) == _expand(program.statements)
+
+
+@FAST
+@given(statement_lists(), st.lists(names, max_size=3))
+def test_the_token_scan_finds_the_names_the_parser_finds(text: str, visited: list[str]) -> None:
+    """Editors find uses in a program that does not parse by its tokens; on one that does,
+    the scan and the tree agree, name for name and span for span."""
+    if visited:
+        text += "visit " + ", ".join(visited) + "\n"
+    source = SourceFile("p.nav", text)
+    tree = [(n.text, n.span) for n in names_of(_parse(text).statements)]
+    assert [(n.text, n.span) for n in landmark_uses(source)] == tree

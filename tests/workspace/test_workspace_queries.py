@@ -44,12 +44,14 @@ def test_uses_are_found_after_nfc_normalisation(tmp_path: Path) -> None:
     programs = [
         (tmp_path / "a.nav", 'go to "café"\ngo to "' + decomposed + '"\n'),
         (tmp_path / "b.nav", "go to gate\n"),
-        (tmp_path / "broken.nav", 'go to "café" <\n'),  # no tree: left out
+        (tmp_path / "broken.nav", 'go to "café" <\nloop 2 <\n  avoid "café"\n'),  # no tree
     ]
     found = occurrences(programs, "café")
     assert [(o.path.name, o.span.line, o.span.column) for o in found] == [
         ("a.nav", 1, 7),
         ("a.nav", 2, 7),
+        ("broken.nav", 1, 7),  # found by its tokens
+        ("broken.nav", 3, 9),
     ]
 
 
