@@ -4,57 +4,40 @@ and the motion-command graph. The analysis itself is the workspace engine's."""
 
 from __future__ import annotations
 
-import re
 from pathlib import Path
 from typing import Any
 
 from navlang.compile.path import CompiledPath
-from navlang.diagnostics import Diagnostic
 from navlang.lang.motion import MotionGraph
 from navlang.render.picture import avoided_rings, command_colours, commands
 from navlang.report import diagnostic_json
 from navlang.studio.mapdata import colour, plane_nodes, plane_of
 from navlang.workspace.engine import Analysis
+from navlang.workspace.fixes import Fix, fixes
 
-SUGGESTED = re.compile(r"`([^`]+)`")
+
+def diagnostics_payload(analysis: Analysis, folder: Path) -> list[dict[str, Any]]:
+    """Every diagnostic, those of the program itself marked `here` (others are about the
+    world's files) with the engine's quick fixes (navlang.workspace.fixes), files named
+    relative to the world's folder."""
+    out = []
+    for d in analysis.diagnostics:
+        item = _relative(diagnostic_json(d), folder)
+        item["here"] = d.path == str(analysis.path)
+        item["fixes"] = [_fix_json(f) for f in fixes(analysis, d)] if item["here"] else []
+        out.append(item)
+    return out
 
 
-def fixes(diagnostic: Diagnostic) -> list[dict[str, Any]]:
-    """Quick fixes: each did-you-mean name of the help, replacing the primary span."""
-    if diagnostic.primary is None or not (diagnostic.help or "").startswith("did you mean"):
-        return []
-    span = diagnostic.primary.span
+def _fix_json(fix: Fix) -> dict[str, Any]:
+    span = fix.span
     where = {
         "line": span.line,
         "column": span.column,
         "end_line": span.end_line,
         "end_column": span.end_column,
     }
-    return [
-        {"title": f"change to `{name}`", "text": name, "range": where}
-        for name in SUGGESTED.findall(diagnostic.help or "")
-    ]
-
-
-def _quoted(name: str) -> str:
-    from navlang.lang.ast import quote
-
-    return quote(name)
-
-
-def diagnostics_payload(
-    diagnostics: tuple[Diagnostic, ...], program: str, folder: Path
-) -> list[dict[str, Any]]:
-    """Every diagnostic, those of the program itself marked `here` (others are about the
-    world's files), files named relative to the world's folder; fixes replace the name with
-    its spelling in a program."""
-    out = []
-    for d in diagnostics:
-        item = _relative(diagnostic_json(d), folder)
-        item["here"] = d.path == program
-        item["fixes"] = [dict(f, text=_quoted(f["text"])) for f in fixes(d)] if item["here"] else []
-        out.append(item)
-    return out
+    return {"title": fix.title, "text": fix.text, "range": where}
 
 
 def _relative(item: dict[str, Any], folder: Path) -> dict[str, Any]:
@@ -152,11 +135,10 @@ def graph_payload(graph: MotionGraph) -> dict[str, Any]:
 
 
 def analysis_payload(analysis: Analysis, folder: Path) -> dict[str, Any]:
-    program = str(analysis.path)
     return {
         "version": analysis.version,
         "superseded": analysis.superseded,
-        "diagnostics": diagnostics_payload(analysis.diagnostics, program, folder),
+        "diagnostics": diagnostics_payload(analysis, folder),
         "errors": sum(1 for d in analysis.diagnostics if d.severity.value == "error"),
         "path": None if analysis.compiled is None else path_payload(analysis, analysis.compiled),
         "graph": None if analysis.graph is None else graph_payload(analysis.graph),

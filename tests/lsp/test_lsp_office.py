@@ -56,13 +56,15 @@ async def test_diagnostics_follow_the_text(client: LanguageClient) -> None:
     [related] = found.related_information
     assert related.location.uri == uri(OFFICE / "landmarks.yaml")
     assert related.location.range.start.line == LANDMARK_LINES["exit"]
+    actions = await quick_fixes(client, MCS2, found)
+    assert [a.title for a in actions] == ["change to `exit`"]
     # A compile error (Algorithm 2) once the front end is clean: turning where no exit is.
     turned = TEXT.replace("go to exit", "go to exit\nright at exit")
     replace_text(client, MCS2, turned, 3)
     codes = {d.code for d in await diagnostics_for(client, MCS2, 3)}
     assert codes & {"E503", "E504", "E505"}
-    actions = await quick_fixes(client, MCS2, found)
-    assert [a.title for a in actions] == ["change to `exit`"]
+    # The misspelling is gone: its diagnostic, still in the client's hands, has no fix.
+    assert await quick_fixes(client, MCS2, found) == []
 
 
 @pytest.mark.asyncio

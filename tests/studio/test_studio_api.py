@@ -484,3 +484,27 @@ def test_the_engine_keeps_only_the_program_being_edited(client: Client) -> None:
         body = {"path": name, "text": "start at door\n", "version": 1}
         assert client.json("POST", "/api/analyse", body)[0] == 200
         assert [d.path.name for d in router.engine.documents()] == [name]
+
+
+def test_the_studio_has_the_language_servers_quick_fixes(client: Client) -> None:
+    """One set of fixes (navlang.workspace.fixes) behind both faces."""
+    cases = [
+        (
+            "start at door\n  right at exit\n",
+            "E504",
+            "add `go to exit` before it",
+            "  go to exit\n",
+        ),
+        ("start at door\ngo to café\n", "E004", 'quote the name: "café"', '"café"'),
+    ]
+    for version, (text, code, title, new_text) in enumerate(cases, 10):
+        body = {"path": "mcs1.nav", "text": text, "version": version}
+        status, reply = client.json("POST", "/api/analyse", body)
+        assert status == 200, reply
+        [found] = [d for d in reply["diagnostics"] if d["code"] == code]
+        assert [(f["title"], f["text"]) for f in found["fixes"]] == [(title, new_text)]
+    go_first = {"line": 2, "column": 1, "end_line": 2, "end_column": 1}
+    body = {"path": "mcs1.nav", "text": cases[0][0], "version": 20}
+    shown = client.json("POST", "/api/analyse", body)[1]["diagnostics"]
+    [found] = [d for d in shown if d["code"] == "E504"]
+    assert found["fixes"][0]["range"] == go_first  # an insertion before the turn's line
