@@ -78,6 +78,7 @@ def sighting_json(s: Sighting) -> dict[str, Any]:
         "inliers": s.inliers,
         "ratio": s.ratio,
         "distance": s.distance,
+        "via": None if s.via is None else {"keyframe": s.via[0], "camera": s.via[1]},
     }
 
 
@@ -105,9 +106,15 @@ def _text(result: Result, names: list[str], spelled: dict[str, str]) -> str:
         for s in sightings:
             camera = "-" if s.camera is None else str(s.camera)
             bbox = ", ".join(str(v) for v in s.bbox)
+            via = (
+                ""
+                if s.via is None
+                else f"  (via keyframe {s.via[0]}"
+                + (")" if s.via[1] is None else f" camera {s.via[1]})")
+            )
             lines.append(
                 f"  keyframe {s.keyframe:<5} camera {camera:<2} bbox [{bbox}]  inliers "
-                f"{s.inliers:<4} ratio {s.ratio:.3f}  {s.distance:.2f} m from its node"
+                f"{s.inliers:<4} ratio {s.ratio:.3f}  {s.distance:.2f} m from its node{via}"
             )
     return "".join(line + "\n" for line in lines)
 

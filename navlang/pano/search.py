@@ -50,6 +50,9 @@ class Sighting:
     inliers: int
     ratio: float
     distance: float
+    # Found by the second round (expand.py): the (keyframe, camera) of the sighting whose box
+    # was the crop; None when the declared crop found it.
+    via: tuple[int, int | None] | None = None
 
 
 @dataclass
@@ -220,11 +223,17 @@ def _second_round(
                     continue
                 match = find(crop, features)
                 if match is not None:
-                    found[name].append(_sighting(world, name, image, match, position))
+                    via = (seed.keyframe, seed.camera)
+                    found[name].append(_sighting(world, name, image, match, position, via))
 
 
 def _sighting(
-    world: World, name: str, image: KeyframeImage, match: Match, position: dict[int, np.ndarray]
+    world: World,
+    name: str,
+    image: KeyframeImage,
+    match: Match,
+    position: dict[int, np.ndarray],
+    via: tuple[int, int | None] | None = None,
 ) -> Sighting:
     node = world.landmarks[name].node
     distance = float(np.linalg.norm(position[image.keyframe] - position[node]))
@@ -235,6 +244,7 @@ def _sighting(
         match.inliers,
         match.ratio,
         round(distance, 2) + 0.0,
+        via,
     )
 
 

@@ -86,6 +86,9 @@ def test_a_view_too_oblique_for_the_crop_is_found_through_a_nearer_sighting(
     assert sorted(found) == [(0, 0), (1, 0), (2, 0)]
     for keyframe, homography in PLACED.items():
         assert overlap(found[(keyframe, 0)], true_box(homography)) >= 0.8
+    loaded = load_world_file(world / "world.toml")
+    result = search(loaded, ["poster"], {}, None).sightings["poster"]
+    assert [s.via for s in result] == [None, None, (1, 0)]  # the far view through keyframe 1
     monkeypatch.setattr(expand, "SEEDS", 0)
     assert sorted(sightings(world)) == [(0, 0), (1, 0)], "the first round alone misses it"
 
@@ -139,3 +142,19 @@ def test_no_seed_next_to_the_declaration_and_ties_go_to_more_inliers() -> None:
     tied = [candidate(2, inliers=20), Candidate(2, 1, (10, 10, 50, 50), 40)]
     sizes = {**SIZES, (2, 1): (640, 400)}
     assert choose_seeds(tied, 0, POSITION, sizes)[0].camera == 1
+
+
+def test_the_command_says_which_sighting_found_one(
+    world: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import json
+
+    from navlang import cli
+
+    monkeypatch.chdir(world)
+    monkeypatch.setenv("NAVLANG_CACHE_DIR", "")
+    assert cli.main(["landmark", "find", "poster", "--format", "json"]) == 0
+    [entry] = json.loads(capsys.readouterr().out)
+    assert [s["via"] for s in entry["sightings"]] == [None, None, {"keyframe": 1, "camera": 0}]
+    assert cli.main(["landmark", "find", "poster"]) == 0
+    assert capsys.readouterr().out.count("(via keyframe 1 camera 0)") == 1
