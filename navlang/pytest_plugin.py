@@ -172,12 +172,13 @@ class NavItem(pytest.Item):
 
             from navlang.report import render
 
-            # A path file holds no warnings; pytest's summary shows them at the program's line,
-            # and `-W error` fails on them.
+            # A path file holds no warnings; pytest's summary shows them where they point (the
+            # program's line, or a world file's), and `-W error` fails on them.
             for found in result.warnings:
-                line = found.primary.span.line if found.primary else 1
+                at = found.primary.span if found.primary else None
+                file, line = (at.file, at.line) if at else (found.file or str(self.path), 1)
                 text = render([found], "text").rstrip()
-                warnings.warn_explicit(NavlangWarning(text), NavlangWarning, str(self.path), line)
+                warnings.warn_explicit(NavlangWarning(text), NavlangWarning, file, line)
         status = result.verdict.status
         if result.blessed or status is Status.PASSED:
             return
