@@ -23,8 +23,7 @@ from navlang.files import ReadError, WriteError, read_regular, write_atomic
 
 DEFAULT_MAX_MB = 1024
 SUFFIX = ".bin"
-# Entries of earlier navlang versions: never read again, so they count towards the bound and,
-# being the least recently used, go first.
+# Entries of earlier navlang versions: never read again, so every eviction removes them.
 OLD_SUFFIXES = (".npz",)
 # An entry is a few arrays per node and edge; past this it cannot be one of ours.
 ENTRY_LIMIT = 2**31
@@ -90,6 +89,10 @@ def evict(folder: Path, max_bytes: int, keep: Path | None = None) -> None:
         return
     for path in names:
         if not _is_entry(path.name) or path == keep:
+            continue
+        if path.name.endswith(OLD_SUFFIXES):
+            with contextlib.suppress(OSError):
+                path.unlink()
             continue
         try:
             info = path.stat()

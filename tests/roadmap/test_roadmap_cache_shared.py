@@ -48,12 +48,14 @@ def test_a_hit_is_a_use(tmp_path: Path) -> None:
     assert entry.stat().st_mtime > 1e9
 
 
-def test_the_bound_holds_after_a_store_and_old_entries_go_first(tmp_path: Path) -> None:
+def test_the_bound_holds_after_a_store_and_old_entries_go(tmp_path: Path) -> None:
     cache = CacheFolder(tmp_path / "cache", max_bytes=1024 * 1024)
     cache.folder.mkdir()
-    stale = cache.folder / "roadmap-old.npz"
+    stale = cache.folder / "roadmap-old.bin"
     stale.write_bytes(b"x" * (1024 * 1024))
     os.utime(stale, (0, 0))
+    # An entry of an earlier version goes whatever the room: it is never read again.
+    (cache.folder / "roadmap-earlier.npz").write_bytes(b"x")
     world = load_world_file(make_world(tmp_path / "w"))
     cached_roadmap(world, cache)
     assert [p.name for p in entries(cache.folder)] == [f"roadmap-{cache_key(world)}.bin"]
