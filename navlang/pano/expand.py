@@ -46,6 +46,8 @@ def choose_seeds(
     """Up to SEEDS sightings to search from: each the sound one whose keypose is furthest from
     the declared keyframe's and the seeds chosen before it (more inliers, then the lower
     keyframe and camera, break ties)."""
+    if declared not in position:  # a keyframe the pose graph lacks: nowhere to measure from
+        return []
     sound = [c for c in found if c.inliers >= SEED_INLIERS and _inside(c, sizes)]
     chosen: list[Candidate] = []
     origins = [position[declared]]
@@ -71,14 +73,30 @@ def _inside(found: Candidate, sizes: dict[tuple[int, int | None], tuple[int, int
     return x > 0 and y > 0 and x + w < width and y + h < height
 
 
-def restrict(features: Features, colours: np.ndarray) -> Features:
-    """Only the keypoints whose colour bin is one of `colours`: all that a crop of those
-    colours can match (recognise.find looks at no other), so a search from seeds gives what
-    it would on the whole image while the first round keeps a fraction of each image."""
+@dataclass(frozen=True)
+class Kept:
+    """An image's features kept for the second round: only the keypoints whose colour bin a
+    crop of the landmarks' colours can match (recognise.find looks at no other), so a search
+    from seeds gives what it would on the whole image; descriptors as bytes (SIFT's are whole
+    numbers 0 … 255), a quarter of their size in float32."""
+
+    points: np.ndarray
+    descriptors: np.ndarray  # uint8
+    colours: np.ndarray
+    colour_map: np.ndarray
+    size: tuple[int, int]
+
+    def features(self) -> Features:
+        descriptors = self.descriptors.astype(np.float32)
+        return Features(self.points, descriptors, self.colours, self.colour_map, self.size)
+
+
+def restrict(features: Features, colours: np.ndarray) -> Kept:
+    """The part of an image's features that crops of `colours` can match."""
     keep = np.isin(features.colours, colours)
-    return Features(
+    return Kept(
         features.points[keep],
-        features.descriptors[keep],
+        features.descriptors[keep].astype(np.uint8),
         features.colours[keep],
         features.colour_map,
         features.size,

@@ -16,9 +16,8 @@ import numpy as np
 from navlang.diagnostics import Diagnostic, DiagnosticError, warning
 from navlang.pano import boxes
 from navlang.pano import images as img
-from navlang.pano.expand import Candidate, choose_seeds, restrict
+from navlang.pano.expand import Candidate, Kept, choose_seeds, restrict
 from navlang.pano.feature_cache import FeatureCache
-from navlang.pano.features import Features
 from navlang.pano.image_features import KeyframeImage, features_in_order, pixels
 from navlang.pano.keyframe import world_rig
 from navlang.pano.recognise import (
@@ -117,7 +116,7 @@ class _Searched:
     crop may be in but was not found in, with only their keypoints of the crops' colours."""
 
     sizes: dict[tuple[int, int | None], tuple[int, int]] = field(default_factory=dict)
-    unfound: list[tuple[KeyframeImage, Features, frozenset[str]]] = field(default_factory=list)
+    unfound: list[tuple[KeyframeImage, Kept, frozenset[str]]] = field(default_factory=list)
 
 
 def search(
@@ -203,7 +202,8 @@ def _second_round(
     position: dict[int, np.ndarray],
 ) -> None:
     """The crops of each landmark's seeds (expand.py) in the images the first round may have
-    missed it in."""
+    missed it in: per image, each seed in turn until one finds it."""
+    seeds: dict[str, list[tuple[Candidate, Crop]]] = {}
     for name, declared in crops.items():
         mark = world.landmarks[name]
         assert mark.keyframe is not None  # it has a crop
@@ -215,16 +215,20 @@ def _second_round(
                 result.diagnostics.extend(exc.diagnostics)
                 continue
             crop = sighting_crop(pixels, declared)
-            if not crop.textured:
-                continue
-            done = {(s.keyframe, s.camera) for s in found[name]}
-            for image, features, unfound in searched.unfound:
-                if name not in unfound or (image.keyframe, image.camera) in done:
-                    continue
+            if crop.textured:
+                seeds.setdefault(name, []).append((seed, crop))
+    for image, kept, unfound in searched.unfound:
+        wanted = [name for name in seeds if name in unfound]
+        if not wanted:
+            continue
+        features = kept.features()
+        for name in wanted:
+            for seed, crop in seeds[name]:
                 match = find(crop, features)
                 if match is not None:
                     via = (seed.keyframe, seed.camera)
                     found[name].append(_sighting(world, name, image, match, position, via))
+                    break
 
 
 def _sighting(

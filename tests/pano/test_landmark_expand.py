@@ -108,8 +108,8 @@ def test_a_search_from_a_seed_sees_the_same_in_the_restricted_features() -> None
     far[:100, 480:630, 1:] = 0
     whole = describe(far, IMAGE_SCALE, IMAGE_FEATURES)
     part = restrict(whole, declared.near)
-    assert len(part) < len(whole)
-    assert find(seed, part) == find(seed, whole) is not None
+    assert part.points.shape[0] < len(whole) and part.descriptors.dtype == np.uint8
+    assert find(seed, part.features()) == find(seed, whole) is not None
 
 
 POSITION = {k: np.array([float(k), 0.0, 0.0]) for k in range(8)}
