@@ -86,6 +86,8 @@ class GoldenCompiler:
             world = _relative(analysis.world.path, program.parent)
             text = write_json(analysis.compiled, WriteContext(program.name, world))
             warned = [d for d in analysis.diagnostics if d.severity is Severity.WARNING]
+            if not warned:  # most programs: nothing to rename on a fleet's hot path
+                return Outcome(path_file, text)
             # Named as the run names the program, and the world's files from the current folder.
             shown, _ = _relocated(
                 warned, program, str(resolved), source, program.as_posix(), Path.cwd()
