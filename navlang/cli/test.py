@@ -81,6 +81,7 @@ def run(args: argparse.Namespace) -> int:
     programs = _my_share(args.shard, [program for program, _, _ in found], compiler.world_of)
     out = human_stream(args)  # stderr when the diagnostics document holds stdout
     problems: list[Diagnostic] = []
+    shown: set[Diagnostic] = set()
     cases: list[Case] = []
     counts = {"passed": 0, "failed": 0, "missing": 0, "blessed": 0}
     for program in programs:
@@ -90,7 +91,10 @@ def run(args: argparse.Namespace) -> int:
             problems.append(problem)
         # A path file holds no warnings: shown here (once each: a world's own warning would
         # otherwise come with every program of it), so a passing test does not hide them.
-        problems.extend(w for w in result.warnings if w not in problems)
+        for warned in result.warnings:
+            if warned not in shown:
+                shown.add(warned)
+                problems.append(warned)
         cases.append(_junit_case(result, problem))
     if args.junit_xml:
         from navlang.goldens.junit import junit_xml
