@@ -198,23 +198,21 @@ class _Reader:
         return _mark_span(self.source, line0, col0, len(str(key)))
 
     def _value_span(self, mapping: Any, key: Any) -> Span:
-        line0, col0 = mapping.lc.value(key)
-        text = self.source.line_text(line0 + 1)[col0:]
-        cut = text.find(" #")
-        value = (text[:cut] if cut >= 0 else text).rstrip()
-        return _mark_span(self.source, line0, col0, len(value))
+        return self._rest_of_line(*mapping.lc.value(key))
 
     def _item_span(self, items: Any, index: int | None) -> Span | None:
         """The text of one item of a list on its line (a flow mapping), when known."""
         where = getattr(items, "lc", None)
         if index is None or where is None:
             return None
-        line0, col0 = where.item(index)
+        return self._rest_of_line(*where.item(index))
+
+    def _rest_of_line(self, line0: int, col0: int) -> Span:
+        """From a 0-based position to its line's end, without a trailing comment."""
         text = self.source.line_text(line0 + 1)[col0:]
         cut = text.find(" #")
-        return _mark_span(
-            self.source, line0, col0, len((text[:cut] if cut >= 0 else text).rstrip())
-        )
+        value = (text[:cut] if cut >= 0 else text).rstrip()
+        return _mark_span(self.source, line0, col0, len(value))
 
     def _whole(self) -> Span:
         return Span.whole_line(self.source.name, 1, len(self.source.line_text(1)))
