@@ -6,14 +6,18 @@
 The worlds are generated into a temporary folder (benchmarks/worlds.py, seeds 0..7), each with
 an even share of the programs (bench_compile's generator: three searches, a plain and a scoped
 avoid), and `navlang test --bless` writes their expected files. Then, every run a fresh
-`python -m pytest --navlang` process (wall time, median of --repeat):
+`python -m pytest --navlang` process (wall time):
   * `-n 0` (serial) against `-n 2 --dist loadgroup` (pytest-xdist): >= 1.7x faster;
   * `--navlang-shard K/4` for K = 1..4, one after another: each <= 35 % of the serial time;
   * the world-loading part (`load_world` + the roadmap, every world, in this process) with an
     empty cache folder against the same folder filled by that run: >= 3x faster warm; the
     whole `pytest --navlang --navlang-cache-dir` run cold and warm is reported too.
 Every process finds navlang's bytecode cached (a folder in the temporary one, filled by the
-blessing and one collecting run), as any installed navlang has it. Two cores are assumed (the
+blessing and one collecting run), as any installed navlang has it. The serial, parallel,
+sharded and "halves" runs alternate in --repeat rounds (3) and each is judged on its median, so a
+slow minute of the machine does not land on one side of a ratio. "Halves" starts two
+`--navlang-shard K/2` processes at once: the best any engine on two processes could do, shown
+beside the xdist row. Two cores are assumed (the
 targets are set for them); the machine's load average is printed with
 the table, since other work on the machine distorts every ratio. Exit 1 when a judged target
 fails.
@@ -85,25 +89,55 @@ def _env() -> dict[str, str]:
     }
 
 
-def pytest_seconds(root: Path, *args: str) -> float:
-    """Wall time of one `python -m pytest --navlang ARGS fleet` process, which must pass."""
+def _pytest_command(*args: str) -> list[str]:
     # Only the plugins the run uses: the development environment's others (hypothesis, the
     # language server's test client) would add their start-up to every process, which a CI
     # job of a project using navlang does not pay.
     plugins = ["-p", "navlang.pytest_plugin", "-p", "xdist.plugin", "-p", "no:cacheprovider"]
-    command = [sys.executable, "-m", "pytest", "-q", *plugins, "--navlang"]
+    return [sys.executable, "-m", "pytest", "-q", *plugins, "--navlang", *args, "fleet"]
+
+
+def pytest_seconds(root: Path, *runs: tuple[str, ...]) -> float:
+    """Wall time of `python -m pytest --navlang ARGS fleet` processes started together, one
+    per ARGS in `runs`, until the last one ends; each must pass."""
     start = time.perf_counter()
-    done = subprocess.run(
-        [*command, *args, "fleet"], cwd=root, capture_output=True, text=True, env=_env()
-    )
+    started = [
+        (
+            args,
+            subprocess.Popen(
+                _pytest_command(*args),
+                cwd=root,
+                stdout=subprocess.PIPE,
+                stderr=subprocess.STDOUT,
+                text=True,
+                env=_env(),
+            ),
+        )
+        for args in runs
+    ]
+    outputs = [(args, process.communicate()[0], process.returncode) for args, process in started]
     elapsed = time.perf_counter() - start
-    if done.returncode != 0:
-        raise SystemExit(f"pytest {' '.join(args)} failed:\n{done.stdout[-3000:]}{done.stderr}")
+    for args, output, code in outputs:
+        if code != 0:
+            raise SystemExit(f"pytest {' '.join(args)} failed:\n{output[-3000:]}")
     return elapsed
 
 
 def median(run: Callable[[], float], repeat: int) -> float:
     return statistics.median(run() for _ in range(repeat))
+
+
+def alternating(
+    root: Path, rounds: int, runs: dict[str, list[tuple[str, ...]]]
+) -> dict[str, float]:
+    """The median wall time of each named set of processes (`pytest_seconds`), measured in
+    `rounds` rounds that take every set once in turn: the machine's drift over minutes then
+    moves every set alike instead of whichever happened to run in a slow minute."""
+    seconds: dict[str, list[float]] = {name: [] for name in runs}
+    for _ in range(rounds):
+        for name, processes in runs.items():
+            seconds[name].append(pytest_seconds(root, *processes))
+    return {name: statistics.median(values) for name, values in seconds.items()}
 
 
 def loading_seconds(fleet: Path, cache: CacheFolder) -> float:
@@ -133,21 +167,22 @@ def main() -> int:
     parser.add_argument("--worlds", type=int, default=8)
     parser.add_argument("--nodes", type=float, default=1e4)
     parser.add_argument("--programs", type=int, default=400)
-    parser.add_argument("--repeat", type=int, default=1)
+    parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--smoke", action="store_true", help="a small fleet, nothing judged")
     args = parser.parse_args()
     if args.smoke:
-        args.worlds, args.nodes, args.programs = 2, 1e3, 16
+        args.worlds, args.nodes, args.programs, args.repeat = 2, 1e3, 16, 1
     judged = not args.smoke
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
         _PYCACHE.append(str(root / "pycache"))
         fleet = make_fleet(root, args.worlds, int(args.nodes), args.programs)
         # Blessing compiled the compiler's modules; one collecting run adds the plugin's.
-        pytest_seconds(root, "--collect-only")
+        pytest_seconds(root, ("--collect-only",))
         print(
             f"{args.programs} programs over {args.worlds} worlds of {int(args.nodes)} nodes; "
-            f"{os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f} at the start"
+            f"{os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f} at the start; "
+            f"medians of {args.repeat} alternating rounds"
         )
         print(f"{'measurement':<46} {'ours':>11} {'baseline':>11} {'speed-up':>8}  target")
         lines: list[str] = []
@@ -156,19 +191,29 @@ def main() -> int:
             lines.append(line)
             print(line, flush=True)
 
-        serial = median(lambda: pytest_seconds(root, "-n", "0"), args.repeat)
-        parallel = median(
-            lambda: pytest_seconds(root, "-n", "2", "--dist", "loadgroup"), args.repeat
+        shards: dict[str, list[tuple[str, ...]]] = {
+            f"shard {k}/4": [("--navlang-shard", f"{k}/4")] for k in range(1, 5)
+        }
+        times = alternating(
+            root,
+            args.repeat,
+            {
+                "serial": [("-n", "0")],
+                "parallel": [("-n", "2", "--dist", "loadgroup")],
+                # No engine on two processes can beat two independent halves started at once:
+                # each pays one start-up and half the work, with no controller and no scheduler.
+                "halves": [("--navlang-shard", "1/2"), ("--navlang-shard", "2/2")],
+                **shards,
+            },
         )
+        serial, parallel = times["serial"], times["parallel"]
         ok = parallel * 1.7 <= serial if judged else None
         show(row("pytest -n 2 --dist loadgroup vs -n 0", parallel, serial, ">= 1.7x", ok))
-        for k in range(1, 5):
-            seconds = median(
-                lambda k=k: pytest_seconds(root, "--navlang-shard", f"{k}/4"), args.repeat
-            )
-            ok = seconds <= 0.35 * serial if judged else None
-            shard = row(f"shard {k}/4 vs the serial run", seconds, serial, "<= 35 %", ok)
-            show(f"{shard}  ({seconds / serial:.0%})")
+        show(row("two --navlang-shard K/2 at once vs -n 0", times["halves"], serial, "", None))
+        for name in shards:
+            ok = times[name] <= 0.35 * serial if judged else None
+            shard = row(f"{name} vs the serial run", times[name], serial, "<= 35 %", ok)
+            show(f"{shard}  ({times[name] / serial:.0%})")
         cache = CacheFolder(root / "cache")
         cold = loading_seconds(fleet, cache)
         warm = median(lambda: loading_seconds(fleet, cache), max(args.repeat, 3))
@@ -176,8 +221,8 @@ def main() -> int:
         show(row("world loading: warm cache vs cold", warm, cold, ">= 3x", ok))
         shutil.rmtree(cache.folder)
         flag = f"--navlang-cache-dir={cache.folder}"
-        run_cold = pytest_seconds(root, flag)
-        run_warm = median(lambda: pytest_seconds(root, flag), args.repeat)
+        run_cold = pytest_seconds(root, (flag,))
+        run_warm = median(lambda: pytest_seconds(root, (flag,)), args.repeat)
         show(row("pytest --navlang-cache-dir: warm vs cold", run_warm, run_cold, "", None))
     print(f"load average {os.getloadavg()[0]:.2f} at the end")
     failed = any(line.endswith("FAIL") or " FAIL " in line for line in lines)

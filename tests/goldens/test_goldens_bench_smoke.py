@@ -22,6 +22,7 @@ def test_smoke_run_prints_every_row() -> None:
     assert "16 programs over 2 worlds of 1000 nodes" in done.stdout
     for row in (
         "pytest -n 2 --dist loadgroup vs -n 0",
+        "two --navlang-shard K/2 at once vs -n 0",
         "shard 1/4 vs the serial run",
         "shard 4/4 vs the serial run",
         "world loading: warm cache vs cold",
