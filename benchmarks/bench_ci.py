@@ -17,7 +17,8 @@ blessing and one collecting run), as any installed navlang has it. The serial, p
 sharded and "halves" runs alternate in --repeat rounds (3) and each is judged on its median, so a
 slow minute of the machine does not land on one side of a ratio. "Halves" starts two
 `--navlang-shard K/2` processes at once: the best any engine on two processes could do, shown
-beside the xdist row. Two cores are assumed (the
+beside the xdist row; "empty items" times as many empty test functions, grouped as the programs
+are, with `-n 0` and `-n 2`: what pytest-xdist costs by itself. Two cores are assumed (the
 targets are set for them); the machine's load average is printed with
 the table, since other work on the machine distorts every ratio. Exit 1 when a judged target
 fails.
@@ -89,16 +90,33 @@ def _env() -> dict[str, str]:
     }
 
 
+def make_empty(root: Path, worlds: int, programs: int) -> Path:
+    """`root/empty/`: as many empty test functions as the fleet has programs, grouped alike (one
+    `xdist_group` per world), so that timing them shows what pytest and xdist cost alone."""
+    folder = root / "empty"
+    folder.mkdir()
+    for i in range(worlds):
+        share = programs // worlds + (1 if i < programs % worlds else 0)
+        (folder / f"test_world{i}.py").write_text(
+            "import pytest\n\n"
+            f"pytestmark = pytest.mark.xdist_group('world{i}')\n\n\n"
+            f"@pytest.mark.parametrize('n', range({share}))\n"
+            "def test_nothing(n):\n    pass\n",
+            encoding="utf-8",
+        )
+    return folder
+
+
 def _pytest_command(*args: str) -> list[str]:
     # Only the plugins the run uses: the development environment's others (hypothesis, the
     # language server's test client) would add their start-up to every process, which a CI
     # job of a project using navlang does not pay.
     plugins = ["-p", "navlang.pytest_plugin", "-p", "xdist.plugin", "-p", "no:cacheprovider"]
-    return [sys.executable, "-m", "pytest", "-q", *plugins, "--navlang", *args, "fleet"]
+    return [sys.executable, "-m", "pytest", "-q", *plugins, "--navlang", *args]
 
 
 def pytest_seconds(root: Path, *runs: tuple[str, ...]) -> float:
-    """Wall time of `python -m pytest --navlang ARGS fleet` processes started together, one
+    """Wall time of `python -m pytest --navlang ARGS` processes started together, one
     per ARGS in `runs`, until the last one ends; each must pass."""
     start = time.perf_counter()
     started = [
@@ -178,7 +196,8 @@ def main() -> int:
         _PYCACHE.append(str(root / "pycache"))
         fleet = make_fleet(root, args.worlds, int(args.nodes), args.programs)
         # Blessing compiled the compiler's modules; one collecting run adds the plugin's.
-        pytest_seconds(root, ("--collect-only",))
+        make_empty(root, args.worlds, args.programs)
+        pytest_seconds(root, ("--collect-only", "fleet"))
         print(
             f"{args.programs} programs over {args.worlds} worlds of {int(args.nodes)} nodes; "
             f"{os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f} at the start; "
@@ -192,17 +211,23 @@ def main() -> int:
             print(line, flush=True)
 
         shards: dict[str, list[tuple[str, ...]]] = {
-            f"shard {k}/4": [("--navlang-shard", f"{k}/4")] for k in range(1, 5)
+            f"shard {k}/4": [("--navlang-shard", f"{k}/4", "fleet")] for k in range(1, 5)
         }
         times = alternating(
             root,
             args.repeat,
             {
-                "serial": [("-n", "0")],
-                "parallel": [("-n", "2", "--dist", "loadgroup")],
+                "serial": [("-n", "0", "fleet")],
+                "parallel": [("-n", "2", "--dist", "loadgroup", "fleet")],
                 # No engine on two processes can beat two independent halves started at once:
                 # each pays one start-up and half the work, with no controller and no scheduler.
-                "halves": [("--navlang-shard", "1/2"), ("--navlang-shard", "2/2")],
+                "halves": [
+                    ("--navlang-shard", "1/2", "fleet"),
+                    ("--navlang-shard", "2/2", "fleet"),
+                ],
+                # What pytest-xdist itself adds, with nothing to compile.
+                "empty serial": [("-n", "0", "empty")],
+                "empty parallel": [("-n", "2", "--dist", "loadgroup", "empty")],
                 **shards,
             },
         )
@@ -210,6 +235,9 @@ def main() -> int:
         ok = parallel * 1.7 <= serial if judged else None
         show(row("pytest -n 2 --dist loadgroup vs -n 0", parallel, serial, ">= 1.7x", ok))
         show(row("two --navlang-shard K/2 at once vs -n 0", times["halves"], serial, "", None))
+        empty, empty_parallel = times["empty serial"], times["empty parallel"]
+        extra = f"  (+{empty_parallel - empty:.2f} s)"
+        show(row("empty items: -n 2 vs -n 0", empty_parallel, empty, "", None) + extra)
         for name in shards:
             ok = times[name] <= 0.35 * serial if judged else None
             shard = row(f"{name} vs the serial run", times[name], serial, "<= 35 %", ok)
@@ -221,8 +249,8 @@ def main() -> int:
         show(row("world loading: warm cache vs cold", warm, cold, ">= 3x", ok))
         shutil.rmtree(cache.folder)
         flag = f"--navlang-cache-dir={cache.folder}"
-        run_cold = pytest_seconds(root, (flag,))
-        run_warm = median(lambda: pytest_seconds(root, (flag,)), args.repeat)
+        run_cold = pytest_seconds(root, (flag, "fleet"))
+        run_warm = median(lambda: pytest_seconds(root, (flag, "fleet")), args.repeat)
         show(row("pytest --navlang-cache-dir: warm vs cold", run_warm, run_cold, "", None))
     print(f"load average {os.getloadavg()[0]:.2f} at the end")
     failed = any(line.endswith("FAIL") or " FAIL " in line for line in lines)

@@ -23,6 +23,7 @@ def test_smoke_run_prints_every_row() -> None:
     for row in (
         "pytest -n 2 --dist loadgroup vs -n 0",
         "two --navlang-shard K/2 at once vs -n 0",
+        "empty items: -n 2 vs -n 0",
         "shard 1/4 vs the serial run",
         "shard 4/4 vs the serial run",
         "world loading: warm cache vs cold",
