@@ -8,7 +8,7 @@ an even share of the programs (bench_compile's generator: three searches, a plai
 avoid), and `navlang test --bless` writes their expected files. Then, every run a fresh
 `python -m pytest --navlang` process (wall time):
   * `-n 0` (serial) against `-n 2 --dist loadgroup` (pytest-xdist): >= 1.7x faster;
-  * `--navlang-shard K/4` for K = 1..4, one after another: each <= 35 % of the serial time;
+  * `--navlang-shard K/4` for K = 1..4, each alone: each <= 35 % of the serial time;
   * the world-loading part (`load_world` + the roadmap, every world, in this process) with an
     empty cache folder against the same folder filled by that run: >= 3x faster warm; the
     whole `pytest --navlang --navlang-cache-dir` run cold and warm is reported too.
