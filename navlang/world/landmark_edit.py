@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING
 
 from ruamel.yaml import YAML
 from ruamel.yaml.comments import CommentedMap, CommentedSeq
-from ruamel.yaml.error import MarkedYAMLError
+from ruamel.yaml.error import YAMLError
 from ruamel.yaml.tokens import CommentToken
 
 from navlang.diagnostics import DiagnosticError, error, suggestion_help
@@ -19,7 +19,7 @@ from navlang.names import normal_name
 from navlang.source import Span
 from navlang.world.files import read_text
 from navlang.world.settings import WorldConfig
-from navlang.world.yaml_bounds import bounded_yaml
+from navlang.world.yaml_bounds import bounded_yaml, yaml_problem
 
 if TYPE_CHECKING:
     from navlang.world.model import World
@@ -150,14 +150,13 @@ def _load(text: str, display: str) -> tuple[YAML, object]:
     yaml = _yaml()
     try:
         return yaml, yaml.load(text)
-    except MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        reason = exc.problem or exc.context or "invalid YAML"
+    except YAMLError as exc:
+        found = yaml_problem(exc, text)
         raise _cannot(
             display,
             text,
-            f"the landmark file is not valid YAML: {reason}",
-            mark.line + 1 if mark else None,
+            f"the landmark file is not valid YAML: {found.problem}",
+            found.line + 1 if found.line is not None else None,
         ) from None
 
 

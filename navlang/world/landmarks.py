@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from ruamel.yaml import YAML
-from ruamel.yaml.error import MarkedYAMLError, YAMLError
+from ruamel.yaml.error import YAMLError
 from ruamel.yaml.nodes import MappingNode, Node, SequenceNode
 
 from navlang.diagnostics import DiagnosticError, Label, Sink, error, suggestion_help
@@ -23,7 +23,7 @@ from navlang.source import SourceFile, Span
 from navlang.textlimits import quoted
 from navlang.world.files import display_name, read_text
 from navlang.world.seen_from import SeenFrom, bad_item, check_seen_from
-from navlang.world.yaml_bounds import bounded_yaml
+from navlang.world.yaml_bounds import YamlProblem, bounded_yaml, yaml_problem
 
 ENTRY_KEYS = ("keyframe", "node", "label", "camera", "bbox", "thumbnail", "seen_from")
 TOP_KEYS = ("landmarks",)
@@ -93,12 +93,8 @@ def parse_landmark_file(path: Path, display: str, text: str) -> LandmarkFile:
         sink.raise_if_errors()
         # built from the same node tree: one parse, and the round-trip data of `yaml.load`
         document = yaml.constructor.construct_document(tree) if tree is not None else None
-    except MarkedYAMLError as exc:
-        raise DiagnosticError([_yaml_error(source, exc)]) from None
     except YAMLError as exc:
-        raise DiagnosticError(
-            [error("E330", f"landmark file is not valid YAML: {exc}", file=display)]
-        ) from None
+        raise DiagnosticError([_yaml_error(source, yaml_problem(exc, source.text))]) from None
     entries = _Reader(source).read(document)
     return LandmarkFile(
         path=path,
@@ -109,13 +105,11 @@ def parse_landmark_file(path: Path, display: str, text: str) -> LandmarkFile:
     )
 
 
-def _yaml_error(source: SourceFile, exc: MarkedYAMLError) -> Any:
-    mark = exc.problem_mark or exc.context_mark
-    problem = (exc.problem or exc.context or "cannot parse").strip()
-    message = f"landmark file is not valid YAML: {problem}"
-    if mark is None:
+def _yaml_error(source: SourceFile, found: YamlProblem) -> Any:
+    message = f"landmark file is not valid YAML: {found.problem}"
+    if found.line is None:
         return error("E330", message, file=source.name)
-    return error("E330", message, _mark_span(source, mark.line, mark.column, 1))
+    return error("E330", message, _mark_span(source, found.line, found.column, 1))
 
 
 def _mark_span(source: SourceFile, line0: int, column0: int, length: int) -> Span:

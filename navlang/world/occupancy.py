@@ -86,23 +86,20 @@ class _YamlReader:
             self.sink.add(error("E322", message, span, label))
 
     def settings(self) -> dict[str, Any]:
-        from ruamel.yaml.error import MarkedYAMLError, YAMLError
+        from ruamel.yaml.error import YAMLError
 
         from navlang.world.landmarks import round_trip_yaml
+        from navlang.world.yaml_bounds import yaml_problem
 
         try:
             self.document = round_trip_yaml().load(self.source.text)
-        except MarkedYAMLError as exc:
-            mark = exc.problem_mark or exc.context_mark
-            problem = (exc.problem or exc.context or "cannot parse").strip()
-            message = f"map YAML is not valid: {problem}"
-            if mark is None:
-                raise DiagnosticError([error("E320", message, file=self.source.name)]) from None
-            span = _line_span(self.source, mark.line + 1, mark.column, 1)
-            raise DiagnosticError([error("E320", message, span)]) from None
         except YAMLError as exc:
-            message = f"map YAML is not valid: {exc}"
-            raise DiagnosticError([error("E320", message, file=self.source.name)]) from None
+            found = yaml_problem(exc, self.source.text)
+            message = f"map YAML is not valid: {found.problem}"
+            if found.line is None:
+                raise DiagnosticError([error("E320", message, file=self.source.name)]) from None
+            span = _line_span(self.source, found.line + 1, found.column, 1)
+            raise DiagnosticError([error("E320", message, span)]) from None
         doc = self.document
         if not isinstance(doc, dict):
             raise DiagnosticError(

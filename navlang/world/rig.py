@@ -13,14 +13,14 @@ from typing import Any
 
 import numpy as np
 from ruamel.yaml.comments import CommentedMap, CommentedSeq
-from ruamel.yaml.error import MarkedYAMLError
+from ruamel.yaml.error import YAMLError
 
 from navlang.diagnostics import Diagnostic, DiagnosticError, error, suggestion_help
 from navlang.source import Span
 from navlang.textlimits import quoted
 from navlang.world.files import display_name, read_text
 from navlang.world.model import Camera, Rig
-from navlang.world.yaml_bounds import bounded_yaml
+from navlang.world.yaml_bounds import bounded_yaml, yaml_problem
 
 CAMERA_KEYS = ("name", "width", "height", "K", "dist", "R", "t")
 TOP_KEYS = ("cameras", "sphere_radius")
@@ -188,10 +188,10 @@ def parse_rig(text: str, display: str, source: Path) -> Rig:
     check = _Checker(display, text)
     try:
         data = bounded_yaml(preserve_quotes=False).load(text)
-    except MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        position = (mark.line, mark.column) if mark else (0, 0)
-        check.fail(f"the rig file is not valid YAML: {exc.problem or exc.context}", position)
+    except YAMLError as exc:
+        found = yaml_problem(exc, text)
+        position = (found.line, found.column) if found.line is not None else (0, 0)
+        check.fail(f"the rig file is not valid YAML: {found.problem}", position)
         raise DiagnosticError(check.problems) from None
     if not isinstance(data, CommentedMap) or "cameras" not in data:
         raise DiagnosticError([error("E601", "the rig file has no `cameras:` list", file=display)])

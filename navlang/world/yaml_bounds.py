@@ -6,18 +6,23 @@ for them. So aliases may stand for at most `MAX_ALIAS_NODES` nodes in all (each 
 once per alias that reaches it, computed once per node while composing), an alias may not
 point into the node it sits in (that would be a cycle), nesting stops at `MAX_DEPTH`, and an
 integer longer than Python's 4300-digit limit is a YAML error at its position, not a crash.
-Each breach is a `MarkedYAMLError`, which every reader already reports with file and line.
+Each breach is a `MarkedYAMLError`. `yaml_problem` turns any error of these readers into what
+is wrong and where, so every reader reports it with file and line, including a character YAML
+refuses (a control character), which ruamel gives as an offset rather than a mark.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
 
 from ruamel.yaml import YAML
 from ruamel.yaml.composer import Composer, ComposerError
 from ruamel.yaml.constructor import ConstructorError, RoundTripConstructor
+from ruamel.yaml.error import MarkedYAMLError, YAMLError
 from ruamel.yaml.events import AliasEvent
 from ruamel.yaml.nodes import MappingNode, SequenceNode
+from ruamel.yaml.reader import ReaderError
 from ruamel.yaml.scanner import RoundTripScanner, ScannerError
 
 from navlang.textlimits import MAX_DEPTH, MAX_DIGITS
@@ -112,3 +117,28 @@ def bounded_yaml(*, preserve_quotes: bool = True) -> YAML:
     yaml.Constructor = BoundedConstructor
     yaml.preserve_quotes = preserve_quotes
     return yaml
+
+
+@dataclass(frozen=True)
+class YamlProblem:
+    """Why a YAML text cannot be read: what is wrong, and where (0-based line and column),
+    when the error says."""
+
+    problem: str
+    line: int | None = None
+    column: int = 0
+
+
+def yaml_problem(exc: YAMLError, text: str) -> YamlProblem:
+    """What `exc`, raised reading `text`, says is wrong and where."""
+    if isinstance(exc, MarkedYAMLError):
+        mark = exc.problem_mark or exc.context_mark
+        problem = (exc.problem or exc.context or "cannot parse").strip()
+        return YamlProblem(problem, mark.line, mark.column) if mark else YamlProblem(problem)
+    if isinstance(exc, ReaderError) and isinstance(exc.character, int):
+        # A string reader's position is the character's offset in the text.
+        before = text[: max(0, min(exc.position, len(text)))]
+        line = before.count("\n")
+        column = len(before) - (before.rfind("\n") + 1)
+        return YamlProblem(f"character U+{exc.character:04X} is not allowed in YAML", line, column)
+    return YamlProblem(str(exc).strip() or type(exc).__name__)

@@ -13,6 +13,7 @@ from navlang.world.config import load_config
 from navlang.world.landmarks import read_landmark_file
 from navlang.world.occupancy import load_map
 from navlang.world.posegraph import read_posegraph
+from navlang.world.rig import parse_rig
 
 SEEDS = {
     "g2o": "VERTEX_SE2 0 0 0 0\nVERTEX_SE3:QUAT 1 1 2 3 0 0 0 1\n"
@@ -26,6 +27,8 @@ SEEDS = {
     "landmarks": "landmarks:\n  door: {keyframe: 1, bbox: [1, 2, 3, 4]}\n  b:\n    node: 2\n",
     "map": "image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\nmode: scale\n",
     "toml": '[world]\nposegraph = "g.g2o"\nup = "z"\n[roadmap]\nk = 5\n[turns]\nmin_angle = 3\n',
+    "rig": "cameras:\n  - {name: c, width: 4, height: 2, K: [2, 2, 1.5, 0.5], R: [[1, 0, 0], "
+    "[0, 1, 0], [0, 0, 1]], t: [0, 0, 0]}\n",
 }
 PIECES = [
     " ",
@@ -52,6 +55,8 @@ PIECES = [
     "  ",
     "=",
     "\x00",
+    "\x02",
+    "\x7f",
     "é",
     "9" * 30,
     "'",
@@ -76,7 +81,10 @@ def _run(kind: str, text: str) -> None:
         (folder / "g.g2o").write_text(SEEDS["g2o"])
         (folder / "m.pgm").write_bytes(b"P5\n2 2\n255\n\x00\xfe\xcd\xfe")
         name = {"g2o": "p.g2o", "txt": "p.txt", "kitti": "p.txt", "json": "p.json"}.get(
-            kind, {"landmarks": "l.yaml", "map": "map.yaml", "toml": "world.toml"}.get(kind)
+            kind,
+            {"landmarks": "l.yaml", "map": "map.yaml", "toml": "world.toml", "rig": "r.yaml"}.get(
+                kind
+            ),
         )
         path = folder / str(name)
         path.write_bytes(text.encode("utf-8", errors="surrogatepass"))
@@ -87,6 +95,8 @@ def _run(kind: str, text: str) -> None:
                 load_map(path)
             elif kind == "toml":
                 load_config(path)
+            elif kind == "rig":
+                parse_rig(text, "rig.yaml", path)
             else:
                 read_posegraph(path, "kitti" if kind == "kitti" else "auto")
         except DiagnosticError as exc:
