@@ -11,7 +11,9 @@ avoid), and `navlang test --bless` writes their expected files. Then, every run 
   * `--navlang-shard K/4` for K = 1..4, each alone: each <= 35 % of the serial time;
   * the world-loading part (`load_world` + the roadmap, every world, in this process) with an
     empty cache folder against the same folder filled by that run: >= 3x faster warm; the
-    whole `pytest --navlang --navlang-cache-dir` run cold and warm is reported too.
+    whole `pytest --navlang --navlang-cache-dir` run cold and warm is reported too;
+  * the peak memory of `navlang test` over every world against over two: <= 1.25x (navlang's
+    own bound: a run keeps the loaded parts of a few worlds, not of the whole fleet).
 Every process finds navlang's bytecode cached (a folder in the temporary one, filled by the
 blessing and one collecting run), as any installed navlang has it. The serial, parallel,
 sharded and "halves" runs alternate in --repeat rounds (3) and each is judged on its median, so a
@@ -48,6 +50,14 @@ from worlds import random_walk_world, write_world
 from navlang.cachedir import CacheFolder
 
 CLI = "import sys; from navlang.cli import main; sys.exit(main(sys.argv[1:]))"
+# The same, printing the process's peak resident memory (KiB on Linux) as stderr's last line.
+PEAK = (
+    "import resource, sys; from navlang.cli import main; code = main(sys.argv[1:]); "
+    "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, file=sys.stderr); sys.exit(code)"
+)
+# navlang's own bound, not the issue's: a run over the whole fleet holds a few loaded worlds
+# (`navlang.workspace.worlds.KEEP_LOADED`), so its peak memory hardly grows with the fleet.
+MEMORY_RATIO = 1.25
 
 
 def make_fleet(root: Path, worlds: int, nodes: int, programs: int) -> Path:
@@ -175,6 +185,20 @@ def loading_seconds(fleet: Path, cache: CacheFolder) -> float:
     return time.perf_counter() - start
 
 
+def peak_mb(root: Path, folders: list[Path]) -> float:
+    """Peak resident memory of one `navlang test FOLDERS` process, which must pass."""
+    done = subprocess.run(
+        [sys.executable, "-c", PEAK, "test", *map(str, folders)],
+        cwd=root,
+        capture_output=True,
+        text=True,
+        env=_env(),
+    )
+    if done.returncode != 0:
+        raise SystemExit(f"navlang test failed:\n{done.stdout[-3000:]}{done.stderr[-3000:]}")
+    return int(done.stderr.strip().splitlines()[-1]) / 1024
+
+
 def row(name: str, ours: float, base: float, target: str, ok: bool | None) -> str:
     verdict = "info" if ok is None else ("PASS" if ok else "FAIL")
     return f"{name:<46} {ours:>9.2f} s {base:>9.2f} s {base / ours:>7.2f}x  {target:<9} {verdict}"
@@ -252,6 +276,14 @@ def main() -> int:
         run_cold = pytest_seconds(root, (flag, "fleet"))
         run_warm = median(lambda: pytest_seconds(root, (flag, "fleet")), args.repeat)
         show(row("pytest --navlang-cache-dir: warm vs cold", run_warm, run_cold, "", None))
+        worlds = sorted(fleet.glob("world*"))
+        few, every = peak_mb(root, worlds[:2]), peak_mb(root, worlds)
+        verdict = "info" if not judged else ("PASS" if every <= MEMORY_RATIO * few else "FAIL")
+        name = f"navlang test peak memory: {len(worlds)} worlds vs 2"
+        show(
+            f"{name:<46} {every:>8.1f} MB {few:>8.1f} MB {every / few:>7.2f}x  "
+            f"<= {MEMORY_RATIO}x {verdict}"
+        )
     print(f"load average {os.getloadavg()[0]:.2f} at the end")
     failed = any(line.endswith("FAIL") or " FAIL " in line for line in lines)
     return 1 if failed else 0

@@ -28,7 +28,7 @@ from navlang.diagnostics import Diagnostic, DiagnosticError, Severity, error
 from navlang.files import write_atomic
 from navlang.names import normal_name
 from navlang.report import Sources
-from navlang.workspace.worlds import WorldState, load_parts, read_world
+from navlang.workspace.worlds import WorldRegistry, WorldState
 
 if TYPE_CHECKING:
     from navlang.compile.execute import StartFrom
@@ -98,27 +98,22 @@ class Session:
         self.max_steps = max_steps
         self.max_waypoints = max_waypoints
         self.sources = Sources()
-        self.worlds: dict[Path, LoadedWorld] = {}
+        self.worlds = WorldRegistry()
 
     def world_of(self, near: Path) -> LoadedWorld | None:
         path = self.world_override or world_near(None, near)
-        if path is None:
-            return None
-        key = path.resolve()
-        if key not in self.worlds:
-            self.worlds[key] = read_world(path)
-        return self.worlds[key]
+        return self.worlds.state(path) if path is not None else None
 
     def load(self, entry: LoadedWorld) -> None:
         """Pose graph, map and roadmap: only once a program of this world needs them."""
-        load_parts(entry)
+        self.worlds.load(entry)
 
     def places(self, world: Path) -> dict[int, str]:
         """The RMF place names of a loaded world's roadmap vertices (as its nav graph names
         them)."""
         from navlang.roadmap.rmf import place_names
 
-        entry = self.worlds[world.resolve()]
+        entry = self.worlds.state(world)
         assert entry.world is not None and entry.roadmap is not None
         return place_names(entry.roadmap.ids.tolist(), entry.world.landmarks)
 

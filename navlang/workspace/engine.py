@@ -20,7 +20,7 @@ from navlang.diagnostics import Diagnostic, DiagnosticError, Sink
 from navlang.files import read_regular
 from navlang.lang.reader import MAX_BYTES
 from navlang.workspace.routes import RouteCache
-from navlang.workspace.worlds import WorldState, load_parts, read_world
+from navlang.workspace.worlds import KEEP_LOADED, WorldRegistry, WorldState
 from navlang.world.discover import FILENAME, find_world
 
 if TYPE_CHECKING:
@@ -82,6 +82,7 @@ class Workspace:
         max_steps: int = BUDGET,
         max_waypoints: int = BUDGET,
         roadmap_cache: CacheFolder | None = None,
+        keep_loaded: int = KEEP_LOADED,
     ) -> None:
         self.world_override = _world_file(world) if world is not None else None
         self.roadmap_cache = roadmap_cache
@@ -90,7 +91,7 @@ class Workspace:
         self._lock = threading.RLock()
         self._compile_lock = threading.Lock()
         self._documents: dict[Path, _Entry] = {}
-        self._worlds: dict[Path, WorldState] = {}
+        self._worlds = WorldRegistry(keep_loaded)
 
     # --- documents ----------------------------------------------------------------------------
 
@@ -134,20 +135,23 @@ class Workspace:
 
     def world_at(self, path: Path) -> WorldState:
         """The world of a `world.toml` (see `world_of`)."""
-        key = path.resolve()
-        with self._lock:
-            state = self._worlds.get(key)
-            if state is None or not state.is_current():
-                state = self._worlds[key] = read_world(key)
-            return state
+        return self._worlds.state(path.resolve(), current=True)
 
     def loaded_world(self, program: Path) -> WorldState | None:
-        """`world_of` with the pose graph, map and roadmap loaded (built once per world)."""
+        """`world_of` with the pose graph, map and roadmap loaded (built once per world, kept
+        while the world is among the last compiled or has an open program)."""
         state = self.world_of(program)
         if state is not None and not state.loaded:
             with self._compile_lock:
-                load_parts(state, self.roadmap_cache)
+                self._load(state)
         return state
+
+    def _load(self, state: WorldState) -> None:
+        self._worlds.load(state, self.roadmap_cache, self._pinned)
+
+    def _pinned(self) -> set[Path]:
+        """The worlds of the open documents: an editor's programs keep theirs loaded."""
+        return {w for d in self.documents() if (w := self.world_path(d.path)) is not None}
 
     def files_changed(self, paths: list[Path]) -> set[Path]:
         """Forget the worlds any of `paths` belongs to (a `world.toml` anywhere may also move
@@ -159,8 +163,7 @@ class Workspace:
                 for key, state in self._worlds.items()
                 if changed & {f.resolve() for f in state.files()}
             }
-            for key in dropped:
-                del self._worlds[key]
+            self._worlds.forget(dropped)
             moved = any(p.name == FILENAME for p in changed)
             affected: set[Path] = set()
             for path, entry in self._documents.items():
@@ -249,7 +252,7 @@ class Workspace:
             return _with(base, [*front.diagnostics, *(world.diagnostics if world else [])])
         with self._compile_lock:
             checkpoint()
-            load_parts(world, self.roadmap_cache)
+            self._load(world)
             if world.world is None or world.roadmap is None:
                 return _with(base, [*front.diagnostics, *world.diagnostics])
             ran = compile_graph(

@@ -1,11 +1,15 @@
 """One world as the compile commands and the interactive faces hold it: `world.toml` read, the
 landmark names of its landmark file, and (only once a program of the world is compiled) the
-loaded world and its roadmap. The CLI's `Session` and the workspace engine both load worlds here,
-so a world means the same thing to `navlang compile` and to the editor."""
+loaded world and its roadmap. The CLI's `Session` and the workspace engine both keep their
+worlds in a `WorldRegistry` here, so a world means the same thing to `navlang compile` and to the
+editor, and a run over a whole fleet holds a few loaded worlds rather than every one."""
 
 from __future__ import annotations
 
 import dataclasses
+import threading
+from collections import OrderedDict
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -18,6 +22,11 @@ if TYPE_CHECKING:
     from navlang.roadmap.model import Roadmap
     from navlang.world.model import World
     from navlang.world.settings import WorldConfig
+
+# Worlds whose loaded parts stay in memory at once, per process. Programs are compiled world by
+# world (`navlang test`, a shard, an xdist group), so two never reload one; an editor's open
+# programs pin their worlds besides.
+KEEP_LOADED = 2
 
 # (resolved path, size, mtime in ns) of each file a world was read from; None for a missing file.
 Stamp = tuple[tuple[str, int, int] | tuple[str, None, None], ...]
@@ -109,6 +118,74 @@ def load_parts(state: WorldState, cache: CacheFolder | None = None) -> None:
         state.roadmap = cached_roadmap(state.world, cache)
     except DiagnosticError as exc:
         state.diagnostics.extend(exc.diagnostics)
+
+
+class WorldRegistry:
+    """The worlds of one process by resolved `world.toml` path, each read once (`state`).
+
+    The loaded parts of a world are most of its memory: the pose graph, the map, the roadmap and
+    the search structures built on it, several megabytes for 1e4 nodes. `load` keeps them for
+    the `keep_loaded` worlds compiled in last, and worlds `pinned` names. It forgets the others,
+    and a forgotten world is read and loaded again when next asked for (from the roadmap cache
+    folder when one is given). Whoever still holds a forgotten state (an analysis in progress,
+    a cached one) keeps it whole: states are dropped, never emptied."""
+
+    def __init__(self, keep_loaded: int = KEEP_LOADED) -> None:
+        self.keep_loaded = keep_loaded
+        self._lock = threading.Lock()
+        self._states: dict[Path, WorldState] = {}
+        self._loaded: OrderedDict[Path, None] = OrderedDict()
+
+    def state(self, path: Path, *, current: bool = False) -> WorldState:
+        """The world of `path`: read on first use, and again when `current` and one of its
+        files changed on disk. The state keeps `path` as given (diagnostics name it so)."""
+        key = path.resolve()
+        with self._lock:
+            state = self._states.get(key)
+        if state is not None and (not current or state.is_current()):
+            return state
+        fresh = read_world(path)
+        with self._lock:
+            self._states[key] = fresh
+            self._loaded.pop(key, None)
+        return fresh
+
+    def load(
+        self,
+        state: WorldState,
+        cache: CacheFolder | None = None,
+        pinned: Callable[[], set[Path]] | None = None,
+    ) -> None:
+        """`load_parts`, then forget the least recently loaded worlds beyond `keep_loaded`,
+        except `state`'s and those in `pinned()` (resolved `world.toml` paths)."""
+        load_parts(state, cache)
+        key = state.path.resolve()
+        with self._lock:
+            if self._states.get(key) is not state:
+                return  # a state this registry already replaced: nothing of it to keep
+            self._loaded[key] = None
+            self._loaded.move_to_end(key)
+            if len(self._loaded) <= self.keep_loaded:
+                return
+        keep = pinned() if pinned is not None else set()
+        with self._lock:
+            for old in list(self._loaded):
+                if len(self._loaded) <= self.keep_loaded:
+                    break
+                if old != key and old not in keep:
+                    del self._loaded[old]
+                    self._states.pop(old, None)
+
+    def forget(self, keys: set[Path]) -> None:
+        with self._lock:
+            for key in keys:
+                self._states.pop(key, None)
+                self._loaded.pop(key, None)
+
+    def items(self) -> Iterator[tuple[Path, WorldState]]:
+        """(resolved `world.toml`, state) of every world read and not forgotten."""
+        with self._lock:
+            return iter(list(self._states.items()))
 
 
 def landmark_table(path: Path) -> LandmarkTable:
