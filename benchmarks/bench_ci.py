@@ -12,8 +12,9 @@ avoid), and `navlang test --bless` writes their expected files. Then, every run 
   * the world-loading part (`load_world` + the roadmap, every world, in this process) with an
     empty cache folder against the same folder filled by that run: >= 3x faster warm; the
     whole `pytest --navlang --navlang-cache-dir` run cold and warm is reported too;
-  * the peak memory of `navlang test` over every world against over two: <= 1.25x (navlang's
-    own bound: a run keeps the loaded parts of a few worlds, not of the whole fleet).
+  * the peak memory of `navlang test` over every world against over two, with a budget for
+    loaded worlds (`KEEP_LOADED_MB`) of about two of them: <= 1.25x (navlang's own bound), and
+    with the default budget, which holds every world of this fleet, as information.
 Every process finds navlang's bytecode cached (a folder in the temporary one, filled by the
 blessing and one collecting run), as any installed navlang has it. The serial, parallel,
 sharded and "halves" runs alternate in --repeat rounds (3) and each is judged on its median, so a
@@ -48,15 +49,18 @@ from bench_compile import many_programs
 from worlds import random_walk_world, write_world
 
 from navlang.cachedir import CacheFolder
+from navlang.workspace.worlds import KEEP_LOADED_MB
 
 CLI = "import sys; from navlang.cli import main; sys.exit(main(sys.argv[1:]))"
-# The same, printing the process's peak resident memory (KiB on Linux) as stderr's last line.
+# The same with a budget for loaded worlds (MB, `KEEP_LOADED_MB`), printing the process's peak
+# resident memory (KiB on Linux) as stderr's last line.
 PEAK = (
-    "import resource, sys; from navlang.cli import main; code = main(sys.argv[1:]); "
+    "import resource, sys; import navlang.workspace.worlds as w; from navlang.cli import main; "
+    "w.KEEP_LOADED_MB = float(sys.argv[1]); code = main(sys.argv[2:]); "
     "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, file=sys.stderr); sys.exit(code)"
 )
-# navlang's own bound, not the issue's: a run over the whole fleet holds a few loaded worlds
-# (`navlang.workspace.worlds.KEEP_LOADED`), so its peak memory hardly grows with the fleet.
+# navlang's own bound, not the issue's: with a budget of about two of the fleet's worlds, a run
+# over all of them peaks at about the memory of a run over two.
 MEMORY_RATIO = 1.25
 
 
@@ -185,10 +189,11 @@ def loading_seconds(fleet: Path, cache: CacheFolder) -> float:
     return time.perf_counter() - start
 
 
-def peak_mb(root: Path, folders: list[Path]) -> float:
-    """Peak resident memory of one `navlang test FOLDERS` process, which must pass."""
+def peak_mb(root: Path, folders: list[Path], budget_mb: float) -> float:
+    """Peak resident memory of one `navlang test FOLDERS` process, which must pass, with
+    `budget_mb` for its loaded worlds."""
     done = subprocess.run(
-        [sys.executable, "-c", PEAK, "test", *map(str, folders)],
+        [sys.executable, "-c", PEAK, str(budget_mb), "test", *map(str, folders)],
         cwd=root,
         capture_output=True,
         text=True,
@@ -197,6 +202,21 @@ def peak_mb(root: Path, folders: list[Path]) -> float:
     if done.returncode != 0:
         raise SystemExit(f"navlang test failed:\n{done.stdout[-3000:]}{done.stderr[-3000:]}")
     return int(done.stderr.strip().splitlines()[-1]) / 1024
+
+
+def two_worlds_mb(fleet: Path) -> float:
+    """A budget for about two of the fleet's worlds loaded (`loaded_bytes` of the first, its
+    programs compiled, so the searches' structures are counted)."""
+    from navlang.goldens.case import run_case
+    from navlang.goldens.outputs import GoldenCompiler
+    from navlang.workspace.worlds import loaded_bytes
+
+    compiler = GoldenCompiler()
+    first = sorted(fleet.glob("world*"))[0]
+    for program in sorted(first.rglob("*.nav")):
+        run_case(compiler, program, bless_it=False)
+    state = compiler.workspace.world_at(first / "world.toml")
+    return 2.5 * loaded_bytes(state) / (1 << 20)
 
 
 def row(name: str, ours: float, base: float, target: str, ok: bool | None) -> str:
@@ -277,13 +297,17 @@ def main() -> int:
         run_warm = median(lambda: pytest_seconds(root, (flag, "fleet")), args.repeat)
         show(row("pytest --navlang-cache-dir: warm vs cold", run_warm, run_cold, "", None))
         worlds = sorted(fleet.glob("world*"))
-        few, every = peak_mb(root, worlds[:2]), peak_mb(root, worlds)
+        two = two_worlds_mb(fleet)
+        few, every = peak_mb(root, worlds[:2], two), peak_mb(root, worlds, two)
         verdict = "info" if not judged else ("PASS" if every <= MEMORY_RATIO * few else "FAIL")
-        name = f"navlang test peak memory: {len(worlds)} worlds vs 2"
+        name = f"peak memory, {two:.0f} MB budget: {len(worlds)} worlds vs 2"
         show(
             f"{name:<46} {every:>8.1f} MB {few:>8.1f} MB {every / few:>7.2f}x  "
             f"<= {MEMORY_RATIO}x {verdict}"
         )
+        default = peak_mb(root, worlds, KEEP_LOADED_MB)
+        name = f"peak memory, default budget: {len(worlds)} worlds vs 2"
+        show(f"{name:<46} {default:>8.1f} MB {few:>8.1f} MB {default / few:>7.2f}x  info")
     print(f"load average {os.getloadavg()[0]:.2f} at the end")
     failed = any(line.endswith("FAIL") or " FAIL " in line for line in lines)
     return 1 if failed else 0

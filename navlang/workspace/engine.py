@@ -20,7 +20,7 @@ from navlang.diagnostics import Diagnostic, DiagnosticError, Sink
 from navlang.files import read_regular
 from navlang.lang.reader import MAX_BYTES
 from navlang.workspace.routes import RouteCache
-from navlang.workspace.worlds import KEEP_LOADED, WorldRegistry, WorldState
+from navlang.workspace.worlds import WorldRegistry, WorldState
 from navlang.world.discover import FILENAME, find_world
 
 if TYPE_CHECKING:
@@ -82,7 +82,7 @@ class Workspace:
         max_steps: int = BUDGET,
         max_waypoints: int = BUDGET,
         roadmap_cache: CacheFolder | None = None,
-        keep_loaded: int = KEEP_LOADED,
+        keep_loaded_mb: float | None = None,
     ) -> None:
         self.world_override = _world_file(world) if world is not None else None
         self.roadmap_cache = roadmap_cache
@@ -91,7 +91,8 @@ class Workspace:
         self._lock = threading.RLock()
         self._compile_lock = threading.Lock()
         self._documents: dict[Path, _Entry] = {}
-        self._worlds = WorldRegistry(keep_loaded)
+        budget = int(keep_loaded_mb * (1 << 20)) if keep_loaded_mb is not None else None
+        self._worlds = WorldRegistry(budget)
 
     # --- documents ----------------------------------------------------------------------------
 
@@ -139,7 +140,7 @@ class Workspace:
 
     def loaded_world(self, program: Path) -> WorldState | None:
         """`world_of` with the pose graph, map and roadmap loaded (built once per world, kept
-        while the world is among the last compiled or has an open program)."""
+        within `keep_loaded_mb`, else `KEEP_LOADED_MB`, and while it has an open program)."""
         state = self.world_of(program)
         if state is not None and not state.loaded:
             with self._compile_lock:

@@ -2,7 +2,7 @@
 landmark names of its landmark file, and (only once a program of the world is compiled) the
 loaded world and its roadmap. The CLI's `Session` and the workspace engine both keep their
 worlds in a `WorldRegistry` here, so a world means the same thing to `navlang compile` and to the
-editor, and a run over a whole fleet holds a few loaded worlds rather than every one."""
+editor, and a run over a fleet of big maps keeps its loaded worlds within a memory budget."""
 
 from __future__ import annotations
 
@@ -11,6 +11,7 @@ import threading
 from collections import OrderedDict
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
+from itertools import islice
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -23,10 +24,12 @@ if TYPE_CHECKING:
     from navlang.world.model import World
     from navlang.world.settings import WorldConfig
 
-# Worlds whose loaded parts stay in memory at once, per process. Programs are compiled world by
-# world (`navlang test`, a shard, an xdist group), so two never reload one; an editor's open
-# programs pin their worlds besides.
-KEEP_LOADED = 2
+# The memory the loaded parts of a process's worlds may take together, about (`loaded_bytes`).
+# Small worlds all stay loaded, so a run in any order loads each once (a world of 1e4 nodes
+# takes about 5 MB); of big ones, those compiled in longest ago are dropped first.
+KEEP_LOADED_MB = 512
+# Items of a container `loaded_bytes` looks into; the others are taken to be like them.
+SAMPLE = 64
 
 # (resolved path, size, mtime in ns) of each file a world was read from; None for a missing file.
 Stamp = tuple[tuple[str, int, int] | tuple[str, None, None], ...]
@@ -124,14 +127,15 @@ class WorldRegistry:
     """The worlds of one process by resolved `world.toml` path, each read once (`state`).
 
     The loaded parts of a world are most of its memory: the pose graph, the map, the roadmap and
-    the search structures built on it, several megabytes for 1e4 nodes. `load` keeps them for
-    the `keep_loaded` worlds compiled in last, and worlds `pinned` names. It forgets the others,
-    and a forgotten world is read and loaded again when next asked for (from the roadmap cache
-    folder when one is given). Whoever still holds a forgotten state (an analysis in progress,
-    a cached one) keeps it whole: states are dropped, never emptied."""
+    what the searches build and keep on it. When `load` loads a world and the loaded parts of
+    all of them take more than `budget` bytes, it forgets worlds, the least recently compiled in
+    first, never the one just loaded nor those `pinned` names. The budget is `KEEP_LOADED_MB`
+    unless given. A forgotten world is read and loaded again when next asked for (from the
+    roadmap cache folder when one is given). Whoever still holds a forgotten state (an analysis
+    in progress, a cached one) keeps it whole: states are dropped, never emptied."""
 
-    def __init__(self, keep_loaded: int = KEEP_LOADED) -> None:
-        self.keep_loaded = keep_loaded
+    def __init__(self, budget: int | None = None) -> None:
+        self.budget = budget if budget is not None else int(KEEP_LOADED_MB * (1 << 20))
         self._lock = threading.Lock()
         self._states: dict[Path, WorldState] = {}
         self._loaded: OrderedDict[Path, None] = OrderedDict()
@@ -156,8 +160,8 @@ class WorldRegistry:
         cache: CacheFolder | None = None,
         pinned: Callable[[], set[Path]] | None = None,
     ) -> None:
-        """`load_parts`, then forget the least recently loaded worlds beyond `keep_loaded`,
-        except `state`'s and those in `pinned()` (resolved `world.toml` paths)."""
+        """`load_parts`, then keep the loaded worlds within the budget (see the class)."""
+        new = not state.loaded
         load_parts(state, cache)
         key = state.path.resolve()
         with self._lock:
@@ -165,16 +169,20 @@ class WorldRegistry:
                 return  # a state this registry already replaced: nothing of it to keep
             self._loaded[key] = None
             self._loaded.move_to_end(key)
-            if len(self._loaded) <= self.keep_loaded:
+            if not new or len(self._loaded) == 1:
                 return
+            sizes = {k: loaded_bytes(self._states[k]) for k in self._loaded}
+        if sum(sizes.values()) <= self.budget:
+            return
         keep = pinned() if pinned is not None else set()
         with self._lock:
             for old in list(self._loaded):
-                if len(self._loaded) <= self.keep_loaded:
+                if sum(sizes.values()) <= self.budget:
                     break
                 if old != key and old not in keep:
                     del self._loaded[old]
                     self._states.pop(old, None)
+                    sizes.pop(old, None)
 
     def forget(self, keys: set[Path]) -> None:
         with self._lock:
@@ -186,6 +194,38 @@ class WorldRegistry:
         """(resolved `world.toml`, state) of every world read and not forgotten."""
         with self._lock:
             return iter(list(self._states.items()))
+
+
+def loaded_bytes(state: WorldState) -> int:
+    """About the memory of a world's loaded parts: every array reachable from its world, its
+    roadmap (with the search structures cached on it) and its memo (routes, image crops), and a
+    word or so for each item of the containers on the way."""
+    return _bytes(state.world, 4) + _bytes(state.roadmap, 4) + _bytes(state.memo, 4)
+
+
+def _sampled(items: list[object], count: int, depth: int) -> int:
+    """The bytes of `count` items from those of the first few: a roadmap's id index holds a
+    value per node, and walking them all would cost more than loading a small world."""
+    if not items:
+        return 0
+    return sum(_bytes(item, depth - 1) for item in items) * count // len(items)
+
+
+def _bytes(value: object, depth: int) -> int:
+    nbytes = getattr(value, "nbytes", None)
+    if isinstance(nbytes, int):
+        return nbytes
+    if isinstance(value, bytes | str):  # the studio's crops
+        return len(value)
+    if depth == 0:
+        return 0
+    if isinstance(value, dict):
+        return 100 * len(value) + _sampled(list(islice(value.values(), SAMPLE)), len(value), depth)
+    if isinstance(value, list | tuple):
+        return 8 * len(value) + _sampled(list(value[:SAMPLE]), len(value), depth)
+    if hasattr(value, "__dict__"):
+        return sum(_bytes(item, depth - 1) for item in vars(value).values())
+    return 0
 
 
 def landmark_table(path: Path) -> LandmarkTable:

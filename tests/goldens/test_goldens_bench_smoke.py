@@ -28,7 +28,7 @@ def test_smoke_run_prints_every_row() -> None:
         "shard 4/4 vs the serial run",
         "world loading: warm cache vs cold",
         "pytest --navlang-cache-dir: warm vs cold",
-        "navlang test peak memory: 2 worlds vs 2",
+        "default budget: 2 worlds vs 2",
     ):
         assert row in done.stdout, row
     assert "FAIL" not in done.stdout

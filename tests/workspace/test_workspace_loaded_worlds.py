@@ -1,7 +1,10 @@
-"""A run over many worlds keeps the loaded parts of only the last few in memory
-(`WorldRegistry`): the others are forgotten and loaded again when a program needs them, with
-the same results. An editor's open programs keep their worlds loaded, and a forgotten world
-stays whole for whoever still holds it."""
+"""A run over many worlds keeps their loaded parts within a memory budget (`WorldRegistry`):
+the worlds compiled in longest ago are forgotten and loaded again when a program needs them,
+with the same results. An editor's open programs keep their worlds loaded, a forgotten world
+stays whole for whoever still holds it, and small worlds all stay loaded by default.
+
+The policy tests give every world the same size (`loaded_bytes` replaced) so that the budget
+says how many stay; `loaded_bytes` itself is tested on a real world."""
 
 from __future__ import annotations
 
@@ -12,8 +15,17 @@ import pytest
 from workspace_worlds import write_world
 
 from navlang.cli import main
+from navlang.workspace import worlds as registry_module
 from navlang.workspace.engine import Analysis, Workspace
-from navlang.workspace.worlds import WorldRegistry
+from navlang.workspace.worlds import WorldRegistry, WorldState, loaded_bytes
+
+MB = 1 << 20
+
+
+@pytest.fixture
+def one_mb_each(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(registry_module, "loaded_bytes", lambda state: MB)
+
 
 PROGRAM = 'start at dock\ngo to gate\ngo to "café"\n'
 
@@ -39,11 +51,12 @@ def _compiled(workspace: Workspace, program: Path, *, keep_open: bool = False) -
     return analysis
 
 
+@pytest.mark.usefixtures("one_mb_each")
 def test_only_the_last_worlds_stay_loaded_and_a_forgotten_one_loads_again(
     tmp_path: Path,
 ) -> None:
     worlds = _fleet(tmp_path, 3)
-    workspace = Workspace(keep_loaded=2)
+    workspace = Workspace(keep_loaded_mb=2.5)
     first = [_compiled(workspace, _program(w)) for w in worlds]
     assert [workspace.world_at(w).loaded for w in worlds] == [False, True, True]
     again = _compiled(workspace, _program(worlds[0]))
@@ -52,18 +65,20 @@ def test_only_the_last_worlds_stay_loaded_and_a_forgotten_one_loads_again(
     assert [workspace.world_at(w).loaded for w in worlds] == [True, False, True]
 
 
+@pytest.mark.usefixtures("one_mb_each")
 def test_a_forgotten_world_stays_whole_for_its_holders(tmp_path: Path) -> None:
     worlds = _fleet(tmp_path, 2)
-    workspace = Workspace(keep_loaded=1)
+    workspace = Workspace(keep_loaded_mb=0)
     held = _compiled(workspace, _program(worlds[0]))
     _compiled(workspace, _program(worlds[1]))
     assert not workspace.world_at(worlds[0]).loaded
     assert held.world is not None and held.world.roadmap is not None
 
 
+@pytest.mark.usefixtures("one_mb_each")
 def test_an_open_program_keeps_its_world_loaded(tmp_path: Path) -> None:
     worlds = _fleet(tmp_path, 3)
-    workspace = Workspace(keep_loaded=1)
+    workspace = Workspace(keep_loaded_mb=0)
     editing = _compiled(workspace, _program(worlds[0]), keep_open=True)
     for world in worlds[1:]:
         _compiled(workspace, _program(world))
@@ -74,7 +89,7 @@ def test_an_open_program_keeps_its_world_loaded(tmp_path: Path) -> None:
 
 def test_a_replaced_state_is_not_kept(tmp_path: Path) -> None:
     [world] = _fleet(tmp_path, 1)
-    registry = WorldRegistry(keep_loaded=1)
+    registry = WorldRegistry(budget=0)
     old = registry.state(world)
     (world.parent / "landmarks.yaml").write_text("landmarks: {}\n", encoding="utf-8")
     new = registry.state(world, current=True)
@@ -83,9 +98,31 @@ def test_a_replaced_state_is_not_kept(tmp_path: Path) -> None:
     assert old.loaded and not new.loaded and registry.state(world) is new
 
 
+def test_small_worlds_all_stay_loaded_by_default(tmp_path: Path) -> None:
+    worlds = _fleet(tmp_path, 4)
+    workspace = Workspace()
+    first = [_compiled(workspace, _program(w)).world for w in worlds]
+    assert [workspace.world_at(w) for w in worlds] == first
+
+
+def test_loaded_bytes_counts_the_arrays_and_what_the_searches_cache(tmp_path: Path) -> None:
+    [world] = _fleet(tmp_path, 1)
+    workspace = Workspace()
+    state = workspace.loaded_world(_program(world))
+    assert isinstance(state, WorldState) and state.roadmap is not None
+    roadmap = state.roadmap
+    arrays = sum(a.nbytes for a in (roadmap.indptr, roadmap.indices, roadmap.weights))
+    fresh = loaded_bytes(state)
+    assert fresh >= arrays
+    _compiled(workspace, _program(world))
+    assert loaded_bytes(state) >= fresh + roadmap.weights.nbytes  # the search matrix's copy
+
+
+@pytest.mark.usefixtures("one_mb_each")
 def test_compile_over_more_worlds_than_it_keeps_writes_what_one_at_a_time_writes(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
+    monkeypatch.setattr(registry_module, "KEEP_LOADED_MB", 2.5)
     worlds = _fleet(tmp_path, 3)
     back = worlds[0].parent / "back.nav"  # the first world again, after two others
     back.write_text(PROGRAM, encoding="utf-8")
