@@ -91,8 +91,7 @@ class Workspace:
         self._lock = threading.RLock()
         self._compile_lock = threading.Lock()
         self._documents: dict[Path, _Entry] = {}
-        budget = int(keep_loaded_mb * (1 << 20)) if keep_loaded_mb is not None else None
-        self._worlds = WorldRegistry(budget)
+        self._worlds = WorldRegistry(keep_loaded_mb)
 
     # --- documents ----------------------------------------------------------------------------
 

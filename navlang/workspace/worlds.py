@@ -128,14 +128,14 @@ class WorldRegistry:
 
     The loaded parts of a world are most of its memory: the pose graph, the map, the roadmap and
     what the searches build and keep on it. When `load` loads a world and the loaded parts of
-    all of them take more than `budget` bytes, it forgets worlds, the least recently compiled in
+    all of them take more than `budget_mb`, it forgets worlds, the least recently compiled in
     first, never the one just loaded nor those `pinned` names. The budget is `KEEP_LOADED_MB`
     unless given. A forgotten world is read and loaded again when next asked for (from the
     roadmap cache folder when one is given). Whoever still holds a forgotten state (an analysis
     in progress, a cached one) keeps it whole: states are dropped, never emptied."""
 
-    def __init__(self, budget: int | None = None) -> None:
-        self.budget = budget if budget is not None else int(KEEP_LOADED_MB * (1 << 20))
+    def __init__(self, budget_mb: float | None = None) -> None:
+        self.budget = int((KEEP_LOADED_MB if budget_mb is None else budget_mb) * (1 << 20))
         self._lock = threading.Lock()
         self._states: dict[Path, WorldState] = {}
         self._loaded: OrderedDict[Path, None] = OrderedDict()

@@ -89,7 +89,7 @@ def test_an_open_program_keeps_its_world_loaded(tmp_path: Path) -> None:
 
 def test_a_replaced_state_is_not_kept(tmp_path: Path) -> None:
     [world] = _fleet(tmp_path, 1)
-    registry = WorldRegistry(budget=0)
+    registry = WorldRegistry(budget_mb=0)
     old = registry.state(world)
     (world.parent / "landmarks.yaml").write_text("landmarks: {}\n", encoding="utf-8")
     new = registry.state(world, current=True)
