@@ -35,7 +35,10 @@ UP_VECTORS = {
 }
 RIGID_TOLERANCE = 1e-6
 
-CACHE_SIZE = 8  # worlds kept per process; a fuzzing run over many worlds stays bounded
+# Loaded worlds kept per process, by count and by the bytes of their arrays (pose graph, map
+# grid), so that a run over many worlds, small or huge, stays bounded; the newest always stays.
+CACHE_SIZE = 8
+CACHE_MB = 256
 _CACHE: OrderedDict[tuple[Any, ...], World] = OrderedDict()
 
 
@@ -55,9 +58,19 @@ def load_world(config: WorldConfig, cache: CacheFolder | None = None) -> World:
         return cached
     world = _load(config, cache)
     _CACHE[key] = world
-    while len(_CACHE) > CACHE_SIZE:
+    while len(_CACHE) > 1 and (
+        len(_CACHE) > CACHE_SIZE or sum(map(_array_bytes, _CACHE.values())) > CACHE_MB * (1 << 20)
+    ):
         _CACHE.popitem(last=False)
     return world
+
+
+def _array_bytes(world: World) -> int:
+    graph = world.posegraph
+    arrays = [graph.ids, graph.positions, graph.edges]
+    if world.map is not None:
+        arrays.append(world.map.grid)
+    return sum(int(getattr(array, "nbytes", 0)) for array in arrays)
 
 
 def _cache_key(config: WorldConfig) -> tuple[Any, ...]:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+from collections import OrderedDict
 from pathlib import Path
 
 import cv2
@@ -10,6 +11,7 @@ import numpy as np
 import pytest
 
 from navlang.diagnostics import DiagnosticError
+from navlang.world import load
 from navlang.world.config import load_config
 from navlang.world.load import load_world, load_world_file
 
@@ -163,6 +165,22 @@ def test_one_load_per_world(tmp_path: Path) -> None:
     os.utime(tmp_path / "lm.yaml", ns=(stat.st_atime_ns, stat.st_mtime_ns + 10**9))
     again = load_world(load_config(path))
     assert again is not first and list(again.landmarks) == ["exit"]
+
+
+def test_the_memo_is_bounded_by_its_worlds_bytes(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(load, "_CACHE", OrderedDict())
+    paths = []
+    for name in ("a", "b", "c", "d"):
+        (tmp_path / name).mkdir()
+        paths.append(make_world(tmp_path / name, grid=True))
+    worlds = [load_world(load_config(path)) for path in paths[:3]]
+    assert all(load_world(load_config(p)) is w for p, w in zip(paths, worlds, strict=False))
+    monkeypatch.setattr(load, "CACHE_MB", 1e-6)  # below one world's arrays
+    newest = load_world(load_config(paths[3]))
+    assert list(load._CACHE.values()) == [newest]  # the newest stays, whatever its size
+    assert load_world(load_config(paths[0])) is not worlds[0]
 
 
 def test_warnings_are_carried(tmp_path: Path) -> None:
