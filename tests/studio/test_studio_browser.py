@@ -225,7 +225,11 @@ def test_screenshots_show_the_map_and_the_look_around_view(
     page: Any, tmp_path: Path, pytestconfig: pytest.Config
 ) -> None:
     """The pictures in docs/images come from this page (`benchmarks/bench_studio.py
-    --screenshots docs/images` writes them); here they are checked to be real pictures."""
+    --screenshots docs/images` writes them); here they are checked to be real pictures. It
+    looks around a keypose first, so that it does not depend on an earlier test having done so
+    (alone, or on another xdist worker, the look panel would be empty)."""
+    click_node(page, 12)
+    browser.wait_for(lambda: look_node(page) == "12", what="keypose 12's panorama")
     map_png = tmp_path / "map.png"
     page.find_element("id", "map-panel").screenshot(str(map_png))
     look_png = tmp_path / "look.png"
