@@ -32,6 +32,23 @@ def page(client: Client) -> Iterator[Any]:
         yield driver
 
 
+# The landmark `test_draw_a_landmark_box_and_name_it` draws (its box in panorama fractions).
+POSTER = {"name": "poster", "keyframe": 12, "box": [0.084, 0.35, 0.157, 0.468], "label": "poster"}
+
+
+@pytest.fixture
+def poster(page: Any, client: Client, world: Path) -> None:
+    """The drawn landmark, for the tests that use it: saved through the studio's API, and the
+    page reloaded to list it, when the drawing test has not run before in this module (a test
+    run alone, or on another xdist worker)."""
+    if "  poster:" in (world / "landmarks.yaml").read_text(encoding="utf-8"):
+        return
+    status, reply = client.json("POST", "/api/landmarks", POSTER)
+    assert status == 200, reply
+    page.refresh()
+    browser.wait_for(lambda: page.execute_script("return document.body.dataset.ready"))
+
+
 def js(page: Any, script: str, *args: Any) -> Any:
     return page.execute_script(script, *args)
 
@@ -158,6 +175,7 @@ def test_draw_a_landmark_box_and_name_it(page: Any, world: Path) -> None:
     )
 
 
+@pytest.mark.usefixtures("poster")
 def test_type_a_misspelt_name_fix_it_and_save(page: Any, world: Path) -> None:
     browser.set_program(page, "start at door\ngo to pilar\nstop at poster\n")
     browser.wait_for(lambda: "E201" in page.find_element("id", "diagnostics").text, what="E201")
@@ -238,6 +256,7 @@ def test_screenshots_show_the_map_and_the_look_around_view(
         assert shot.read_bytes().startswith(b"\x89PNG") and shot.stat().st_size > 10_000
 
 
+@pytest.mark.usefixtures("poster")
 def test_rename_and_delete_a_landmark_from_the_list(page: Any, world: Path) -> None:
     landmarks = world / "landmarks.yaml"
     item = '#landmark-list li[data-name="{}"]'
