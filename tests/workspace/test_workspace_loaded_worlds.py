@@ -14,6 +14,7 @@ from pathlib import Path
 import pytest
 from workspace_worlds import write_world
 
+from navlang.cachedir import CacheFolder
 from navlang.cli import main
 from navlang.workspace import worlds as registry_module
 from navlang.workspace.engine import Analysis, Workspace
@@ -134,7 +135,17 @@ def test_compile_over_more_worlds_than_it_keeps_writes_what_one_at_a_time_writes
         out = tmp_path / "alone" / f"{program.stem}.path.json"
         assert main(["compile", str(program), "-o", str(out)]) == 0
         alone.append(out.read_bytes())
+    loads: list[str] = []
+    real_load = registry_module.load_parts
+
+    def counted(state: WorldState, cache: CacheFolder | None = None) -> None:
+        if not state.loaded:
+            loads.append(state.path.parent.name)
+        real_load(state, cache)
+
+    monkeypatch.setattr(registry_module, "load_parts", counted)
     together = tmp_path / "together"
     assert main(["compile", *map(str, programs), "--out-dir", str(together)]) == 0
     capsys.readouterr()
+    assert loads == ["w0", "w1", "w2", "w0"]  # the first world was dropped and loaded again
     assert [(together / f"{p.stem}.path.json").read_bytes() for p in programs] == alone
