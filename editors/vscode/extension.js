@@ -11,7 +11,11 @@ function activate(context) {
     "navlang",
     { command, args },
     {
-      documentSelector: [{ scheme: "file", language: "navlang" }],
+      documentSelector: [
+        { scheme: "file", language: "navlang" },
+        // Synced, not checked: a rename edits an open landmark file as it stands unsaved.
+        { scheme: "file", language: "yaml", pattern: "**/landmarks.yaml" },
+      ],
       synchronize: {
         // A world file changed on disk re-checks the programs of that world.
         fileEvents: vscode.workspace.createFileSystemWatcher(

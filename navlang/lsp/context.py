@@ -58,6 +58,14 @@ class Context:
         document = self.engine.document(path) if path is not None else None
         return SourceFile(str(document.path), document.text) if document else None
 
+    def editor_text(self, path: Path) -> tuple[str, int | None] | None:
+        """The text and version of any file open in the editor (a program or a world file the
+        client syncs), as pygls keeps it; None when the file is not open."""
+        from urllib.parse import unquote
+
+        document = self.server.workspace.text_documents.get(unquote(self.uri(path)))
+        return (document.source, document.version) if document is not None else None
+
     def texts(self) -> Texts:
         """Open documents as the editor has them, other files from disk."""
         on_disk = file_texts()

@@ -12,7 +12,7 @@ from navlang.lang.ast import Name
 from navlang.lsp.context import Context
 from navlang.lsp.positions import from_position, span_range
 from navlang.names import normal_name
-from navlang.source import Span
+from navlang.source import SourceFile, Span
 from navlang.workspace.lookup import name_at, occurrences
 from navlang.workspace.rename import rename_landmark
 from navlang.workspace.worlds import WorldState
@@ -83,13 +83,21 @@ def rename(context: Context, params: types.RenameParams) -> types.WorkspaceEdit 
         return None
     name, state = found
     programs = context.engine.programs_of_world(state.path)
-    result = rename_landmark(state, programs, name.text, params.new_name)
+    # A landmark file open in the editor is renamed in its unsaved text, and the edit carries
+    # that text's version, so a client whose text moved on since refuses it.
+    landmarks = state.landmark_file
+    open_file = context.editor_text(landmarks) if landmarks is not None else None
+    landmark_text = open_file[0] if open_file else None
+    result = rename_landmark(state, programs, name.text, params.new_name, landmark_text)
     if result.refused is not None:
         raise JsonRpcException(f"cannot rename `{name.text}`: {result.refused}", REQUEST_FAILED)
     texts = context.texts()
     by_file: dict[Path, list[types.TextEdit]] = {}
     for edit in result.edits:
-        source = texts(str(edit.path))
+        if open_file is not None and edit.path == landmarks:
+            source: SourceFile | None = SourceFile(str(edit.path), open_file[0])
+        else:
+            source = texts(str(edit.path))
         if source is None:
             continue
         by_file.setdefault(edit.path, []).append(
@@ -98,10 +106,13 @@ def rename(context: Context, params: types.RenameParams) -> types.WorkspaceEdit 
     changes: list[types.TextDocumentEdit] = []
     for path, edits in sorted(by_file.items()):
         document = context.engine.document(path)
+        version = document.version if document else None
+        if open_file is not None and path == landmarks:
+            version = open_file[1]
         changes.append(
             types.TextDocumentEdit(
                 text_document=types.OptionalVersionedTextDocumentIdentifier(
-                    uri=context.uri(path), version=document.version if document else None
+                    uri=context.uri(path), version=version
                 ),
                 edits=list(edits),
             )

@@ -9,6 +9,7 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
+from navlang.diagnostics import DiagnosticError
 from navlang.lang.ast import quote
 from navlang.names import normal_name
 from navlang.source import SourceFile, Span
@@ -37,14 +38,30 @@ class Rename:
 
 
 def rename_landmark(
-    state: WorldState, programs: list[tuple[Path, str]], old: str, new: str
+    state: WorldState,
+    programs: list[tuple[Path, str]],
+    old: str,
+    new: str,
+    landmark_text: str | None = None,
 ) -> Rename:
-    """Rename landmark `old` to `new` in `programs` (path, text) and the landmark file."""
+    """Rename landmark `old` to `new` in `programs` (path, text) and the landmark file, whose
+    text is `landmark_text` when an editor has it open (its unsaved changes count), else the
+    file on disk."""
     table = state.table
     landmarks = state.landmark_file
     if table is None or landmarks is None:
         return Rename(refused="the world's landmark file cannot be read; fix it first")
     spans = table.spans
+    if landmark_text is not None:
+        from navlang.world.landmarks import parse_landmark_file
+
+        try:
+            spans = parse_landmark_file(landmarks, table.file, landmark_text).spans
+        except DiagnosticError:
+            return Rename(
+                refused=f"`{table.file}` has unsaved changes that are not a valid landmark "
+                "file; fix or save them first"
+            )
     if normal_name(old) not in spans:
         return Rename(refused=f"`{old}` is not a landmark of this world")
     if not new.strip() or any(c in new for c in '"\r\n') or any(ord(c) < 32 for c in new):
@@ -54,7 +71,7 @@ def rename_landmark(
     if normal_name(new) in spans:
         return Rename(refused=f"a landmark `{new}` already exists in `{table.file}`")
     try:
-        text = landmarks.read_text(encoding="utf-8")
+        text = landmarks.read_text(encoding="utf-8") if landmark_text is None else landmark_text
     except (OSError, UnicodeDecodeError) as exc:
         return Rename(refused=f"cannot read `{table.file}`: {exc}")
     key = _key_span(SourceFile(str(landmarks), text), spans[normal_name(old)])

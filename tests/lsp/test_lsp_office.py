@@ -213,3 +213,39 @@ async def test_rename_on_the_office_edits_every_program_and_the_landmark_file(
     assert key.range.start == types.Position(LANDMARK_LINES["sign"], 2)
     # Nothing was written: the editor applies the edit.
     assert "  sign:" in (OFFICE / "landmarks.yaml").read_text(encoding="utf-8")
+
+
+@pytest.mark.asyncio
+async def test_rename_edits_the_landmark_file_as_the_editor_has_it(
+    client: LanguageClient,
+) -> None:
+    """An open landmark file with unsaved changes is renamed in its editor text, and the edit
+    carries that text's version: edits at the disk's positions would land on the wrong lines."""
+    landmarks = OFFICE / "landmarks.yaml"
+    unsaved = "# a note not saved yet\n# and another\n" + landmarks.read_text(encoding="utf-8")
+    client.text_document_did_open(
+        types.DidOpenTextDocumentParams(types.TextDocumentItem(uri(landmarks), "yaml", 7, unsaved))
+    )
+    open_document(client, MCS2, TEXT)
+    await diagnostics_for(client, MCS2, 1)
+    edit = await rename(client, MCS2, at(TEXT, "\navoid sign", 8), "fire sign")
+    assert edit is not None and edit.document_changes is not None
+    [change] = [
+        c
+        for c in edit.document_changes
+        if isinstance(c, types.TextDocumentEdit) and c.text_document.uri == uri(landmarks)
+    ]
+    assert change.text_document.version == 7
+    [key] = change.edits
+    assert key.range.start == types.Position(LANDMARK_LINES["sign"] + 2, 2)
+    line = unsaved.splitlines()[key.range.start.line]
+    assert line[key.range.start.character : key.range.end.character] == "sign"
+    # Unsaved changes that are no landmark file: refused, not guessed at.
+    client.text_document_did_change(
+        types.DidChangeTextDocumentParams(
+            text_document=types.VersionedTextDocumentIdentifier(uri=uri(landmarks), version=8),
+            content_changes=[types.TextDocumentContentChangeWholeDocument(text="landmarks: [\n")],
+        )
+    )
+    with pytest.raises(JsonRpcException, match="unsaved changes"):
+        await rename(client, MCS2, at(TEXT, "\navoid sign", 8), "fire sign")
