@@ -22,6 +22,8 @@ if TYPE_CHECKING:
 
 CACHE_ENV = "NAVLANG_CACHE_DIR"
 _COMPILER = pytest.StashKey["GoldenCompiler"]()
+# Warnings already raised in this process, by (file, line, text).
+_WARNED = pytest.StashKey[set[tuple[str, int, str]]]()
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:
@@ -168,17 +170,7 @@ class NavItem(pytest.Item):
         program = Path(os.path.relpath(self.path))
         result = run_case(_compiler(self.config), program, bless_it=bless)
         if result.warnings:
-            import warnings
-
-            from navlang.report import render
-
-            # A path file holds no warnings; pytest's summary shows them where they point (the
-            # program's line, or a world file's), and `-W error` fails on them.
-            for found in result.warnings:
-                at = found.primary.span if found.primary else None
-                file, line = (at.file, at.line) if at else (found.file or str(self.path), 1)
-                text = render([found], "text").rstrip()
-                warnings.warn_explicit(NavlangWarning(text), NavlangWarning, file, line)
+            self._warn(result)
         status = result.verdict.status
         if result.blessed or status is Status.PASSED:
             return
@@ -189,6 +181,24 @@ class NavItem(pytest.Item):
                 _use_item_location=True,
             )
         raise NavFailure(self._failure(result))
+
+    def _warn(self, result: Result) -> None:
+        """Raise the program's warnings as pytest warnings where they point (the program's
+        line, or a world file's), since a path file holds none; `-W error` fails on them. A
+        world file's warning comes with every program of that world: it is raised at the first
+        of them that runs in this process, not once per program."""
+        import warnings
+
+        from navlang.report import render
+
+        warned = self.config.stash.setdefault(_WARNED, set())
+        for found in result.warnings:
+            at = found.primary.span if found.primary else None
+            file, line = (at.file, at.line) if at else (found.file or str(self.path), 1)
+            text = render([found], "text").rstrip()
+            if (file, line, text) not in warned:
+                warned.add((file, line, text))
+                warnings.warn_explicit(NavlangWarning(text), NavlangWarning, file, line)
 
     def _named(self) -> bool:
         """Named on pytest's command line (not found in a folder)."""

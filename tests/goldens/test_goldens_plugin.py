@@ -129,3 +129,12 @@ def test_a_program_warning_is_a_pytest_warning_at_its_line(tree: Path) -> None:
     )
     strict = ("-W", "error::navlang.pytest_plugin.NavlangWarning")
     assert pytest_run(tree, "-q", "--navlang", *strict, "world/programs/again.nav").returncode == 1
+
+
+def test_a_world_warning_is_raised_once_not_per_program(tree: Path) -> None:
+    with (tree / "world" / "poses.g2o").open("a", encoding="utf-8") as g2o:
+        g2o.write("FIX 3\n")  # W311: a tag navlang does not read, skipped
+    both = ["world/programs/tour.nav", "world/programs/round2.nav"]
+    ran = pytest_run(tree, "-q", "--navlang", *both)
+    assert ran.returncode == 0 and "2 passed, 1 warning" in ran.stdout, ran.stdout
+    assert "poses.g2o:45: NavlangWarning: warning[W311]" in ran.stdout
