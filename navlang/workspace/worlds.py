@@ -11,11 +11,11 @@ import threading
 from collections import OrderedDict
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
-from itertools import islice
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from navlang.diagnostics import Diagnostic, DiagnosticError
+from navlang.sizes import approximate_bytes
 
 if TYPE_CHECKING:
     from navlang.cachedir import CacheFolder
@@ -28,8 +28,6 @@ if TYPE_CHECKING:
 # Small worlds all stay loaded, so a run in any order loads each once (a world of 1e4 nodes
 # takes about 5 MB); of big ones, those compiled in longest ago are dropped first.
 KEEP_LOADED_MB = 512
-# Items of a container `loaded_bytes` looks into; the others are taken to be like them.
-SAMPLE = 64
 
 # (resolved path, size, mtime in ns) of each file a world was read from; None for a missing file.
 Stamp = tuple[tuple[str, int, int] | tuple[str, None, None], ...]
@@ -200,32 +198,7 @@ def loaded_bytes(state: WorldState) -> int:
     """About the memory of a world's loaded parts: every array reachable from its world, its
     roadmap (with the search structures cached on it) and its memo (routes, image crops), and a
     word or so for each item of the containers on the way."""
-    return _bytes(state.world, 4) + _bytes(state.roadmap, 4) + _bytes(state.memo, 4)
-
-
-def _sampled(items: list[object], count: int, depth: int) -> int:
-    """The bytes of `count` items from those of the first few: a roadmap's id index holds a
-    value per node, and walking them all would cost more than loading a small world."""
-    if not items:
-        return 0
-    return sum(_bytes(item, depth - 1) for item in items) * count // len(items)
-
-
-def _bytes(value: object, depth: int) -> int:
-    nbytes = getattr(value, "nbytes", None)
-    if isinstance(nbytes, int):
-        return nbytes
-    if isinstance(value, bytes | str):  # the studio's crops
-        return len(value)
-    if depth == 0:
-        return 0
-    if isinstance(value, dict):
-        return 100 * len(value) + _sampled(list(islice(value.values(), SAMPLE)), len(value), depth)
-    if isinstance(value, list | tuple):
-        return 8 * len(value) + _sampled(list(value[:SAMPLE]), len(value), depth)
-    if hasattr(value, "__dict__"):
-        return sum(_bytes(item, depth - 1) for item in vars(value).values())
-    return 0
+    return sum(approximate_bytes(part, 4) for part in (state.world, state.roadmap, state.memo))
 
 
 def landmark_table(path: Path) -> LandmarkTable:

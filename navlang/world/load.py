@@ -17,6 +17,7 @@ import numpy as np
 
 from navlang.cachedir import CacheFolder
 from navlang.diagnostics import Diagnostic, DiagnosticError, Sink, error, warning
+from navlang.sizes import approximate_bytes
 from navlang.world.config import load_config
 from navlang.world.files import display_name
 from navlang.world.landmarks import LandmarkEntry, LandmarkFile, read_landmark_file
@@ -35,8 +36,9 @@ UP_VECTORS = {
 }
 RIGID_TOLERANCE = 1e-6
 
-# Loaded worlds kept per process, by count and by the bytes of their arrays (pose graph, map
-# grid), so that a run over many worlds, small or huge, stays bounded; the newest always stays.
+# Loaded worlds kept per process, by count and by their size (the pose graph's and the map's
+# arrays, `navlang.sizes`), so that a run over many worlds, small or huge, stays bounded; the
+# newest always stays.
 CACHE_SIZE = 8
 CACHE_MB = 256
 _CACHE: OrderedDict[tuple[Any, ...], World] = OrderedDict()
@@ -58,19 +60,14 @@ def load_world(config: WorldConfig, cache: CacheFolder | None = None) -> World:
         return cached
     world = _load(config, cache)
     _CACHE[key] = world
-    while len(_CACHE) > 1 and (
-        len(_CACHE) > CACHE_SIZE or sum(map(_array_bytes, _CACHE.values())) > CACHE_MB * (1 << 20)
-    ):
+    while len(_CACHE) > 1 and (len(_CACHE) > CACHE_SIZE or _kept_bytes() > CACHE_MB * (1 << 20)):
         _CACHE.popitem(last=False)
     return world
 
 
-def _array_bytes(world: World) -> int:
-    graph = world.posegraph
-    arrays = [graph.ids, graph.positions, graph.edges]
-    if world.map is not None:
-        arrays.append(world.map.grid)
-    return sum(int(getattr(array, "nbytes", 0)) for array in arrays)
+def _kept_bytes() -> int:
+    # Two levels reach the pose graph's and the map's arrays.
+    return sum(approximate_bytes(kept, 2) for kept in _CACHE.values())
 
 
 def _cache_key(config: WorldConfig) -> tuple[Any, ...]:
