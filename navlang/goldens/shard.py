@@ -8,6 +8,7 @@ differ by one at most. Consecutive programs mostly share a world, so a job loads
 
 from __future__ import annotations
 
+import re
 from collections.abc import Sequence
 from typing import TypeVar
 
@@ -20,12 +21,11 @@ class ShardError(ValueError):
 
 def parse_shard(text: str) -> tuple[int, int]:
     """`"K/N"` -> (K, N), both counted from 1."""
-    k_text, slash, n_text = text.partition("/")
-    try:
-        k, n = int(k_text), int(n_text)
-    except ValueError:
-        k = n = 0
-    if not slash or n < 1 or not 1 <= k <= n:
+    # ASCII digits only: `int` would also take " 1" and other scripts' digits, which a CI
+    # matrix never means and which the summary would then echo back.
+    found = re.fullmatch(r"([0-9]+)/([0-9]+)", text)
+    k, n = (int(found[1]), int(found[2])) if found else (0, 0)
+    if n < 1 or not 1 <= k <= n:
         raise ShardError(
             f"`{text}` is not a shard: give K/N with 1 <= K <= N, e.g. 2/4 for the second of "
             "four jobs"

@@ -166,7 +166,9 @@ def test_shards_run_every_program_exactly_once(
     assert sorted(seen) == sorted(p.name for p in programs_of(tree).glob("*.nav"))
 
 
-@pytest.mark.parametrize("bad", ["0/3", "4/3", "1/0", "a/b", "2"])
+@pytest.mark.parametrize(
+    "bad", ["0/3", "4/3", "1/0", "a/b", "2", " 1/2", "1/2 ", "\u0661/\u0662", "+1/2"]
+)
 def test_a_bad_shard_is_a_usage_error(
     bad: str, tree: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
