@@ -42,6 +42,22 @@ class CacheFolder:
         return self.folder / f"{kind}-{key}{SUFFIX}"
 
 
+def unusable(folder: Path) -> str | None:
+    """Why `folder` cannot be a cache folder, or None when it can; a missing one is created.
+    Asked once per run, so that a mistyped `--cache-dir` is said, not only slow."""
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except FileExistsError:
+        return "it is not a folder"
+    except OSError as exc:
+        return (exc.strerror or str(exc)).lower()
+    if not folder.is_dir():
+        return "it is not a folder"
+    if not os.access(folder, os.W_OK | os.X_OK):
+        return "it cannot be written"
+    return None
+
+
 def through(
     cache: CacheFolder,
     kind: str,

@@ -24,6 +24,7 @@ CACHE_ENV = "NAVLANG_CACHE_DIR"
 _COMPILER = pytest.StashKey["GoldenCompiler"]()
 # Warnings already raised in this process, by (file, line, text).
 _WARNED = pytest.StashKey[set[tuple[str, int, str]]]()
+_CACHE_PROBLEM = pytest.StashKey[str]()
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:
@@ -78,6 +79,28 @@ def pytest_configure(config: pytest.Config) -> None:
             parse_shard(shard)
         except ShardError as exc:
             raise pytest.UsageError(f"--navlang-shard: {exc}") from None
+    folder = _cache_folder(config)
+    if folder is not None and not hasattr(config, "workerinput"):  # once, not per xdist worker
+        from navlang.cachedir import unusable
+
+        why = unusable(folder)
+        if why is not None:
+            config.stash[_CACHE_PROBLEM] = (
+                f"navlang: warning: cache folder {folder} cannot be used ({why}); running "
+                "without the cache"
+            )
+
+
+def pytest_terminal_summary(terminalreporter: Any, config: pytest.Config) -> None:
+    # The same line as `navlang test` prints; with -q too, where pytest's header is not shown.
+    problem = config.stash.get(_CACHE_PROBLEM, None)
+    if problem is not None:
+        terminalreporter.write_line(problem, yellow=True)
+
+
+def _cache_folder(config: pytest.Config) -> Path | None:
+    folder = config.getoption("navlang_cache_dir") or os.environ.get(CACHE_ENV)
+    return Path(folder) if folder else None
 
 
 def pytest_collect_file(file_path: Path, parent: pytest.Collector) -> pytest.Collector | None:
@@ -108,12 +131,13 @@ def pytest_collection_modifyitems(
 def _compiler(config: pytest.Config) -> GoldenCompiler:
     """One compiler per process (per xdist worker): it keeps each world loaded."""
     if _COMPILER not in config.stash:
-        from navlang.cachedir import DEFAULT_MAX_MB, CacheFolder
+        from navlang.cachedir import DEFAULT_MAX_MB, CacheFolder, unusable
         from navlang.goldens.outputs import GoldenCompiler
 
-        folder = config.getoption("navlang_cache_dir") or os.environ.get(CACHE_ENV)
+        folder = _cache_folder(config)
         max_mb = config.getoption("navlang_cache_max_mb") or DEFAULT_MAX_MB
-        cache = CacheFolder(Path(folder), max_mb * 1024 * 1024) if folder else None
+        usable = folder is not None and unusable(folder) is None
+        cache = CacheFolder(folder, max_mb * 1024 * 1024) if usable and folder else None
         config.stash[_COMPILER] = GoldenCompiler(cache=cache)
     return config.stash[_COMPILER]
 

@@ -194,11 +194,17 @@ def add_cache_options(parser: argparse.ArgumentParser) -> None:
 
 
 def cache_option(args: argparse.Namespace) -> CacheFolder | None:
-    from navlang.cachedir import CacheFolder
+    from navlang.cachedir import CacheFolder, unusable
+    from navlang.files import warn
 
     if not args.cache_dir:
         return None
-    return CacheFolder(Path(args.cache_dir), args.cache_max_mb * 1024 * 1024)
+    folder = Path(args.cache_dir)
+    why = unusable(folder)
+    if why is not None:
+        warn(f"cache folder {folder} cannot be used ({why}); running without the cache")
+        return None
+    return CacheFolder(folder, args.cache_max_mb * 1024 * 1024)
 
 
 def landmarks_by_vertex(world: World) -> dict[int, list[str]]:

@@ -138,3 +138,11 @@ def test_a_world_warning_is_raised_once_not_per_program(tree: Path) -> None:
     ran = pytest_run(tree, "-q", "--navlang", *both)
     assert ran.returncode == 0 and "2 passed, 1 warning" in ran.stdout, ran.stdout
     assert "poses.g2o:45: NavlangWarning: warning[W311]" in ran.stdout
+
+
+def test_an_unusable_cache_folder_is_said_and_the_run_goes_on(tree: Path) -> None:
+    (tree / "a_file").write_text("not a folder\n")
+    ran = pytest_run(tree, "-q", "--navlang", "--navlang-cache-dir=a_file", "-n", "2", "world")
+    assert ran.returncode == 0, ran.stdout
+    line = "navlang: warning: cache folder a_file cannot be used (it is not a folder)"
+    assert ran.stdout.count(line) == 1, ran.stdout  # by the controller, not by each worker

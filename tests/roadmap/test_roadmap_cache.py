@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 import dataclasses
+import os
+from pathlib import Path
 
 import numpy as np
 import pytest
 from test_roadmap_cli import make_world
 
 import navlang.roadmap.build as build_module
-from navlang.cachedir import CacheFolder
+from navlang.cachedir import CacheFolder, unusable
 from navlang.cli import main
 from navlang.roadmap.cache import cache_key, decode, encode
 from navlang.roadmap.store import cached_roadmap
@@ -106,3 +108,27 @@ def test_cli_cache_gives_the_same_report(tmp_path, capsys) -> None:
     assert capsys.readouterr().out != first
     names = sorted(p.name.split("-")[0] for p in cache.iterdir())
     assert names == ["posegraph", "posegraph", "roadmap", "roadmap"]
+
+
+@pytest.mark.parametrize(
+    ("name", "why"),
+    [("a_file", "it is not a folder"), ("a_file/below", "not a directory")],
+)
+def test_an_unusable_cache_folder_is_said_once_and_the_run_goes_on(
+    tmp_path, capsys, name: str, why: str
+) -> None:
+    world = make_world(tmp_path / "w")
+    (tmp_path / "a_file").write_text("not a folder\n")
+    cache = tmp_path / name
+    assert main(["roadmap", "--world", str(world), "--cache-dir", str(cache)]) == 0
+    shown = capsys.readouterr()
+    assert shown.err.count("warning: cache folder") == 1
+    assert f"cache folder {cache} cannot be used ({why}); running without the cache" in shown.err
+    assert main(["roadmap", "--world", str(world)]) == 0
+    assert capsys.readouterr().out == shown.out  # the same report as with no cache
+
+
+def test_a_missing_cache_folder_is_made(tmp_path) -> None:
+    folder = tmp_path / "new" / "cache"
+    assert unusable(folder) is None and folder.is_dir()
+    assert unusable(Path(os.devnull)) == "it is not a folder"
