@@ -79,6 +79,9 @@ def pytest_configure(config: pytest.Config) -> None:
             parse_shard(shard)
         except ShardError as exc:
             raise pytest.UsageError(f"--navlang-shard: {exc}") from None
+    max_mb = config.getoption("navlang_cache_max_mb")
+    if max_mb is not None and max_mb < 1:  # as `navlang test --cache-max-mb` refuses it
+        raise pytest.UsageError(f"--navlang-cache-max-mb: must be at least 1: {max_mb}")
     folder = _cache_folder(config)
     if folder is not None and not hasattr(config, "workerinput"):  # once, not per xdist worker
         from navlang.cachedir import unusable

@@ -146,3 +146,10 @@ def test_an_unusable_cache_folder_is_said_and_the_run_goes_on(tree: Path) -> Non
     assert ran.returncode == 0, ran.stdout
     line = "navlang: warning: cache folder a_file cannot be used (it is not a folder)"
     assert ran.stdout.count(line) == 1, ran.stdout  # by the controller, not by each worker
+
+
+@pytest.mark.parametrize("value", ["0", "-5"])
+def test_a_cache_bound_below_one_mb_is_a_usage_error(tree: Path, value: str) -> None:
+    ran = pytest_run(tree, "-q", "--navlang", f"--navlang-cache-max-mb={value}", "world")
+    assert ran.returncode == 4, ran.stdout  # as `navlang test --cache-max-mb` refuses it
+    assert f"--navlang-cache-max-mb: must be at least 1: {value}" in ran.stderr
