@@ -10,7 +10,14 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from navlang.cli.checked import checked_lines, shown_path
-from navlang.cli.common import UsageError, add_budgets, add_common, emit, existing_path
+from navlang.cli.common import (
+    UsageError,
+    add_budgets,
+    add_common,
+    emit,
+    existing_path,
+    existing_program,
+)
 from navlang.cli.worlds import add_world_option, world_argument, world_near
 from navlang.diagnostics import Diagnostic, DiagnosticError, Sink
 from navlang.report import Sources
@@ -45,7 +52,7 @@ def program_paths(texts: list[str]) -> list[tuple[Path, str]]:
     sorted order; display paths start with the text the user typed."""
     found: list[tuple[Path, str]] = []
     for text in texts:
-        path = existing_path(text)
+        path = existing_program(text)
         if not path.is_dir():
             found.append((path, text))
             continue

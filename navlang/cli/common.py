@@ -152,6 +152,37 @@ def has_errors(diagnostics: Iterable[Diagnostic]) -> bool:
     return any(d.severity is Severity.ERROR for d in diagnostics)
 
 
+# Files of a world, of its outputs or of a golden test. Named where a program goes they are a
+# slip (tab completion offers `world.toml` beside `mcs1.nav`), and read as a program they would
+# give a screen of syntax errors instead of saying so.
+NOT_PROGRAMS = {
+    ".toml": "a world file",
+    ".yaml": "a YAML file (landmarks, map or rig)",
+    ".yml": "a YAML file (landmarks, map or rig)",
+    ".g2o": "a pose graph",
+    ".json": "a JSON file (a path file, or a motion-command graph for `compile --graph`)",
+    ".geojson": "a GeoJSON file",
+    ".csv": "a CSV file",
+    ".stderr": "an expected file of a golden test",
+    ".pgm": "an image",
+    ".png": "an image",
+    ".jpg": "an image",
+    ".jpeg": "an image",
+}
+
+
+def existing_program(text: str) -> Path:
+    """`existing_path(text)`, refusing a file that is known not to be a program."""
+    path = existing_path(text)
+    what = NOT_PROGRAMS.get(path.suffix.lower())
+    if what is not None and not path.is_dir():
+        raise UsageError(
+            f"{text} is {what}, not a program: programs are .nav files (give a folder to take "
+            "every program in it)"
+        )
+    return path
+
+
 def existing_path(text: str) -> Path:
     """`text` as a path that is there (what it is, a FIFO or a folder, its reader checks);
     a usage error saying why not, in the words of navlang.files."""

@@ -20,6 +20,7 @@ from navlang.cli.common import (
     claim_stdout,
     emit,
     existing_path,
+    existing_program,
     output_file,
     say,
 )
@@ -249,7 +250,7 @@ def find_programs(paths: list[str]) -> list[tuple[Path, str, Path | None]]:
     folders are searched recursively for *.nav, in sorted order."""
     out: list[tuple[Path, str, Path | None]] = []
     for text in paths:
-        path = existing_path(text)
+        path = existing_program(text)
         if path.is_dir():
             out += [(p, p.as_posix(), path) for p in sorted(path.rglob("*.nav")) if p.is_file()]
         else:

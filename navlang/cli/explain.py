@@ -6,7 +6,14 @@ from __future__ import annotations
 import argparse
 import sys
 
-from navlang.cli.common import UsageError, add_budgets, add_common, claim_stdout, emit
+from navlang.cli.common import (
+    UsageError,
+    add_budgets,
+    add_common,
+    claim_stdout,
+    emit,
+    existing_program,
+)
 from navlang.cli.worlds import add_world_option
 
 FORMATS = ("text", "json")
@@ -31,14 +38,13 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
 
 
 def run(args: argparse.Namespace) -> int:
-    from pathlib import Path
 
     from navlang.cli.compile import Session
     from navlang.compile.explain import explain_json, explain_text
 
-    program = Path(args.program)
+    program = existing_program(args.program)
     if not program.is_file():
-        raise UsageError(f"no such file: {args.program}")
+        raise UsageError(f"{args.program} is not a file")
     claim_stdout(args, "the explanation", "use --error-format text")
     session = Session(args.world, None, args.max_steps, args.max_waypoints)
     outcome = session.compile(program, args.program)

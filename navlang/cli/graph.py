@@ -14,7 +14,7 @@ from navlang.cli.common import (
     add_common,
     claim_stdout,
     emit,
-    existing_path,
+    existing_program,
     output_file,
 )
 from navlang.cli.render import SUFFIXES as PICTURES
@@ -52,7 +52,7 @@ def run(args: argparse.Namespace) -> int:
     from navlang.lang.graph_json import dump_graph
     from navlang.lang.pipeline import front_end
 
-    path = existing_path(args.program)
+    path = existing_program(args.program)
     if args.output:
         output_file(args.output)
     else:

@@ -17,7 +17,7 @@ from navlang.cli.common import (
     add_budgets,
     add_common,
     emit,
-    existing_path,
+    existing_program,
     output_file,
     say,
 )
@@ -69,7 +69,7 @@ def run(args: argparse.Namespace) -> int:
     output_file(args.output)
     if args.program is None and not args.roadmap_only:
         raise UsageError("no program given (or use --roadmap-only)")
-    program = existing_path(args.program) if args.program is not None else None
+    program = existing_program(args.program) if args.program is not None else None
     if program is not None and not program.is_file():
         raise UsageError(f"{args.program} is not a file")
     session = Session(args.world, None, args.max_steps, args.max_waypoints)

@@ -263,3 +263,27 @@ def test_a_broken_world_is_reported_with_the_program(tree: Path, capsys) -> None
     err = capsys.readouterr().err
     assert "error[E302]" in err and "radious" in err
     assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    ("command", "named", "what"),
+    [
+        (["check"], "world/world.toml", "a world file"),
+        (["fmt", "--check"], "world/landmarks.yaml", "a YAML file"),
+        (["compile"], "world/poses.g2o", "a pose graph"),
+        (["test"], "world/programs/tour.path.json", "a JSON file"),
+        (["test", "--bless"], "world/programs/E201_unknown_landmark.stderr", "an expected file"),
+        (["explain"], "world/world.toml", "a world file"),
+        (["graph"], "world/world.toml", "a world file"),
+        (["render", "-o", "out.png"], "world/world.toml", "a world file"),
+    ],
+)
+def test_a_world_or_test_file_named_as_a_program_is_a_usage_error(  # type: ignore[no-untyped-def]
+    tree: Path, capsys, command: list[str], named: str, what: str
+) -> None:
+    before = sorted(p.relative_to(tree) for p in tree.rglob("*"))
+    assert main([*command, named]) == 2
+    err = capsys.readouterr().err
+    assert f"navlang: error: {named} is {what}" in err and "programs are .nav files" in err
+    assert err.count("\n") == 1  # one line, not the file's lines as syntax errors
+    assert sorted(p.relative_to(tree) for p in tree.rglob("*")) == before  # nothing written
