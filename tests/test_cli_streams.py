@@ -106,3 +106,27 @@ def test_check_says_what_it_checked(
     assert capsys.readouterr().err.endswith(
         "1 program checked against programs/office/world.toml: 2 errors\n"
     )
+
+
+def test_check_says_why_names_went_unchecked_when_a_world_was_found(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    Path("p.nav").write_text("start at a\n", encoding="utf-8")
+    Path("world.toml").write_text("[world\n", encoding="utf-8")  # E301
+    assert main(["check", "p.nav"]) == 1
+    note = capsys.readouterr().err.splitlines()[-1]
+    assert note.startswith("note: landmark names were not checked against world.toml: it gave")
+    assert "no `world.toml`" not in note  # it was found: its errors are the reason
+    Path("names.yaml").write_text("landmarks: [\n", encoding="utf-8")
+    assert main(["check", "p.nav", "--landmarks", "names.yaml"]) == 1
+    note = capsys.readouterr().err.splitlines()[-1]
+    assert note == (
+        "note: landmark names were not checked against names.yaml: it could not be read as a "
+        "landmark file (see the errors above)"
+    )
+    Path("site.toml").write_text("[world\n", encoding="utf-8")
+    assert main(["check", "p.nav", "--world", "site.toml"]) == 1
+    assert "error[E301]: `site.toml` is not valid TOML" in capsys.readouterr().err
+    assert main(["check", "p.nav", "--world", "p.nav"]) == 2
+    assert "--world p.nav: give a world file (world.toml)" in capsys.readouterr().err

@@ -154,9 +154,13 @@ def run(args: argparse.Namespace) -> int:
     sources = Sources()
     diagnostics: list[Diagnostic] = []
     against: list[str | None] = []  # what each program's names were checked in
+    unread: list[tuple[str, bool]] = []  # (file, is a world) of programs given no names
     for path, display in programs:
         table = landmarks.table(path)
-        against.append(_against(args, path) if table is not None else None)
+        where = _against(args, path)
+        against.append(where if table is not None else None)
+        if table is None and where is not None:
+            unread.append((where, not args.landmarks))
         try:
             source = read_program(path, display)
         except DiagnosticError as exc:
@@ -173,6 +177,6 @@ def run(args: argparse.Namespace) -> int:
     code = emit(args, landmarks.diagnostics + diagnostics, sources, summary=False)
     every = Sink()
     every.extend(landmarks.diagnostics + diagnostics)
-    for line in checked_lines(against, every.error_count(), every.warning_count()):
+    for line in checked_lines(against, unread, every.error_count(), every.warning_count()):
         print(line, file=sys.stderr)
     return code

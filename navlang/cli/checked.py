@@ -21,9 +21,13 @@ def shown_path(path: Path) -> str:
         return path.as_posix()
 
 
-def checked_lines(against: Sequence[str | None], errors: int, warnings: int) -> list[str]:
+def checked_lines(
+    against: Sequence[str | None], unread: Sequence[tuple[str, bool]], errors: int, warnings: int
+) -> list[str]:
     """`against[i]` is the world (or landmark file) program i's names were checked in, None
-    when none was found; the summary line, then a note when some names went unchecked."""
+    when they were not; `unread` holds, for each program whose world (True) or landmark file
+    (False) was found or named but gave no names, that file. The summary line, then a note
+    for each reason names went unchecked."""
     count = len(against)
     programs = f"{count} program{'s' if count != 1 else ''} checked"
     found = sorted({a for a in against if a is not None})
@@ -33,7 +37,15 @@ def checked_lines(against: Sequence[str | None], errors: int, warnings: int) -> 
         programs += f" against {len(found)} worlds"
     outcome = summary_line(errors, warnings) or "no problems"
     lines = [f"{programs}: {outcome}"]
-    unchecked = sum(1 for a in against if a is None)
+    for where, is_world in sorted(set(unread)):
+        why = (
+            "it gave no landmark file that could be read (see the errors above, or the "
+            "`landmarks` key of its [world])"
+            if is_world
+            else "it could not be read as a landmark file (see the errors above)"
+        )
+        lines.append(f"note: landmark names were not checked against {where}: {why}")
+    unchecked = sum(1 for a in against if a is None) - len(unread)
     if unchecked:
         which = "the program" if count == 1 else f"{unchecked} of the {count} programs"
         if unchecked == count and count > 1:

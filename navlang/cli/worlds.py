@@ -32,6 +32,8 @@ def world_argument(text: str | Path) -> Path:
         path = path / FILENAME
         if not path.is_file():
             raise UsageError(f"no {FILENAME} in {text}")
+    elif path.suffix.lower() != ".toml":
+        raise UsageError(f"--world {text}: give a world file (world.toml) or the folder holding it")
     return path
 
 

@@ -198,14 +198,14 @@ def _syntax_error(source: SourceFile, exc: tomllib.TOMLDecodeError) -> Diagnosti
     found = _TOML_POSITION.search(message)
     reason = _TOML_POSITION.sub("", message).strip().rstrip(".")
     reason = reason[:1].lower() + reason[1:]
+    # By its own name: `--world site.toml` (or a file named by mistake) is not `world.toml`.
+    message = f"`{Path(source.name).name}` is not valid TOML: {reason}"
     if not found:
-        return error("E301", f"`world.toml` is not valid TOML: {reason}", file=source.name)
+        return error("E301", message, file=source.name)
     line, column = int(found.group(1)), int(found.group(2))
     line = min(line, source.line_count)
     offset = source.line_starts[line - 1] + column - 1
-    return error(
-        "E301", f"`world.toml` is not valid TOML: {reason}", source.span(offset, offset + 1)
-    )
+    return error("E301", message, source.span(offset, offset + 1))
 
 
 class _Checker:
