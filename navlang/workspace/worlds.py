@@ -59,8 +59,12 @@ class WorldState:
         return self.path.parent
 
     def files(self) -> list[Path]:
-        """`world.toml` and every file it names (folders such as `keyframes` excluded)."""
-        return world_files(self.path, self.config)
+        """`world.toml`, every file it names (folders such as `keyframes` excluded) and, once
+        the world is loaded, the map's image, which the map YAML names."""
+        found = world_files(self.path, self.config)
+        if self.world is not None and self.world.map is not None:
+            found.append(self.world.map.image)
+        return found
 
     def is_current(self) -> bool:
         return self.stamp == stamp(self.files())
@@ -115,6 +119,11 @@ def load_parts(state: WorldState, cache: CacheFolder | None = None) -> None:
     state.loaded = True
     try:
         state.world = load_world(state.config, cache)
+        grid_map = state.world.map
+        if grid_map is not None:  # now one of `files()`: an edited image is a change
+            known = grid_map.image_stamp
+            image = str(grid_map.image)
+            state.stamp += ((image, *known),) if known else ((image, None, None),)
         state.diagnostics.extend(state.world.warnings)
         state.roadmap = cached_roadmap(state.world, cache)
     except DiagnosticError as exc:

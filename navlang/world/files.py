@@ -45,3 +45,12 @@ def read_text(path: Path, display: str | None = None, limit: int = TEXT_LIMIT) -
             [error("E300", f"`{shown}` is not UTF-8 text (bad byte on line {line})", file=shown)]
         ) from None
     return text.removeprefix("\ufeff")
+
+
+def file_stamp(path: Path) -> tuple[int, int] | None:
+    """(size, mtime in ns) of `path`, None when it cannot be looked at."""
+    try:
+        info = path.stat()
+    except OSError:
+        return None
+    return info.st_size, info.st_mtime_ns

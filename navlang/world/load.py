@@ -19,7 +19,7 @@ from navlang.cachedir import CacheFolder
 from navlang.diagnostics import Diagnostic, DiagnosticError, Sink, error, warning
 from navlang.sizes import approximate_bytes
 from navlang.world.config import load_config
-from navlang.world.files import display_name
+from navlang.world.files import display_name, file_stamp
 from navlang.world.landmarks import LandmarkEntry, LandmarkFile, read_landmark_file
 from navlang.world.model import Landmark, OccupancyMap, PoseGraph, Rig, World
 from navlang.world.plane import frame_problem, map_from_world_line
@@ -55,7 +55,7 @@ def load_world(config: WorldConfig, cache: CacheFolder | None = None) -> World:
     (`navlang.world.graph_cache`)."""
     key = _cache_key(config)
     cached = _CACHE.get(key)
-    if cached is not None:
+    if cached is not None and _image_unchanged(cached):
         _CACHE.move_to_end(key)
         return cached
     world = _load(config, cache)
@@ -63,6 +63,11 @@ def load_world(config: WorldConfig, cache: CacheFolder | None = None) -> World:
     while len(_CACHE) > 1 and (len(_CACHE) > CACHE_SIZE or _kept_bytes() > CACHE_MB * (1 << 20)):
         _CACHE.popitem(last=False)
     return world
+
+
+def _image_unchanged(world: World) -> bool:
+    # The key stamps the files `world.toml` names; the map's image is named by the map YAML.
+    return world.map is None or file_stamp(world.map.image) == world.map.image_stamp
 
 
 def _kept_bytes() -> int:

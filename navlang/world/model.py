@@ -55,6 +55,9 @@ class OccupancyMap:
     free_thresh: float = 0.196
     mode: str = "trinary"
     warnings: tuple[Diagnostic, ...] = ()
+    # (size, mtime in ns) of `image` just before it was read: the map YAML names the image, so
+    # whoever keeps a loaded map checks this to notice an edited image.
+    image_stamp: tuple[int, int] | None = None
 
 
 @dataclass(frozen=True)

@@ -21,7 +21,7 @@ from navlang.diagnostics import Diagnostic, DiagnosticError, Sink, error, sugges
 from navlang.files import what_is
 from navlang.source import SourceFile, Span
 from navlang.textlimits import quoted
-from navlang.world.files import IMAGE_LIMIT, display_name, read_bytes, read_text
+from navlang.world.files import IMAGE_LIMIT, display_name, file_stamp, read_bytes, read_text
 from navlang.world.imagecodec import decode
 from navlang.world.imagesize import declared_size
 from navlang.world.model import OccupancyMap
@@ -40,6 +40,7 @@ def load_map(path: Path) -> OccupancyMap:
     reader = _YamlReader(source)
     settings = reader.settings()
     image_path = _image_path(path, settings["image"])
+    image_stamp = file_stamp(image_path)
     grid = _grid(image_path, settings, reader.where("image"), path.parent)
     return OccupancyMap(
         source=path,
@@ -52,6 +53,7 @@ def load_map(path: Path) -> OccupancyMap:
         free_thresh=settings["free_thresh"],
         mode=settings["mode"],
         warnings=tuple(reader.warnings),
+        image_stamp=image_stamp,
     )
 
 

@@ -4,6 +4,7 @@ same stages as the CLI, and stale runs abandoned."""
 from __future__ import annotations
 
 import os
+import shutil
 import threading
 import time
 from pathlib import Path
@@ -133,3 +134,33 @@ def test_a_newer_version_supersedes_a_running_compile(tmp_path: Path) -> None:
     assert current is not None and current.version == 2 and current.compiled is not None
     # The whole run takes seconds (400000 searches); the stale one stopped at once.
     assert took < 1.0
+
+
+def test_an_edited_map_image_is_a_change_of_its_world(tmp_path: Path) -> None:
+    # The map YAML names the image, not world.toml: the image counts once the world is loaded.
+    world = tmp_path / "office"
+    shutil.copytree(OFFICE, world)
+    program = world / "mcs1.nav"
+    workspace = Workspace()
+    workspace.open(program, program.read_text(encoding="utf-8"), 1)
+    before = workspace.analyse(program)
+    assert before is not None and before.compiled is not None
+    assert not [d for d in before.diagnostics if d.code == "W521"]
+    image = world / "map.pgm"
+    header = b"P5\n388 239\n255\n"
+    assert image.read_bytes().startswith(header)
+    image.write_bytes(header + bytes(388 * 239))  # every cell occupied, the same size
+    stat = image.stat()
+    os.utime(image, ns=(stat.st_atime_ns, stat.st_mtime_ns + 10**9))
+    assert workspace.files_changed([image]) == {program.resolve()}
+    after = workspace.analyse(program)
+    assert after is not None and after.world is not before.world
+    assert [d for d in after.diagnostics if d.code == "W521"]  # the path now crosses walls
+    # Without a notice from the editor the next analysis sees it too, and the same world again
+    # (load_world's own memo) is no stale copy either.
+    image.write_bytes(OFFICE.joinpath("map.pgm").read_bytes())
+    os.utime(image, ns=(stat.st_atime_ns, stat.st_mtime_ns + 2 * 10**9))
+    workspace.change(program, program.read_text(encoding="utf-8") + "\n", 2)
+    again = workspace.analyse(program)
+    assert again is not None and again.compiled is not None
+    assert not [d for d in again.diagnostics if d.code == "W521"]
