@@ -18,15 +18,21 @@ def over_budget(path: CompiledPath, budget: Node) -> Diagnostic | None:
     steps = path.steps()
     # Largest first; among equals, the one that ran first.
     largest = sorted(steps, key=lambda s: (-s.duration, s.step))[:SHOWN]
-    notes = [f"{_describe(step)}: {step.duration:.1f} s" for step in largest]
+    notes = [f"{_describe(step)}: {_seconds(step.duration)} s" for step in largest]
     return error(
         "E531",
-        f"the program takes about {total:.1f} s, more than its budget of {limit:g} s",
+        f"the program takes about {_seconds(total)} s, more than its budget of {limit:g} s",
         budget.span,
-        f"over by {total - limit:.1f} s",
+        f"over by {_seconds(total - limit)} s",
         notes=["the largest parts: " + "; ".join(notes)],
         help="raise the budget, or shorten the route, the waits or the loops",
     )
+
+
+def _seconds(value: float) -> str:
+    # A tenth of a second, as `explain` shows it; a time of many digits (a tiny `[robot]
+    # speed`) in scientific notation rather than as a 300-digit number.
+    return f"{value:.1f}" if value < 1e12 else f"{value:.3g}"
 
 
 def _describe(step: Segment | Action) -> str:

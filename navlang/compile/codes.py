@@ -154,6 +154,14 @@ CODES: dict[str, CodeDoc] = {
         "notes name the legs without a route.",
         "start at door\navoid pillar within 100 m < visit sign, exit >",
     ),
+    "E533": CodeDoc(
+        "the program's duration is too large to be a number",
+        "The estimated duration (docs/language.md: Time) adds up past the largest number a "
+        "path file or an Open-RMF task can hold: waits that are each a valid number add up to "
+        "infinity, or `[robot] speed` is so small that one move takes forever. The error "
+        "points at the statement where the running total overflows.",
+        "start at door\ngo to pillar   (with `speed = 1e-310` under [robot] in world.toml)",
+    ),
     "W530": CodeDoc(
         "the output format drops actions",
         "`nav2-yaml` and `ros-path` hold poses only: the `wait` and `do` of the program are "

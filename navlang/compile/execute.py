@@ -12,6 +12,7 @@ the heading until the next successful move. Any error means no path is returned.
 from __future__ import annotations
 
 import contextlib
+import math
 from collections.abc import Callable, MutableMapping, Sequence
 from dataclasses import dataclass, field, replace
 
@@ -138,10 +139,34 @@ def execute(
         tuple(state.actions),
     )
     budget = next((n for n in graph.nodes if n.kind is Kind.BUDGET), None)
-    problem = over_budget(path, budget) if budget is not None else None
+    problem = _endless_time(path, graph)
+    if problem is None and budget is not None:
+        problem = over_budget(path, budget)
     if problem is not None:
         return ExecResult(None, [*run.diagnostics, problem])
     return ExecResult(path, run.diagnostics)
+
+
+def _endless_time(path: CompiledPath, graph: MotionGraph) -> Diagnostic | None:
+    """E533 at the step whose seconds take the running total past the largest float: huge
+    waits that are each a number add up to infinity, as does a tiny `[robot] speed`, and no
+    output can hold that time."""
+    total = 0.0
+    for step in path.steps():
+        total += step.duration
+        if math.isfinite(total):
+            continue
+        where = (step.line, step.column)
+        at = next((n.span for n in graph.nodes if (n.span.line, n.span.column) == where), None)
+        return error(
+            "E533",
+            "the program's estimated duration is too large to be a number of seconds",
+            at,
+            "the time adds up past the largest number here",
+            file=graph.program,
+            help="shorten the waits or the loops, or check `[robot] speed` and `turn_rate`",
+        )
+    return None
 
 
 class _Run:

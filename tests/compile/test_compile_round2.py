@@ -217,3 +217,19 @@ def test_a_graph_with_a_visit_too_long_to_order_is_refused(golden_tree: Path) ->
     roadmap = make_roadmap([(0.0, 0.0, 0.0)], [])
     result = execute(built, make_world({"door": 0}), roadmap)
     assert result.path is None and [d.code for d in result.diagnostics] == ["E513"]
+
+
+@pytest.mark.parametrize("form", ["json", "csv", "rmf-task", "nav2-yaml"])
+def test_a_time_past_the_largest_number_is_e533_in_every_format(  # type: ignore[no-untyped-def]
+    golden_tree: Path, capsys, form: str
+) -> None:
+    # One move takes forever at this speed (a positive number, so the world file is valid).
+    toml = golden_tree / "world" / "world.toml"
+    toml.write_text(toml.read_text().replace("speed = 0.5", "speed = 1e-310"))
+    out = golden_tree / "out.txt"
+    code = main(["compile", "world/programs/tour.nav", "--format", form, "-o", str(out)])
+    assert code == 1 and not out.exists()
+    err = capsys.readouterr().err
+    assert "error[E533]" in err and "internal error" not in err
+    assert main(["explain", "world/programs/tour.nav"]) == 1
+    assert "error[E533]" in capsys.readouterr().err
