@@ -12,6 +12,7 @@ import sys
 from collections.abc import Sequence
 
 from navlang.cli.common import EXIT_USAGE, UsageError, internal_error
+from navlang.cli.places import glued
 from navlang.files import GuardedStream, WriteError
 
 # One module per subcommand, in the order `navlang --help` lists them.
@@ -47,7 +48,7 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    argv = list(sys.argv[1:] if argv is None else argv)
+    argv = glued(sys.argv[1:] if argv is None else argv)
     command = argv[0] if argv and argv[0] in COMMANDS else None
     args = build_parser(command).parse_args(argv)
     stdout = sys.stdout

@@ -6,6 +6,13 @@ from __future__ import annotations
 
 import argparse
 import math
+import re
+from collections.abc import Sequence
+
+# The options whose value is a `point`. argparse takes `-5,-10` after them for an option, since
+# only a lone negative number looks like a value to it; real maps have negative coordinates.
+POINT_OPTIONS = ("--at", "--near")
+_NEGATIVE = re.compile(r"-[0-9.]")
 
 
 def point(text: str) -> tuple[float, ...]:
@@ -19,6 +26,17 @@ def point(text: str) -> tuple[float, ...]:
             f"{text}: expected X,Y or X,Y,Z (numbers in metres, separated by commas)"
         )
     return values
+
+
+def glued(argv: Sequence[str]) -> list[str]:
+    """`argv` with `--near -5,-10` written `--near=-5,-10`, which argparse reads as meant."""
+    out: list[str] = []
+    for word in argv:
+        if out and out[-1] in POINT_OPTIONS and _NEGATIVE.match(word):
+            out[-1] = f"{out[-1]}={word}"
+        else:
+            out.append(word)
+    return out
 
 
 def shown(values: tuple[float, ...]) -> str:

@@ -120,3 +120,15 @@ def test_replace_finds_the_name_after_normalisation(
     assert code == 1 and "E613" in said
     assert run(capsys, "landmark", "add", "cafe\u0301", "--node", "5", "--replace")[0] == 0
     assert (world / "landmarks.yaml").read_text() == "landmarks:\n  caf\u00e9:\n    node: 5\n"
+
+
+def test_negative_coordinates_follow_the_option_like_any_others(
+    world: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # argparse alone would take `-0.2,-0.1` for an option and say `expected one argument`.
+    code, said = run(capsys, "roadmap", "--near", "-0.2,-0.1", "-n", "1")
+    assert code == 0 and "nodes nearest (-0.2, -0.1):" in said
+    code, said = run(capsys, "landmark", "add", "dock", "--at", "-0.2,-0.1")
+    assert code == 0 and "`dock` at node 0, the keypose nearest (-0.2, -0.1)" in said
+    code, said = run(capsys, "roadmap", "--near", "-x")  # an option-like word stays one
+    assert code == 2 and "expected one argument" in said
