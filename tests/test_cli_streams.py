@@ -101,7 +101,7 @@ def test_check_says_what_it_checked(
     assert main(["check", str(lone)]) == 0
     first, note = capsys.readouterr().err.splitlines()
     assert first == "1 program checked: no problems"
-    assert "landmark names were not checked" in note and "--world PATH" in note
+    assert "landmark names and `do` actions were not checked" in note and "--world PATH" in note
     assert main(["check", str(lone), "--world", "programs/office"]) == 1  # a and b are unknown
     assert capsys.readouterr().err.endswith(
         "1 program checked against programs/office/world.toml: 2 errors\n"

@@ -52,7 +52,7 @@ def checked_lines(
             which = "the programs"
         lines.append(
             f"note: no `world.toml` with a landmark file found for {which} (in its folder or "
-            "any parent), so landmark names were not checked; point at one with `--world PATH` "
-            "or `--landmarks FILE`"
+            "any parent), so landmark names and `do` actions were not checked; point at one with "
+            "`--world PATH` or `--landmarks FILE`"
         )
     return lines
