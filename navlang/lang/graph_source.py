@@ -1,11 +1,12 @@
 """The program a graph JSON was made from, for diagnostic snippets of `compile --graph`.
 
 A graph file names its program, but the file is someone else's input: that name may point at
-`/etc/passwd`, a FIFO or a device. The program is read only when it is a regular file under
-the program size limit, and used only when it matches the graph: every node's span, given as
-offsets and as line/column in the JSON, must land on the same place in the text, on the first
-word of the node's command. Anything else shows no snippet (the diagnostics keep their
-positions).
+`/etc/passwd`, a FIFO, a device or a key file, and the graph's author writes the nodes' spans
+and texts too. The program is read only when it is a regular file under the program size
+limit, and used only when it is the program the graph was made from: compiling its text again
+must give exactly the graph's nodes and edges, spans included. A file that is no program never
+does, so its lines are never shown; anything else shows no snippet either (the diagnostics
+keep their positions).
 """
 
 from __future__ import annotations
@@ -30,13 +31,11 @@ def graph_source(graph: MotionGraph) -> SourceFile | None:
 
 
 def matches(graph: MotionGraph, source: SourceFile) -> bool:
-    for node in graph.nodes:
-        span = node.span
-        if not 0 <= span.start <= span.end <= len(source.text):
-            return False
-        if source.span(span.start, span.end) != span:
-            return False
-        words = node.text.split()
-        if words and not source.text.startswith(words[0], span.start):
-            return False
-    return True
+    from navlang.lang.pipeline import front_end
+
+    again = front_end(source).graph
+    return again is not None and (again.entry, again.nodes, again.edges) == (
+        graph.entry,
+        graph.nodes,
+        graph.edges,
+    )

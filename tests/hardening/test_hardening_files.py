@@ -276,14 +276,26 @@ def test_graph_snippets_come_only_from_the_matching_program(
         run(office, "graph", "mcs1.nav", "--format", "json", "-o", "g.json", capsys=capsys)[0] == 0
     )
     graph = json.loads((office / "g.json").read_text(encoding="utf-8"))
-    graph["nodes"][1]["landmark"] = "nowhere"
-    for program, snippet in (("mcs1.nav", True), ("/etc/passwd", False), ("broken.nav", False)):
-        graph["program"] = program
-        (office / "bad.json").write_text(json.dumps(graph), encoding="utf-8")
+    landmarks = office / "landmarks.yaml"  # without `pillar`, so the graph's search fails
+    text = landmarks.read_text(encoding="utf-8")
+    landmarks.write_text(text.replace("  pillar:\n", "  pillar_gone:\n"), encoding="utf-8")
+    # A forged graph: one node whose text and span land on the first word of /etc/passwd.
+    first = Path("/etc/passwd").read_text(encoding="utf-8").splitlines()[0]
+    node = {**graph["nodes"][0], "landmark": "pillar", "text": first, "span": [1, 1, 1, 2, 0, 1]}
+    forged = {**graph, "entry": 0, "nodes": [node], "edges": []}
+    cases = [
+        (graph, "mcs1.nav", True),
+        (graph, "/etc/passwd", False),
+        (graph, "broken.nav", False),
+        (forged, "/etc/passwd", False),
+    ]
+    for data, program, snippet in cases:
+        data["program"] = program
+        (office / "bad.json").write_text(json.dumps(data), encoding="utf-8")
         code, _, err = run(office, "compile", "--graph", "bad.json", "-o", "x.json", capsys=capsys)
         assert code == 1 and "error[E510]" in err
         assert ("4 | go to pillar" in err) is snippet, err
-        assert "root:" not in err
+        assert "root:" not in err and first not in err.replace(f"`{first}`", "")
 
 
 # --- unbounded work: aliases, nesting, huge numbers, sizes ---------------------------------------
