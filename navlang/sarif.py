@@ -22,6 +22,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import re
 import unicodedata
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -35,6 +36,7 @@ from navlang.source import SourceFile
 SCHEMA = "https://json.schemastore.org/sarif-2.1.0.json"
 ROOT_ID = "%SRCROOT%"
 FINGERPRINT = "navlang/v1"
+SURROGATE = re.compile("[\ud800-\udfff]")
 # Where the project and its diagnostic reference live: `informationUri` and every rule's
 # `helpUri` (an anchor into the page generated from the code registries).
 HOMEPAGE = "https://github.com/navlang/navlang"
@@ -89,7 +91,9 @@ def artifact_location(file: str, root: Path) -> dict[str, object]:
         inside = absolute.relative_to(root)
     except ValueError:
         return {"uri": absolute.as_uri()}
-    return {"uri": quote(inside.as_posix(), safe="/"), "uriBaseId": ROOT_ID}
+    # The file system's bytes, not the str: a name that is not UTF-8 holds surrogate escapes,
+    # which have no UTF-8 encoding, and its bytes are what names the file.
+    return {"uri": quote(os.fsencode(inside.as_posix()), safe="/"), "uriBaseId": ROOT_ID}
 
 
 def _location(label: Label, root: Path) -> dict[str, object]:
@@ -148,7 +152,8 @@ def _fingerprints(diagnostics: Sequence[Diagnostic], sources: Texts, root: Path)
     for d in diagnostics:
         where = str(artifact_location(d.path, root)["uri"]) if d.path else ""
         key = "\0".join((d.code, where, " ".join(_pointed_text(d, sources).split())))
-        digest = hashlib.sha256(key.encode("utf-8")).hexdigest()[:32]
+        # A message may name a file whose name is not UTF-8 (surrogate escapes in the str).
+        digest = hashlib.sha256(key.encode("utf-8", "surrogatepass")).hexdigest()[:32]
         out.append(f"{digest}:{seen.get(digest, 0)}")
         seen[digest] = seen.get(digest, 0) + 1
     return out
@@ -204,4 +209,7 @@ def render_sarif(diagnostics: Sequence[Diagnostic], tool: Tool, sources: Texts) 
             }
         ],
     }
-    return json.dumps(log, indent=2, ensure_ascii=False) + "\n"
+    text = json.dumps(log, indent=2, ensure_ascii=False) + "\n"
+    # A message naming a file whose name is not UTF-8 shows U+FFFD for its bytes, so the log
+    # stays UTF-8 text; the artifact URI names the file exactly.
+    return SURROGATE.sub("\ufffd", text)

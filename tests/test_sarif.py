@@ -6,9 +6,10 @@ docs; fingerprints that survive unrelated edits."""
 from __future__ import annotations
 
 import json
+import os
 import re
 from pathlib import Path
-from urllib.parse import unquote, urlsplit
+from urllib.parse import unquote, unquote_to_bytes, urlsplit
 
 import pytest
 
@@ -168,3 +169,56 @@ def test_fingerprints_survive_unrelated_edits_and_tell_repeats_apart(
     program.write_text("start at door\ngo to dor\ngo to sinks\ngo to dor\n", encoding="utf-8")
     after = _fingerprints(program, capsys)
     assert after[0] == before[0] and after[2] == before[2] and after[1] != before[1]
+
+
+@pytest.mark.parametrize(
+    "text", [b"start at door\ngo to\n", b"start at \xff door\n"], ids=["syntax", "not-utf8"]
+)
+def test_a_file_name_that_is_not_utf8_gets_a_uri_of_its_bytes(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch, text: bytes
+) -> None:
+    name = b"bad\xffname.nav"
+    try:
+        with open(os.path.join(os.fsencode(tmp_path), name), "wb") as file:
+            file.write(text)
+    except (OSError, UnicodeError):
+        pytest.skip("this file system refuses a file name that is not UTF-8")
+    (tmp_path / ".git").mkdir()
+    monkeypatch.chdir(tmp_path)
+    assert main(["check", ".", "--format", "sarif"]) == 1
+    out = capsys.readouterr().out
+    log = json.loads(out.encode("utf-8"))  # strict: the log is UTF-8 text
+    (result,) = log["runs"][0]["results"]
+    location = result["locations"][0]["physicalLocation"]["artifactLocation"]
+    assert location["uriBaseId"] == "%SRCROOT%"
+    assert unquote_to_bytes(location["uri"]) == name
+
+
+@pytest.mark.parametrize(
+    "flags",
+    [
+        ["--format", "sarif", "--error-format", "json"],
+        ["--error-format", "json", "--format", "sarif"],
+    ],
+)
+def test_two_different_diagnostic_formats_are_a_usage_error(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], flags: list[str]
+) -> None:
+    program = tmp_path / "p.nav"
+    program.write_text("start at door\n", encoding="utf-8")
+    with pytest.raises(SystemExit) as exit_:
+        main(["check", str(program), *flags])
+    captured = capsys.readouterr()
+    assert exit_.value.code == 2 and captured.out == ""
+    assert (
+        "json conflicts with sarif" in captured.err or "sarif conflicts with json" in captured.err
+    )
+
+
+def test_the_same_diagnostic_format_twice_is_fine(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    program = tmp_path / "p.nav"
+    program.write_text("start at door\n", encoding="utf-8")
+    assert main(["check", str(program), "--format", "sarif", "--error-format", "sarif"]) == 0
+    assert json.loads(capsys.readouterr().out)["runs"][0]["results"] == []

@@ -22,11 +22,32 @@ class UsageError(Exception):
     """A bad command line, a path on it that does not exist, or a failed write (exit 2)."""
 
 
+class DiagnosticFormat(argparse.Action):
+    """`--error-format`, and `--format` where it is its alias: asking for two different
+    formats is a usage error whichever comes first, since only one document can hold stdout."""
+
+    def __call__(
+        self,
+        parser: argparse.ArgumentParser,
+        namespace: argparse.Namespace,
+        values: object,
+        option_string: str | None = None,
+    ) -> None:
+        chosen = getattr(namespace, self.dest, None)
+        if chosen is not None and chosen != values:
+            raise argparse.ArgumentError(
+                self,
+                f"{values} conflicts with {chosen}, asked for already: give one diagnostic format",
+            )
+        setattr(namespace, self.dest, values)
+
+
 def add_common(parser: argparse.ArgumentParser, *, diagnostic_format: bool = False) -> None:
     """Options every command takes. On commands whose output is diagnostics, `--format`
     is an alias of `--error-format` (DECISIONS: Command line)."""
     parser.add_argument(
         "--error-format",
+        action=DiagnosticFormat,
         choices=FORMATS,
         default=None,
         help="how diagnostics are printed (default: text)",
@@ -34,7 +55,8 @@ def add_common(parser: argparse.ArgumentParser, *, diagnostic_format: bool = Fal
     if diagnostic_format:
         parser.add_argument(
             "--format",
-            dest="diagnostic_format",
+            dest="error_format",
+            action=DiagnosticFormat,
             choices=FORMATS,
             default=None,
             help="diagnostic format (same as --error-format)",
@@ -66,8 +88,7 @@ def add_budgets(parser: argparse.ArgumentParser, *, waypoints: bool = False) -> 
 def error_format(args: argparse.Namespace) -> str:
     """`--error-format`, else the `--format` of a command whose output is diagnostics; a
     command's own `--format` (graph, landmark list) never picks the diagnostic format."""
-    chosen = getattr(args, "error_format", None) or getattr(args, "diagnostic_format", None)
-    return chosen or "text"
+    return getattr(args, "error_format", None) or "text"
 
 
 def machine_diagnostics(args: argparse.Namespace) -> bool:

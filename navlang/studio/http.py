@@ -5,7 +5,9 @@ as a traceback."""
 
 from __future__ import annotations
 
+import ipaddress
 import json
+import socket
 import sys
 import traceback
 from collections.abc import Callable
@@ -49,6 +51,8 @@ class Request:
             value = json.loads(self.body.decode("utf-8"))
         except (UnicodeDecodeError, json.JSONDecodeError) as exc:
             raise ApiError(400, f"the request body is not JSON: {exc}") from None
+        except RecursionError:
+            raise ApiError(400, "the request body's JSON is nested too deeply") from None
         if not isinstance(value, dict):
             raise ApiError(400, "the request body must be a JSON object")
         return value
@@ -79,9 +83,18 @@ class StudioServer(ThreadingHTTPServer):
         self.token = token
         self.router = router
         self.verbose = False
+        # The class's address family is IPv4 only; an IPv6 literal needs its own socket family.
+        self.address_family = socket.AF_INET6 if _is_ipv6(host) else socket.AF_INET
         super().__init__((host, port), Handler)
         self.bound_host = host
         self.bound_port = int(self.server_address[1])
+
+
+def _is_ipv6(host: str) -> bool:
+    try:
+        return ipaddress.ip_address(host).version == 6
+    except ValueError:
+        return False
 
 
 class Handler(BaseHTTPRequestHandler):

@@ -1,5 +1,5 @@
 """The Open-RMF outputs against their real consumers: the task request validated with the RMF
-JSON schemas (tests/data/rmf-schemas, copies of ../shared/schemas/rmf; every `$ref` resolved from
+JSON schemas (../shared/schemas/rmf, never copied into the project; every `$ref` resolved from
 those files, never over the network), and the navigation graph read by a port of the rules of
 `rmf_fleet_adapter`'s `parse_graph.cpp` (open-rmf/rmf_ros2,
 rmf_fleet_adapter/src/rmf_fleet_adapter/agv/parse_graph.cpp)."""
@@ -21,10 +21,8 @@ from navlang.cli import main
 
 ROOT = Path(__file__).resolve().parents[2]
 GOLDEN = ROOT / "tests" / "golden" / "compile"
-# Copies of Open-RMF's schemas (see the README there); the shared set, when it is beside the
-# project, must be the same files.
-SCHEMAS = ROOT / "tests" / "data" / "rmf-schemas"
-SHARED = ROOT.parent / "shared" / "schemas" / "rmf"
+# Open-RMF's schemas, third-party files (see ../shared/schemas/SOURCES.md).
+SCHEMAS = ROOT.parent / "shared" / "schemas" / "rmf"
 
 
 # --- the schemas, resolved locally -------------------------------------------------------------
@@ -43,6 +41,10 @@ def _registry() -> Registry:
 
 
 def _validator(name: str) -> Draft202012Validator:
+    if not SCHEMAS.is_dir():
+        pytest.skip(
+            "../shared/schemas/rmf is not present: the Open-RMF schemas are read from there"
+        )
     schema = json.loads((SCHEMAS / name).read_text(encoding="utf-8"))
     return Draft202012Validator(schema, registry=_registry())
 
@@ -64,13 +66,6 @@ def validate_task(task: dict[str, Any]) -> None:
                 "perform_action": "event_description__perform_action.json",
             }[step["category"]]
             _validator(schema).validate(step["description"])
-
-
-def test_the_schema_copies_are_the_shared_ones() -> None:
-    if not SHARED.is_dir():
-        pytest.skip("no shared schema folder beside the project")
-    for path in sorted(SHARED.glob("*.json")):
-        assert (SCHEMAS / path.name).read_bytes() == path.read_bytes(), path.name
 
 
 def test_the_schemas_refuse_a_broken_task() -> None:
@@ -201,13 +196,20 @@ def _places(task: dict[str, Any]) -> Iterator[str]:
                 yield step["description"]["waypoint"]
 
 
-def test_rmf_task_and_nav_graph(golden_tree: Path, golden) -> None:  # type: ignore[no-untyped-def]
+def _compile_task(golden_tree: Path) -> str:
     program = "world/programs/round2.nav"
     assert main(["compile", program, "--format", "rmf-task", "-o", "task.json"]) == 0
-    text = (golden_tree / "task.json").read_text(encoding="utf-8")
+    return (golden_tree / "task.json").read_text(encoding="utf-8")
+
+
+def test_the_rmf_task_is_valid_against_rmfs_schemas(golden_tree: Path) -> None:
+    validate_task(json.loads(_compile_task(golden_tree)))
+
+
+def test_rmf_task_and_nav_graph(golden_tree: Path, golden) -> None:  # type: ignore[no-untyped-def]
+    text = _compile_task(golden_tree)
     golden.check(GOLDEN / "rmf" / "round2.rmf-task.json", text)
     task = json.loads(text)
-    validate_task(task)
 
     assert main(["roadmap", "--world", "world", "--export", "world.nav_graph.yaml"]) == 0
     graph_text = (golden_tree / "world.nav_graph.yaml").read_text(encoding="utf-8")

@@ -247,6 +247,13 @@ def test_a_body_that_is_not_json_is_400(client: Client) -> None:
     assert status == 400 and b"not JSON" in data
 
 
+def test_a_deeply_nested_body_is_400(client: Client, capfd: pytest.CaptureFixture[str]) -> None:
+    depth = 100_000
+    status, reply = client.json("POST", "/api/analyse", raw=b"[" * depth + b"]" * depth)
+    assert status == 400 and "nested too deeply" in reply["error"]
+    assert "Traceback" not in capfd.readouterr().err
+
+
 def test_save_writes_and_refuses_a_file_changed_on_disk(client: Client, world: Path) -> None:
     status, opened = client.json("GET", "/api/file?path=patrol.nav")
     assert status == 200

@@ -3,11 +3,15 @@ every interface)."""
 
 from __future__ import annotations
 
+import socket
+import threading
 from pathlib import Path
 
 import pytest
 
 from navlang.studio.security import host_allowed, inside, is_loopback, new_token, token_matches
+from navlang.studio.server import make_server, url
+from tests.studio.studio_fixtures import Client
 
 
 @pytest.mark.parametrize(
@@ -50,3 +54,30 @@ def test_inside(tmp_path: Path) -> None:
     assert inside(tmp_path, "new.nav") == (tmp_path / "new.nav").resolve()
     for bad in ("", "../x.nav", "a/../../x.nav", "/etc/passwd", "a\\p.nav", "a//p.nav", "a\x00"):
         assert inside(tmp_path, bad) is None, bad
+
+
+def _has_ipv6_loopback() -> bool:
+    if not socket.has_ipv6:
+        return False
+    try:
+        with socket.socket(socket.AF_INET6, socket.SOCK_STREAM) as probe:
+            probe.bind(("::1", 0))
+    except OSError:
+        return False
+    return True
+
+
+@pytest.mark.skipif(not _has_ipv6_loopback(), reason="this machine has no IPv6 loopback")
+def test_a_server_on_the_ipv6_loopback_answers(world: Path) -> None:
+    server = make_server(world / "world.toml", "mcs1.nav", host="::1")
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    try:
+        assert url(server).startswith(f"http://[::1]:{server.bound_port}/?token=")
+        client = Client(server)
+        status, body = client.json("GET", "/api/session", host=f"[::1]:{server.bound_port}")
+        assert status == 200 and body["program"] == "mcs1.nav"
+    finally:
+        server.shutdown()
+        server.server_close()
+        thread.join(timeout=10)
