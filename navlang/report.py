@@ -8,7 +8,7 @@ from pathlib import Path
 
 from navlang.diagnostics import Diagnostic, Label, Severity
 from navlang.files import ReadError, read_regular
-from navlang.sarif import Tool, render_sarif, repository_root
+from navlang.sarif import Tool, render_sarif, repository_root, utf8_text
 from navlang.source import SourceFile
 
 FORMATS = ("text", "json", "github", "sarif")
@@ -68,9 +68,9 @@ def render(
     SARIF rules carry no docs and URIs are relative to the current folder's repository."""
     sources = sources or Sources()
     if fmt == "json":
-        return render_json(diagnostics)
+        return utf8_text(render_json(diagnostics))
     if fmt == "github":
-        return render_github(diagnostics)
+        return utf8_text(render_github(diagnostics))
     if fmt == "sarif":
         if tool is None:
             tool = Tool(version="0", root=repository_root(Path.cwd()), rules={})

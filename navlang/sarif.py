@@ -209,7 +209,11 @@ def render_sarif(diagnostics: Sequence[Diagnostic], tool: Tool, sources: Texts) 
             }
         ],
     }
-    text = json.dumps(log, indent=2, ensure_ascii=False) + "\n"
-    # A message naming a file whose name is not UTF-8 shows U+FFFD for its bytes, so the log
-    # stays UTF-8 text; the artifact URI names the file exactly.
+    # The artifact URIs name such a file exactly; its messages show U+FFFD.
+    return utf8_text(json.dumps(log, indent=2, ensure_ascii=False) + "\n")
+
+
+def utf8_text(text: str) -> str:
+    """`text` with U+FFFD for each surrogate escape: a message naming a file whose name is not
+    UTF-8 holds them, and a machine-read document must stay UTF-8 text."""
     return SURROGATE.sub("\ufffd", text)

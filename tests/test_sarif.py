@@ -222,3 +222,18 @@ def test_the_same_diagnostic_format_twice_is_fine(
     program.write_text("start at door\n", encoding="utf-8")
     assert main(["check", str(program), "--format", "sarif", "--error-format", "sarif"]) == 0
     assert json.loads(capsys.readouterr().out)["runs"][0]["results"] == []
+
+
+@pytest.mark.parametrize("fmt", ["json", "github"])
+def test_json_and_github_diagnostics_stay_utf8_for_a_name_that_is_not(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch, fmt: str
+) -> None:
+    try:
+        with open(os.path.join(os.fsencode(tmp_path), b"bad\xffname.nav"), "wb") as file:
+            file.write(b"go to\n")
+    except (OSError, UnicodeError):
+        pytest.skip("this file system refuses a file name that is not UTF-8")
+    monkeypatch.chdir(tmp_path)
+    assert main(["check", ".", "--format", fmt]) == 1
+    out = capsys.readouterr().out
+    assert "bad\ufffdname.nav" in out.encode("utf-8").decode("utf-8")  # strict both ways
