@@ -19,7 +19,11 @@ from navlang.world.nearest import nearest
 # metres before and after the node: closely spaced keyposes (a camera at 30 Hz) jitter by
 # more than 45° from one pose to the next, a path a robot can follow does not.
 MIN_TURN = 45.0
+# And by less than this: a robot that turns round at a dead end or a goal has no left or right
+# there to name, and on explored maps such turn-arounds outnumber the corners.
+MAX_TURN = 135.0
 REACH = 0.5
+STEPS_EITHER_SIDE = 1.5
 # Walking the driven path farther than this many poses from a node is never needed.
 MAX_STEPS = 10_000
 
@@ -47,32 +51,45 @@ def near(roadmap: Roadmap, point: Sequence[float], count: int) -> list[Place]:
 
 
 def corners(
-    roadmap: Roadmap, up: Sequence[float], min_turn: float = MIN_TURN, reach: float = REACH
+    roadmap: Roadmap,
+    up: Sequence[float],
+    min_turn: float = MIN_TURN,
+    reach: float = REACH,
+    max_turn: float = MAX_TURN,
 ) -> list[Place]:
-    """Nodes on the driven path (exactly two pose-graph edges) where it turns by more than
-    `min_turn` degrees in the plane perpendicular to `up`; of corners closer than `reach`
-    to each other only the sharpest is kept. In node id order. The path is taken as driven
-    in the order of the vertex ids (the order of recording, for TUM and KITTI files and most
-    g2o files), so a turn is left or right as the robot drove it."""
+    """Nodes of the driven path where it turns by more than `min_turn` and less than
+    `max_turn` degrees in the plane perpendicular to `up`, measured `reach` metres (at least a
+    step and a half) either side; of corners closer than that to each other only the sharpest
+    is kept. In node id order. The path is the vertices in id
+    order (the order of recording, for TUM and KITTI files and most g2o files) where a
+    pose-graph edge joins consecutive ones, so a turn is left or right as the robot drove it;
+    the other pose-graph edges are loop closures, which join places, not steps of the drive."""
     chain = _Chain(roadmap)
+    # Keyposes metres apart (a car park's, 4 m) spread a corner over several of them, each
+    # turning less than `min_turn`: look at least a step and a half either side.
+    reach = max(reach, STEPS_EITHER_SIDE * chain.typical_step())
     axis = np.asarray(up, dtype=np.float64)
     found: list[tuple[float, int]] = []
-    for index in np.flatnonzero(chain.count == 2).tolist():
-        before, after = sorted(chain.neighbours(index).tolist(), key=lambda i: roadmap.ids[i])
-        here = roadmap.positions[index]
-        incoming = _flat(here - chain.walk(index, before, reach), axis)
-        outgoing = _flat(chain.walk(index, after, reach) - here, axis)
+    # Near a turn-round the chords either side also turn, by about 90°: not corners either.
+    turned_round: list[npt.NDArray[np.float64]] = []
+    for k in np.flatnonzero(chain.inner).tolist():
+        here = chain.positions[k]
+        incoming = _flat(here - chain.walk(k, -1, reach), axis)
+        outgoing = _flat(chain.walk(k, 1, reach) - here, axis)
         if incoming is None or outgoing is None:
             continue
         cross = float(np.dot(np.cross(incoming, outgoing), axis))
         turn = math.degrees(math.atan2(cross, float(np.dot(incoming, outgoing))))
-        if abs(turn) > min_turn:
-            found.append((turn, index))
+        if abs(turn) >= max_turn:
+            turned_round.append(here)
+        elif abs(turn) > min_turn:
+            found.append((turn, int(chain.order[k])))
     kept: list[tuple[float, int]] = []
     # Sharpest first, ties by node id, so the choice does not depend on the file's order.
     for turn, index in sorted(found, key=lambda f: (-abs(f[0]), int(roadmap.ids[f[1]]))):
         here = roadmap.positions[index]
-        if all(np.linalg.norm(roadmap.positions[k] - here) >= reach for _, k in kept):
+        others = [roadmap.positions[k] for _, k in kept] + turned_round
+        if all(np.linalg.norm(other - here) >= reach for other in others):
             kept.append((turn, index))
     labels, _ = components(roadmap)
     places = [_place(roadmap, labels, index, turn=turn) for turn, index in kept]
@@ -102,29 +119,41 @@ def _flat(
 
 
 class _Chain:
-    """The roadmap's pose-graph edges alone: the path the robot drove."""
+    """The driven path: the roadmap's nodes in vertex id order, `linked[k]` where a pose-graph
+    edge joins the k-th and the next of them. An edge from the last to the first makes the
+    drive a loop that ends where it began (`linked[-1]`)."""
 
     def __init__(self, roadmap: Roadmap) -> None:
-        self.positions = roadmap.positions
+        self.order = np.argsort(roadmap.ids, kind="stable")
+        self.positions = roadmap.positions[self.order]
         driven = roadmap.kinds == POSE_GRAPH
-        self.targets = roadmap.indices[driven]
-        self.count = np.bincount(roadmap.rows[driven], minlength=roadmap.node_count)
-        self.starts = np.concatenate(([0], np.cumsum(self.count)))
+        n = self.size = roadmap.node_count
+        rank = np.empty(n, dtype=np.int64)
+        rank[self.order] = np.arange(n)
+        a, b = rank[roadmap.rows[driven]], rank[roadmap.indices[driven]]
+        low, gap = np.minimum(a, b), np.abs(a - b)
+        self.linked = np.zeros(n, dtype=bool)
+        self.linked[low[gap == 1]] = True
+        self.linked[-1:] = n > 2 and bool(np.any(gap == n - 1))
+        # Nodes with a step of the drive on both sides.
+        self.inner = self.linked & np.roll(self.linked, 1)
 
-    def neighbours(self, index: int) -> npt.NDArray[np.int64]:
-        return self.targets[self.starts[index] : self.starts[index + 1]]
+    def typical_step(self) -> float:
+        """The median length of the drive's steps (0 when it has none)."""
+        steps = np.linalg.norm(np.roll(self.positions, -1, axis=0) - self.positions, axis=1)
+        return float(np.median(steps[self.linked])) if self.linked.any() else 0.0
 
-    def walk(self, start: int, first: int, reach: float) -> npt.NDArray[np.float64]:
-        """The position `reach` metres (or the end of the chain) from `start` along the driven
-        path that leaves it towards `first`."""
-        previous, current = start, first
-        travelled = float(np.linalg.norm(self.positions[first] - self.positions[start]))
-        for _ in range(MAX_STEPS):
-            if travelled >= reach or self.count[current] != 2:
+    def walk(self, start: int, step: int, reach: float) -> npt.NDArray[np.float64]:
+        """The position `reach` metres (or the end of the chain) from the `start`-th node along
+        the driven path, backwards (`step` -1) or forwards (1)."""
+        current, travelled = start, 0.0
+        for _ in range(min(MAX_STEPS, self.size - 1)):
+            if (
+                travelled >= reach
+                or not self.linked[(current if step > 0 else current - 1) % self.size]
+            ):
                 break
-            a, b = self.neighbours(current).tolist()
-            previous, current = current, (b if a == previous else a)
-            if current == start:
-                break  # a closed loop shorter than reach
-            travelled += float(np.linalg.norm(self.positions[current] - self.positions[previous]))
+            following = (current + step) % self.size
+            travelled += float(np.linalg.norm(self.positions[following] - self.positions[current]))
+            current = following
         return self.positions[current]

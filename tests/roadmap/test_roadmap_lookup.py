@@ -109,3 +109,44 @@ def test_near_on_the_command_line(
     assert main(["roadmap", "--corners", "--export", "r.geojson"]) == 2
     assert "run --export on its own" in capsys.readouterr().err
     assert not (OFFICE / "r.geojson").exists()
+
+
+def _drive(
+    folder: Path, points: list[tuple[float, float]], closures: list[tuple[int, int]]
+) -> Path:
+    """A pose graph driven through `points` in order, with extra `closures` edges."""
+    lines = [f"VERTEX_SE2 {i} {x:.4f} {y:.4f} 0" for i, (x, y) in enumerate(points)]
+    pairs = [(i, i + 1) for i in range(len(points) - 1)] + closures
+    lines += [f"EDGE_SE2 {a} {b} 0 0 0 1 0 0 1 0 1" for a, b in pairs]
+    folder.mkdir()
+    (folder / "pg.g2o").write_text("\n".join(lines) + "\n")
+    (folder / "world.toml").write_text('[world]\nposegraph = "pg.g2o"\n')
+    return folder / "world.toml"
+
+
+def test_loop_closures_do_not_hide_a_corner(tmp_path: Path) -> None:
+    # Two laps of the L: the second lap's poses are joined to the first's (loop closures), so
+    # every pose has more than two pose-graph edges; the drive is still the poses in id order.
+    lap = [(x * 0.5, 0.0) for x in range(8)] + [(4.0, y * 0.5) for y in range(9)]
+    back = list(reversed(lap))[1:]
+    points = lap + back + lap[1:]
+    closures = [(i, len(lap) + len(back) + i - 1) for i in range(1, len(lap))]
+    world = load_world(load_config(_drive(tmp_path / "w", points, closures)))
+    found = corners(build_roadmap(world), world.up)
+    assert found and all(math.dist(c.position[:2], (4.0, 0.0)) < 0.1 for c in found)
+
+
+def test_a_turn_round_is_no_corner(tmp_path: Path) -> None:
+    points = [(x * 0.5, 0.0) for x in range(9)] + [(4.0 - x * 0.5, 0.05) for x in range(1, 9)]
+    world = load_world(load_config(_drive(tmp_path / "w", points, [])))
+    assert corners(build_roadmap(world), world.up) == []
+
+
+def test_a_corner_spread_over_sparse_poses_is_found(tmp_path: Path) -> None:
+    # Poses 4 m apart (a car park) round a corner in two steps of 45°: no single pose turns by
+    # more than 45° between its neighbours, a step and a half either side does.
+    points = [(x * 4.0, 0.0) for x in range(5)] + [(18.8, 2.8), (20.0, 6.0)]
+    points += [(20.0, 6.0 + y * 4.0) for y in range(1, 5)]
+    world = load_world(load_config(_drive(tmp_path / "w", points, [])))
+    found = corners(build_roadmap(world), world.up)
+    assert len(found) == 1 and found[0].turn is not None and found[0].turn > 45
