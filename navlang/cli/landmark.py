@@ -174,7 +174,9 @@ def run_add(args: argparse.Namespace) -> int:
     if world_toml is not None:
         # After the landmark file, so world.toml never names a file that is not there.
         write_atomic(config.path, world_toml)
-        wrote += f" (new; {display_name(config.path)} now names it)"
+        # The file may have been there already, unnamed: then it is merged into, not new.
+        new = "new; " if created else ""
+        wrote += f" ({new}{display_name(config.path)} now names it)"
     elif created:
         wrote += " (new)"
     say(args, f"wrote {wrote}: `{args.name}` at {where}")

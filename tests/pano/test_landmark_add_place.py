@@ -132,3 +132,13 @@ def test_negative_coordinates_follow_the_option_like_any_others(
     assert code == 0 and "`dock` at node 0, the keypose nearest (-0.2, -0.1)" in said
     code, said = run(capsys, "roadmap", "--near", "-x")  # an option-like word stays one
     assert code == 2 and "expected one argument" in said
+
+
+def test_a_landmark_file_there_but_unnamed_is_merged_into_and_not_called_new(
+    world: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    (world / "landmarks.yaml").write_text("landmarks:\n  gate:\n    node: 3\n", encoding="utf-8")
+    code, said = run(capsys, "landmark", "add", "dock", "--node", "44")
+    assert code == 0 and said.startswith("wrote landmarks.yaml (world.toml now names it): ")
+    text = (world / "landmarks.yaml").read_text(encoding="utf-8")
+    assert "gate:" in text and "dock:" in text
