@@ -77,7 +77,7 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(
             f"--export writes .geojson, .nav_graph.yaml or .dot files, not `{export.name}`"
         )
-    world_file = world_near(args.world, Path.cwd())
+    world_file = world_near(args.world, Path("."))
     if world_file is None:
         missing = error(
             "E402",
