@@ -1,7 +1,8 @@
 """The VS Code extension's TextMate grammar, run by VS Code's own engine (vscode-textmate with
 vscode-oniguruma, under node): every shipped program is tokenised and the scopes of its
 keywords, landmark names, numbers, comments and quoted names are checked against what navlang's
-parser finds at those places."""
+parser finds at those places. And the options its client is started with, by running its
+`activate` under node with stand-ins for VS Code."""
 
 from __future__ import annotations
 
@@ -27,10 +28,14 @@ BARE_NAMES = ("variable.other.landmark", "entity.name.function.action")
 Token = tuple[int, int, int, list[str]]
 
 
-@pytest.fixture(scope="module")
-def tokens() -> dict[Path, list[Token]]:
+def need_node() -> None:
     if shutil.which("node") is None:
         pytest.skip("node is not installed (CI has it)")
+
+
+@pytest.fixture(scope="module")
+def tokens() -> dict[Path, list[Token]]:
+    need_node()
     assert (TEST / "node_modules").is_dir(), "run `npm ci` in editors/vscode/test (.ci/run does)"
     done = subprocess.run(
         ["node", str(TEST / "tokenize.js"), *map(str, PROGRAMS)],
@@ -134,3 +139,20 @@ def test_the_sample_colours_names_actions_and_units(tokens: dict[Path, list[Toke
     assert "entity.name.function.action.navlang" in at(7, "photo")
     assert "keyword.other.unit.navlang" in at(8, "min")
     assert "constant.numeric.navlang" in at(8, "1.5")
+
+
+def test_the_client_registers_the_servers_features_for_navlang_documents_only() -> None:
+    """Every provider (formatting, completion, code actions, ...) is registered for the client's
+    document selector, so a YAML entry there made VS Code offer navlang as a YAML formatter; the
+    server asks for the landmark files it needs (tests/lsp)."""
+    need_node()
+    done = subprocess.run(
+        ["node", str(TEST / "client_options.js")],
+        capture_output=True,
+        text=True,
+        check=True,
+        timeout=60,
+    )
+    options = json.loads(done.stdout)
+    assert options["documentSelector"] == [{"scheme": "file", "language": "navlang"}]
+    assert options["synchronize"]["fileEvents"]["glob"].startswith("**/{world.toml,*.yaml")

@@ -11,11 +11,10 @@ function activate(context) {
     "navlang",
     { command, args },
     {
-      documentSelector: [
-        { scheme: "file", language: "navlang" },
-        // Synced, not checked: a rename edits an open landmark file as it stands unsaved.
-        { scheme: "file", language: "yaml", pattern: "**/landmarks.yaml" },
-      ],
+      // Every feature the server offers is registered for these documents only. The server
+      // asks for open landmark files itself (a rename edits their unsaved text): selected here,
+      // VS Code would offer navlang's formatter, completion and the rest for YAML as well.
+      documentSelector: [{ scheme: "file", language: "navlang" }],
       synchronize: {
         // A world file changed on disk re-checks the programs of that world.
         fileEvents: vscode.workspace.createFileSystemWatcher(

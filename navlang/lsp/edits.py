@@ -1,5 +1,5 @@
 """Formatting (`navlang fmt`'s formatter, as line edits so the cursor and the untouched lines
-stay put; a range request gets the edits that touch its lines) and quick fixes."""
+stay put; a range request gets the edits inside its lines) and quick fixes."""
 
 from __future__ import annotations
 
@@ -15,15 +15,26 @@ from navlang.workspace.fixes import fixes
 
 
 def _line_edits(source: SourceFile, formatted: str) -> list[tuple[int, int, str]]:
-    """(first line, end line exclusive, 0-based, new text) for each changed run of lines."""
+    """(first line, end line exclusive, 0-based, new text) for each changed line, or for each
+    changed run of lines whose count the formatter changes (a line split in two)."""
     old = source.text.splitlines(keepends=True)
     new = formatted.splitlines(keepends=True)
     matcher = difflib.SequenceMatcher(None, old, new, autojunk=False)
-    return [
-        (i1, i2, "".join(new[j1:j2]))
-        for tag, i1, i2, j1, j2 in matcher.get_opcodes()
-        if tag != "equal"
-    ]
+    edits: list[tuple[int, int, str]] = []
+    for tag, i1, i2, j1, j2 in matcher.get_opcodes():
+        if tag == "equal":
+            continue
+        # difflib joins neighbouring changed lines into one block; line by line, a range
+        # request can take the lines it asked for and leave their neighbours alone.
+        if i2 - i1 == j2 - j1:
+            edits += [
+                (i, i + 1, new[j])
+                for i, j in zip(range(i1, i2), range(j1, j2), strict=True)
+                if old[i] != new[j]
+            ]
+        else:
+            edits.append((i1, i2, "".join(new[j1:j2])))
+    return edits
 
 
 def _edit(source: SourceFile, first: int, end: int, text: str) -> types.TextEdit:
@@ -39,7 +50,8 @@ def format_document(
     context: Context,
     params: types.DocumentFormattingParams | types.DocumentRangeFormattingParams,
 ) -> list[types.TextEdit] | None:
-    """The whole document, or (a range request) the edits that touch the range's lines."""
+    """The whole document, or (a range request) the edits inside the range's lines: a changed
+    run that reaches outside them is left out, not applied in part."""
     only = params.range if isinstance(params, types.DocumentRangeFormattingParams) else None
     analysis = context.analysis(params.text_document.uri)
     if analysis is None or analysis.program is None or analysis.source is None:
@@ -47,8 +59,10 @@ def format_document(
     source = analysis.source
     edits = _line_edits(source, format_program(analysis.program, source))
     if only is not None:
-        lo, hi = only.start.line, only.end.line
-        edits = [e for e in edits if e[0] <= hi and max(e[1] - 1, e[0]) >= lo]
+        first, last = only.start.line, only.end.line
+        if only.end.character == 0 and last > first:
+            last -= 1  # a selection of whole lines ends at the start of the next one
+        edits = [e for e in edits if first <= e[0] and max(e[1], e[0] + 1) - 1 <= last]
     return [_edit(source, *e) for e in edits]
 
 

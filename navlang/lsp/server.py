@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any, BinaryIO, TextIO, TypeVar, cast
 
 from lsprotocol import types
+from pygls.capabilities import get_capability
 from pygls.exceptions import JsonRpcException
 from pygls.lsp.server import LanguageServer
 
@@ -34,6 +35,10 @@ WATCHED = (
     "**/*.txt",
     "**/*.pgm",
 )
+# Landmark files the client is asked to send as the editor has them, so a rename edits their
+# unsaved text. Asked for by the server, not put in the client's document selector: a client
+# offers every feature (formatting, completion, ...) for the documents it selects.
+LANDMARK_FILES = [types.TextDocumentFilterPattern(pattern="**/landmarks.yaml", scheme="file")]
 
 Result = TypeVar("Result")
 
@@ -87,23 +92,25 @@ def build(
     @server.feature(types.INITIALIZED)
     @guarded(context, "starting")
     def initialized(params: types.InitializedParams) -> None:
-        dynamic = server.client_capabilities.workspace
-        watch = dynamic.did_change_watched_files if dynamic else None
-        if watch is not None and watch.dynamic_registration:
+        capabilities = server.client_capabilities
+        registrations = []
+        if get_capability(
+            capabilities, "workspace.did_change_watched_files.dynamic_registration", False
+        ):
             watchers = [types.FileSystemWatcher(glob_pattern=g) for g in WATCHED]
-            server.client_register_capability(
-                types.RegistrationParams(
-                    registrations=[
-                        types.Registration(
-                            id="navlang-world-files",
-                            method=types.WORKSPACE_DID_CHANGE_WATCHED_FILES,
-                            register_options=types.DidChangeWatchedFilesRegistrationOptions(
-                                watchers
-                            ),
-                        )
-                    ]
+            registrations.append(
+                types.Registration(
+                    id="navlang-world-files",
+                    method=types.WORKSPACE_DID_CHANGE_WATCHED_FILES,
+                    register_options=types.DidChangeWatchedFilesRegistrationOptions(watchers),
                 )
             )
+        if get_capability(
+            capabilities, "text_document.synchronization.dynamic_registration", False
+        ):
+            registrations += _landmark_sync()
+        if registrations:
+            server.client_register_capability(types.RegistrationParams(registrations))
 
     @server.feature(types.TEXT_DOCUMENT_DID_OPEN)
     @guarded(context, "opening a document")
@@ -172,6 +179,21 @@ def build(
         server.feature(method, options)(guarded(context, doing, empty)(partial(answer, context)))
 
     return server
+
+
+def _landmark_sync() -> list[types.Registration]:
+    """Open, change (incremental, as for programs), save and close of `LANDMARK_FILES`."""
+    documents = types.TextDocumentRegistrationOptions(document_selector=LANDMARK_FILES)
+    changes = types.TextDocumentChangeRegistrationOptions(
+        sync_kind=types.TextDocumentSyncKind.Incremental, document_selector=LANDMARK_FILES
+    )
+    saves = types.TextDocumentSaveRegistrationOptions(document_selector=LANDMARK_FILES)
+    return [
+        types.Registration("navlang-landmarks-open", types.TEXT_DOCUMENT_DID_OPEN, documents),
+        types.Registration("navlang-landmarks-change", types.TEXT_DOCUMENT_DID_CHANGE, changes),
+        types.Registration("navlang-landmarks-save", types.TEXT_DOCUMENT_DID_SAVE, saves),
+        types.Registration("navlang-landmarks-close", types.TEXT_DOCUMENT_DID_CLOSE, documents),
+    ]
 
 
 def serve(world: Path | None, max_steps: int, max_waypoints: int) -> None:

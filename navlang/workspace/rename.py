@@ -12,11 +12,11 @@ from pathlib import Path
 from navlang.diagnostics import DiagnosticError
 from navlang.lang.ast import quote
 from navlang.names import normal_name
-from navlang.source import SourceFile, Span
+from navlang.source import Span
 from navlang.workspace.lookup import occurrences
 from navlang.workspace.worlds import WorldState
 
-# A key YAML reads as itself without quotes; anything else is written double-quoted.
+# Characters a key may have unquoted (no YAML syntax such as `:`, `#` or a leading `-`).
 _PLAIN_KEY = re.compile(r"[A-Za-z_][A-Za-z0-9_\-]*")
 
 
@@ -46,22 +46,26 @@ def rename_landmark(
 ) -> Rename:
     """Rename landmark `old` to `new` in `programs` (path, text) and the landmark file, whose
     text is `landmark_text` when an editor has it open (its unsaved changes count), else the
-    file on disk."""
+    file on disk as it is now."""
+    from navlang.world.landmarks import parse_landmark_file
+
     table = state.table
     landmarks = state.landmark_file
     if table is None or landmarks is None:
         return Rename(refused="the world's landmark file cannot be read; fix it first")
-    spans = table.spans
-    if landmark_text is not None:
-        from navlang.world.landmarks import parse_landmark_file
-
-        try:
-            spans = parse_landmark_file(landmarks, table.file, landmark_text).spans
-        except DiagnosticError:
+    try:
+        text = landmarks.read_text(encoding="utf-8") if landmark_text is None else landmark_text
+    except (OSError, UnicodeDecodeError) as exc:
+        return Rename(refused=f"cannot read `{table.file}`: {exc}")
+    try:
+        spans = parse_landmark_file(landmarks, table.file, text).spans
+    except DiagnosticError:
+        if landmark_text is not None:
             return Rename(
                 refused=f"`{table.file}` has unsaved changes that are not a valid landmark "
                 "file; fix or save them first"
             )
+        return Rename(refused=f"`{table.file}` is not a valid landmark file; fix it first")
     if normal_name(old) not in spans:
         return Rename(refused=f"`{old}` is not a landmark of this world")
     if not new.strip() or any(c in new for c in '"\r\n') or any(ord(c) < 32 for c in new):
@@ -70,37 +74,23 @@ def rename_landmark(
         return Rename()
     if normal_name(new) in spans:
         return Rename(refused=f"a landmark `{new}` already exists in `{table.file}`")
-    try:
-        text = landmarks.read_text(encoding="utf-8") if landmark_text is None else landmark_text
-    except (OSError, UnicodeDecodeError) as exc:
-        return Rename(refused=f"cannot read `{table.file}`: {exc}")
-    key = _key_span(SourceFile(str(landmarks), text), spans[normal_name(old)])
     edits = [TextEdit(o.path, o.span, quote(new)) for o in occurrences(programs, old)]
-    edits.append(TextEdit(landmarks, key, new if _PLAIN_KEY.fullmatch(new) else json.dumps(new)))
+    # The key's span covers it as written, quotes included.
+    edits.append(TextEdit(landmarks, spans[normal_name(old)], _yaml_key(new)))
     return Rename(tuple(edits))
 
 
-def _key_span(source: SourceFile, name: Span) -> Span:
-    """The whole key as written at `name`'s start: the quoted scalar with its quotes, or the
-    plain key up to its `:`."""
-    line = source.line_text(name.line)
-    start = name.column - 1
-    opener = line[start : start + 1]
-    if opener in ('"', "'"):
-        end = start + 1
-        while end < len(line):
-            if line[end] == "\\" and opener == '"':
-                end += 2
-                continue
-            if line[end] == opener:
-                if opener == "'" and line[end + 1 : end + 2] == "'":
-                    end += 2
-                    continue
-                break
-            end += 1
-        stop = min(end + 1, len(line))
-    else:
-        colon = line.find(":", start)
-        stop = len(line[:colon].rstrip()) if colon != -1 else len(line)
-    offset = source.line_starts[name.line - 1]
-    return source.span(offset + start, offset + stop)
+def _yaml_key(name: str) -> str:
+    """`name` as a key YAML reads back as that text: plain when it may be, else double-quoted.
+    `true`, `~`, `12` or `2024-01-01` unquoted would be a boolean, null, number or date; `yes`
+    and `on` are booleans to YAML 1.1 readers (PyYAML, a file that says `%YAML 1.1`)."""
+    from ruamel.yaml.nodes import ScalarNode
+    from ruamel.yaml.resolver import VersionedResolver
+
+    string = "tag:yaml.org,2002:str"
+    if _PLAIN_KEY.fullmatch(name) and all(
+        str(VersionedResolver(version).resolve(ScalarNode, name, (True, False))) == string
+        for version in ((1, 1), (1, 2))
+    ):
+        return name
+    return json.dumps(name)

@@ -31,8 +31,9 @@ TOP_KEYS = ("landmarks",)
 
 @dataclass(frozen=True)
 class LandmarkEntry:
-    """One entry as written, types checked. `span` is the name's span; `fields` the span of
-    each key's value, so later checks can point at the offending value."""
+    """One entry as written, types checked. `span` is the name's key as written (a quoted key
+    with its quotes); `fields` the span of each key's value, so later checks can point at the
+    offending value."""
 
     name: str
     span: Span
@@ -95,7 +96,7 @@ def parse_landmark_file(path: Path, display: str, text: str) -> LandmarkFile:
         document = yaml.constructor.construct_document(tree) if tree is not None else None
     except YAMLError as exc:
         raise DiagnosticError([_yaml_error(source, yaml_problem(exc, source.text))]) from None
-    entries = _Reader(source).read(document)
+    entries = _Reader(source, _keys(tree)).read(document)
     return LandmarkFile(
         path=path,
         display=display,
@@ -117,6 +118,38 @@ def _mark_span(source: SourceFile, line0: int, column0: int, length: int) -> Spa
     text = source.line_text(line0 + 1)
     start = source.line_starts[line0] + min(column0, len(text))
     return source.span(start, start + max(1, min(length, len(text) - column0)))
+
+
+def _written(source: SourceFile, node: Node) -> Span:
+    """The node as written: a quoted key with its quotes, an escape such as `\\u00e9` as all
+    its characters."""
+
+    def offset(mark: Any) -> int:
+        line0 = min(mark.line, source.line_count - 1)
+        return source.line_starts[line0] + min(mark.column, len(source.line_text(line0 + 1)))
+
+    start = offset(node.start_mark)
+    return source.span(start, max(offset(node.end_mark), start + 1))
+
+
+def _keys(tree: Node | None) -> dict[tuple[int, int], Node]:
+    """Every mapping key's node by its 0-based (line, column), the place the round-trip
+    data's `lc.key` gives, which knows only where a key starts."""
+    found: dict[tuple[int, int], Node] = {}
+    todo = [tree] if tree is not None else []
+    seen: set[int] = set()
+    while todo:
+        node = todo.pop()
+        if id(node) in seen:
+            continue  # an alias: walked where its anchor is
+        seen.add(id(node))
+        if isinstance(node, MappingNode):
+            for key, value in node.value:
+                found[(key.start_mark.line, key.start_mark.column)] = key
+                todo += [key, value]
+        elif isinstance(node, SequenceNode):
+            todo += node.value
+    return found
 
 
 def _key_text(node: Node) -> str:
@@ -144,15 +177,13 @@ def _duplicates(
     names = path == ("landmarks",)
     for key, value in node.value:
         name = _key_text(key)
-        here = _mark_span(source, key.start_mark.line, key.start_mark.column, len(name))
+        here = _written(source, key)
         # Landmark names are equal when their normal forms are (`cafe\u0301` is `café`).
         seen = normal_name(name) if names else name
         if seen in first:
             before = first[seen]
             earlier = _key_text(before)
-            there = _mark_span(
-                source, before.start_mark.line, before.start_mark.column, len(earlier)
-            )
+            there = _written(source, before)
             notes = []
             if names and earlier != name:
                 notes.append(
@@ -183,13 +214,13 @@ def _duplicates(
 
 
 class _Reader:
-    def __init__(self, source: SourceFile) -> None:
+    def __init__(self, source: SourceFile, keys: dict[tuple[int, int], Node]) -> None:
         self.source = source
+        self.keys = keys
         self.sink = Sink()
 
     def _key_span(self, mapping: Any, key: Any) -> Span:
-        line0, col0 = mapping.lc.key(key)
-        return _mark_span(self.source, line0, col0, len(str(key)))
+        return _written(self.source, self.keys[mapping.lc.key(key)])
 
     def _value_span(self, mapping: Any, key: Any) -> Span:
         return self._rest_of_line(*mapping.lc.value(key))

@@ -1,5 +1,7 @@
 """The test client: pytest-lsp's, started on `navlang lsp` from this checkout, keeping every
-`publishDiagnostics` it receives (pytest-lsp keeps only the last per document)."""
+`publishDiagnostics` it receives (pytest-lsp keeps only the last per document), every
+registration the server asks for, and the server's capabilities. Like VS Code's client it
+prepares renames and takes registrations of document notifications."""
 
 from __future__ import annotations
 
@@ -21,13 +23,22 @@ SERVER = [sys.executable, "-c", "import sys; from navlang.cli import main; sys.e
 def _client() -> LanguageClient:
     client = LanguageClient(converter_factory=default_converter)
     client.published = []  # type: ignore[attr-defined]
+    client.registrations = []  # type: ignore[attr-defined]
 
     def published(client: LanguageClient, params: types.PublishDiagnosticsParams) -> None:
         client.diagnostics[params.uri] = params.diagnostics
         client.published.append(params)  # type: ignore[attr-defined]
 
+    def registered(client: LanguageClient, params: types.RegistrationParams) -> None:
+        client.registrations += params.registrations  # type: ignore[attr-defined]
+
     register_lsp_features(
-        client, {**DEFAULT_CLIENT_FEATURES, types.TEXT_DOCUMENT_PUBLISH_DIAGNOSTICS: published}
+        client,
+        {
+            **DEFAULT_CLIENT_FEATURES,
+            types.TEXT_DOCUMENT_PUBLISH_DIAGNOSTICS: published,
+            types.CLIENT_REGISTER_CAPABILITY: registered,
+        },
     )
     return client
 
@@ -44,21 +55,26 @@ def uri(path: Path) -> str:
 
 
 async def initialise(client: LanguageClient) -> None:
-    await client.initialize_session(
+    result = await client.initialize_session(
         types.InitializeParams(
             capabilities=types.ClientCapabilities(
                 general=types.GeneralClientCapabilities(
                     position_encodings=[types.PositionEncodingKind.Utf16]
                 ),
                 text_document=types.TextDocumentClientCapabilities(
+                    synchronization=types.TextDocumentSyncClientCapabilities(
+                        dynamic_registration=True
+                    ),
                     completion=types.CompletionClientCapabilities(
                         completion_item=types.ClientCompletionItemOptions(snippet_support=True)
-                    )
+                    ),
+                    rename=types.RenameClientCapabilities(prepare_support=True),
                 ),
             ),
             root_uri=uri(ROOT),
         )
     )
+    client.server_capabilities = result.capabilities  # type: ignore[attr-defined]
 
 
 async def diagnostics_for(

@@ -3,8 +3,10 @@
 
 from __future__ import annotations
 
+import asyncio
 import os
 from pathlib import Path
+from typing import Any
 
 import pytest
 from lsp_client import (
@@ -232,7 +234,10 @@ async def test_navigation_outline_formatting_and_hints_on_a_built_world(
     row = (
         (tmp_path / "landmarks.yaml").read_text("utf-8").splitlines().index('  "🚀 pad":  # 🚀 pad')
     )
-    assert target.range.start == types.Position(row, 2)
+    # The whole key, quotes included.
+    assert target.range == types.Range(
+        types.Position(row, 2), types.Position(row, 2 + utf16('"🚀 pad"'))
+    )
     found = await client.text_document_references_async(
         types.ReferenceParams(
             context=types.ReferenceContext(include_declaration=False),
@@ -268,3 +273,132 @@ async def test_navigation_outline_formatting_and_hints_on_a_built_world(
     assert hints is not None
     ends = [(h.position.line, h.position.character) for h in hints]
     assert ends == [(0, 13), (2, utf16('go to   "🚀 pad"')), (4, utf16('stop at "倉庫"'))]
+
+
+def formatting_range(
+    path: Path, first: int, end: types.Position
+) -> types.DocumentRangeFormattingParams:
+    return types.DocumentRangeFormattingParams(
+        text_document=types.TextDocumentIdentifier(uri(path)),
+        range=types.Range(types.Position(first, 0), end),
+        options=types.FormattingOptions(tab_size=4, insert_spaces=True),
+    )
+
+
+@pytest.mark.asyncio
+async def test_range_formatting_edits_only_the_lines_asked_for(
+    client: LanguageClient, tmp_path: Path
+) -> None:
+    write_world(tmp_path)
+    program = tmp_path / "a.nav"
+    # Five neighbouring lines to format: difflib makes them one changed block.
+    text = "start at  dock\ngo to   gate\ngo  to dock\ngo to  gate\nstop at  dock\n"
+    open_document(client, program, text)
+    await diagnostics_for(client, program, 1)
+    line_two = types.TextEdit(
+        types.Range(types.Position(2, 0), types.Position(3, 0)), "go to dock\n"
+    )
+    for end in (types.Position(2, 4), types.Position(3, 0)):  # a whole-line selection ends at 3:0
+        edits = await client.text_document_range_formatting_async(formatting_range(program, 2, end))
+        assert edits is not None and list(edits) == [line_two]
+    everything = await client.text_document_formatting_async(
+        types.DocumentFormattingParams(
+            types.TextDocumentIdentifier(uri(program)), types.FormattingOptions(4, True)
+        )
+    )
+    assert everything is not None and len(everything) == 5
+    # A line split in two changes the line count: its block is taken whole or not at all.
+    split = "start at dock\ngo to gate; go to dock\nstop at  gate\n"
+    replace_text(client, program, split, 2)
+    await diagnostics_for(client, program, 2)
+    outside = await client.text_document_range_formatting_async(
+        formatting_range(program, 2, types.Position(3, 0))
+    )
+    assert outside is not None and list(outside) == []
+    whole = await client.text_document_range_formatting_async(
+        formatting_range(program, 1, types.Position(3, 0))
+    )
+    assert whole is not None and list(whole) == [
+        types.TextEdit(
+            types.Range(types.Position(1, 0), types.Position(3, 0)),
+            "go to gate\ngo to dock\nstop at gate\n",
+        )
+    ]
+
+
+@pytest.mark.asyncio
+async def test_no_completion_inside_a_comment(client: LanguageClient, tmp_path: Path) -> None:
+    write_world(tmp_path)
+    program = tmp_path / "a.nav"
+    text = 'start at dock\ngo to gate  # note \ngo to "a # b\n'
+    open_document(client, program, text)
+    await diagnostics_for(client, program, 1)
+
+    async def labels(line: int, character: int) -> list[str]:
+        result = await client.text_document_completion_async(
+            types.CompletionParams(
+                text_document=types.TextDocumentIdentifier(uri(program)),
+                position=types.Position(line, character),
+                context=types.CompletionContext(
+                    trigger_kind=types.CompletionTriggerKind.TriggerCharacter,
+                    trigger_character=" ",
+                ),
+            )
+        )
+        assert isinstance(result, types.CompletionList)
+        return [i.label for i in result.items]
+
+    assert await labels(1, len("go to gate  # note ")) == []
+    assert await labels(1, len("go to gate  #")) == []
+    assert "dock" in await labels(1, len("go to "))
+    # A `#` inside a quoted name, closed or not, starts no comment.
+    assert "dock" in await labels(2, len('go to "a # '))
+
+
+@pytest.mark.asyncio
+async def test_a_rename_is_prepared_first(client: LanguageClient, tmp_path: Path) -> None:
+    """A client that prepares renames (VS Code's does) hears it may ask first, so a rename on a
+    keyword is refused before the user types a new name."""
+    capabilities = client.server_capabilities  # type: ignore[attr-defined]
+    assert capabilities.rename_provider == types.RenameOptions(prepare_provider=True)
+    write_world(tmp_path)
+    program = tmp_path / "a.nav"
+    open_document(client, program, 'start at dock\ngo to "倉庫"\n')
+    await diagnostics_for(client, program, 1)
+
+    async def prepare(where: types.Position) -> object:
+        return await client.text_document_prepare_rename_async(
+            types.PrepareRenameParams(types.TextDocumentIdentifier(uri(program)), where)
+        )
+
+    assert await prepare(types.Position(1, 1)) is None  # on `go`
+    prepared = await prepare(types.Position(1, utf16('go to "倉')))
+    assert isinstance(prepared, types.PrepareRenamePlaceholder)
+    assert prepared.placeholder == "倉庫"
+    assert prepared.range == types.Range(types.Position(1, 6), types.Position(1, 10))
+
+
+@pytest.mark.asyncio
+async def test_the_server_asks_for_open_landmark_files(client: LanguageClient) -> None:
+    """Synced on the server's request rather than by the client's document selector, which
+    would register every feature for YAML too (tests/test_editors.py)."""
+
+    async def asked() -> dict[str, Any]:
+        while len(client.registrations) < 4:  # type: ignore[attr-defined]
+            await asyncio.sleep(0.01)
+        return {r.method: r.register_options for r in client.registrations}  # type: ignore[attr-defined]
+
+    options = await asyncio.wait_for(asked(), 30)
+    notifications = [
+        types.TEXT_DOCUMENT_DID_OPEN,
+        types.TEXT_DOCUMENT_DID_CHANGE,
+        types.TEXT_DOCUMENT_DID_SAVE,
+        types.TEXT_DOCUMENT_DID_CLOSE,
+    ]
+    assert sorted(options) == sorted(notifications)
+    selector = [{"pattern": "**/landmarks.yaml", "scheme": "file"}]
+    assert all(o["documentSelector"] == selector for o in options.values())
+    assert (
+        options[types.TEXT_DOCUMENT_DID_CHANGE]["syncKind"]
+        == types.TextDocumentSyncKind.Incremental
+    )

@@ -13,6 +13,7 @@ from navlang.workspace.facts import landmark_facts
 from navlang.workspace.lookup import name_at, occurrences, segments_of, statement_at
 from navlang.workspace.rename import rename_landmark
 from navlang.workspace.routes import RouteCache
+from navlang.world.landmarks import read_landmark_file
 
 PROGRAM = 'start at dock\nloop 2 <\n    go to "café"\n    go to gate\n>\n'
 
@@ -84,6 +85,25 @@ def test_rename_edits_programs_and_every_way_of_writing_the_key(tmp_path: Path) 
     assert rename_landmark(state, programs, "nowhere", "x").refused == (
         "`nowhere` is not a landmark of this world"
     )
+
+
+def test_rename_to_a_word_yaml_reads_as_another_type_quotes_the_key(tmp_path: Path) -> None:
+    """Unquoted, `true` would be a boolean key and `12` a number: the file would then fail
+    to read (E332) for every program of the world."""
+    world = write_world(tmp_path, {"dock": 0, "gate": 3})
+    landmarks = tmp_path / "landmarks.yaml"
+    programs = [(tmp_path / "p.nav", "start at dock\n")]
+    old = "dock"
+    for new in ("true", "12", "yes", "~", "0x1F", "2024-01-01", "dock2"):
+        state = Workspace().world_at(world)
+        result = rename_landmark(state, programs, old, new)
+        assert result.refused is None
+        [key] = [e for e in result.edits if e.path == landmarks]
+        assert key.text == (new if new == "dock2" else f'"{new}"')
+        text = landmarks.read_text(encoding="utf-8")
+        landmarks.write_text(apply(text, [(key.span.start, key.span.end, key.text)]), "utf-8")
+        assert read_landmark_file(landmarks).names == [new, "gate"]
+        old = new
 
 
 def test_landmark_facts_need_the_loaded_world(tmp_path: Path) -> None:
