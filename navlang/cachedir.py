@@ -4,10 +4,12 @@ It holds `<kind>-<key>.bin` entries (the pose graphs of `navlang.world.graph_cac
 roadmaps of `navlang.roadmap.store`), each keyed by the content of its inputs and navlang's code,
 so an entry is never stale. Concurrent writers are safe: an entry is written to a temporary file
 in the folder and renamed over its name, so a reader sees a whole entry or none, and readers
-check each entry's own digest, so even a file damaged another way is only a miss. The folder is
-bounded: after each store, least-recently-used entries (a hit refreshes an entry's modification
-time) are removed until the entries fit `max_bytes`. Best effort throughout: a folder that
-cannot be read or written only means the work is done again. Stdlib only.
+check each entry's own digest, so even a file damaged another way is only a miss. The rename
+replaces the name itself: a symlink that another job sharing the folder placed at an entry's
+name is never written through, so it cannot point a store at a file outside the folder. The
+folder is bounded: after each store, least-recently-used entries (a hit refreshes an entry's
+modification time) are removed until the entries fit `max_bytes`. Best effort throughout: a
+folder that cannot be read or written only means the work is done again. Stdlib only.
 """
 
 from __future__ import annotations
@@ -80,7 +82,8 @@ def through(
     payload = encode(made)
     if payload is not None:
         with contextlib.suppress(WriteError):
-            write_atomic(entry, payload)
+            # The folder is ours to make: library callers need not ask `unusable` first.
+            write_atomic(entry, payload, parents=True, follow_symlinks=False)
             evict(cache.folder, cache.max_bytes, keep=entry)
     return made
 

@@ -8,8 +8,12 @@ Writing: a regular file (or a new path) is replaced atomically, so a reader or a
 sees half a file; the file keeps its mode and owner, a symlink is followed and its target
 replaced atomically in the target's folder, and a file with other hard links is replaced with
 a warning (the other names keep the old bytes). A character device or a FIFO is written
-through, never renamed over: `-o /dev/null` must leave `/dev/null` a device. Temporaries of
-our own naming that a killed run left behind are removed on a later write into that folder.
+through, never renamed over: `-o /dev/null` must leave `/dev/null` a device. Missing folders
+are made only when the caller asks (`--out-dir`, a cache folder), so a typo in a file name
+does not scatter folders about. In a folder that others write into too (a shared cache) the
+caller asks that nothing be followed: the name itself is replaced, so a symlink planted there
+cannot redirect the write. Temporaries of our own naming (`.NAME.navlang-XXXXXXXX.tmp`) that
+a killed run left behind are removed on a later write into that folder.
 
 Stdlib only, and no command-line types: the CLI, the language server and the studio all read
 and write through here, and each turns `ReadError`/`WriteError` into its own kind of failure.
@@ -31,8 +35,13 @@ from typing import Any, TextIO
 # A temporary left by a killed write is removed once it is this old: a live write from another
 # process finishes in far less, so an old one can only be an orphan.
 STALE_SECONDS = 15 * 60
-# What `tempfile.mkstemp(prefix=".NAME.", suffix=".tmp")` makes: 8 characters of its alphabet.
-_OUR_TEMPORARY = re.compile(r"\..+\.[a-z0-9_]{8}\.tmp")
+# The marker tells our temporaries from a user's own hidden files (`.budget.20240101.tmp`),
+# which the removal of stale temporaries must never touch.
+_TEMPORARY_MARKER = "navlang-"
+# What `mkstemp(prefix=f".NAME.{_TEMPORARY_MARKER}", suffix=".tmp")` makes: 8 characters of
+# its alphabet.
+_OUR_TEMPORARY = re.compile(r"\..+\." + _TEMPORARY_MARKER + r"[a-z0-9_]{8}\.tmp")
+SYMLINK_LOOP = "symlink loop (the link points back at itself)"
 # Folders already cleaned of stale temporaries by this process (one scan per folder per run).
 _cleaned: set[str] = set()
 
@@ -154,7 +163,7 @@ def _too_large(limit: int) -> str:
 
 def _read_failure(path: Path, exc: OSError) -> ReadError:
     if exc.errno == errno.ELOOP:
-        return ReadError("is a symlink loop (the link points back at itself)", "type")
+        return ReadError(f"is a {SYMLINK_LOOP}", "type")
     if isinstance(exc, FileNotFoundError):
         if os.path.islink(path):
             target = os.readlink(path)
@@ -176,15 +185,21 @@ def _warn_on_stderr(message: str) -> None:
 warn: Callable[[str], None] = _warn_on_stderr
 
 
-def write_atomic(path: Path, data: bytes | str) -> None:
-    """Write `data` to `path` by the rules above; `WriteError` naming `path` on failure."""
+def write_atomic(
+    path: Path, data: bytes | str, *, parents: bool = False, follow_symlinks: bool = True
+) -> None:
+    """Write `data` to `path` by the rules above; `WriteError` naming `path` on failure.
+    `parents` makes missing folders. `follow_symlinks=False` replaces whatever is at the name
+    (a symlink, a FIFO, a file) with a new file of the umask's mode, never writing through."""
     payload = data.encode("utf-8") if isinstance(data, str) else data
     try:
-        target = _link_target(path)
-        try:
-            status: os.stat_result | None = os.stat(target)
-        except FileNotFoundError:
-            status = None
+        status: os.stat_result | None = None
+        target = path
+        if follow_symlinks:
+            target = _link_target(path)
+            # Nothing there yet, or no folder to hold it (said below, naming the folder).
+            with contextlib.suppress(FileNotFoundError, NotADirectoryError):
+                status = os.stat(target)
         if status is not None and (stat.S_ISCHR(status.st_mode) or stat.S_ISFIFO(status.st_mode)):
             _write_through(target, payload, status.st_mode)
             return
@@ -195,9 +210,27 @@ def write_atomic(path: Path, data: bytes | str) -> None:
                 f"{path} has {status.st_nlink - 1} other hard link(s); they keep the old "
                 "contents (the new file replaces this name only)"
             )
+        directory = target.parent
+        if parents:
+            directory.mkdir(parents=True, exist_ok=True)
+        elif problem := _folder_problem(directory):
+            via = "" if target == path else f"it is a symlink to {target.as_posix()}, and "
+            raise WriteError(
+                f"cannot write {path}: {via}the folder {directory.as_posix()} {problem}"
+            )
         _replace(target, payload, status)
     except OSError as exc:
         raise WriteError(f"cannot write {path}: {(exc.strerror or str(exc)).lower()}") from exc
+
+
+def _folder_problem(directory: Path) -> str | None:
+    what = what_is(directory)
+    if what is None:
+        return "does not exist; create it first"
+    # One that cannot be examined fails the write itself, with the system's words.
+    if what in ("a folder", "a path that cannot be examined"):
+        return None
+    return f"is {what}, not a folder"
 
 
 def _link_target(path: Path) -> Path:
@@ -207,7 +240,7 @@ def _link_target(path: Path) -> Path:
     while os.path.islink(path):
         seen += 1
         if seen > 40:
-            raise OSError(errno.ELOOP, "symlink loop (the link points back at itself)")
+            raise OSError(errno.ELOOP, SYMLINK_LOOP)
         link = Path(os.readlink(path))
         path = link if link.is_absolute() else path.parent / link
     return path
@@ -237,10 +270,11 @@ def _write_through(target: Path, payload: bytes, mode: int) -> None:
 def _replace(target: Path, payload: bytes, status: os.stat_result | None) -> None:
     import tempfile  # with shutil, bz2, lzma and random: a few ms `navlang check` never needs
 
-    directory = target.parent if str(target.parent) else Path(".")
-    directory.mkdir(parents=True, exist_ok=True)
+    directory = target.parent
     _remove_stale_temporaries(directory)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=directory)
+    fd, tmp = tempfile.mkstemp(
+        prefix=f".{target.name}.{_TEMPORARY_MARKER}", suffix=".tmp", dir=directory
+    )
     try:
         if status is None:
             # mkstemp makes the file private; give it the mode a plain open() would have.

@@ -73,7 +73,7 @@ def fifo(tmp_path: Path) -> Iterator[Path]:
 
 def test_new_file_gets_the_umask_mode_and_no_temporary_is_left(tmp_path: Path) -> None:
     target = tmp_path / "deep" / "out.json"
-    write_atomic(target, "{}\n")
+    write_atomic(target, "{}\n", parents=True)
     assert target.read_text(encoding="utf-8") == "{}\n"
     umask = os.umask(0)
     os.umask(umask)
@@ -110,6 +110,45 @@ def test_a_dangling_symlink_creates_its_target(tmp_path: Path) -> None:
     link.symlink_to("made.json")
     write_atomic(link, "x")
     assert link.is_symlink() and (tmp_path / "made.json").read_text(encoding="utf-8") == "x"
+
+
+def test_a_missing_folder_is_made_only_when_asked(tmp_path: Path) -> None:
+    with pytest.raises(WriteError, match=r"the folder \S*/nof2 does not exist"):
+        write_atomic(tmp_path / "nof2" / "j.xml", "x")
+    assert list(tmp_path.iterdir()) == []
+    write_atomic(tmp_path / "nof2" / "deep" / "j.xml", "x", parents=True)
+    assert (tmp_path / "nof2" / "deep" / "j.xml").read_text(encoding="utf-8") == "x"
+
+
+def test_a_dangling_symlink_into_a_missing_folder_makes_no_folder(tmp_path: Path) -> None:
+    link = tmp_path / "x.json"
+    link.symlink_to(Path("nowhere") / "deep" / "x.json")
+    with pytest.raises(WriteError, match=r"symlink to \S*/nowhere/deep/x.json, and the folder"):
+        write_atomic(link, "x")
+    assert [p.name for p in tmp_path.iterdir()] == ["x.json"]
+
+
+def test_a_file_where_the_folder_should_be_is_named(tmp_path: Path) -> None:
+    (tmp_path / "notes").write_text("mine\n", encoding="utf-8")
+    with pytest.raises(WriteError, match=r"the folder \S*/notes is a regular file, not a folder$"):
+        write_atomic(tmp_path / "notes" / "out.json", "x")
+
+
+def test_unfollowed_a_symlink_at_the_name_is_replaced_not_written_through(
+    tmp_path: Path,
+) -> None:
+    victim = tmp_path / "victim"
+    victim.write_text("precious\n", encoding="utf-8")
+    entry = tmp_path / "entry.bin"
+    entry.symlink_to(victim)
+    write_atomic(entry, "entry\n", follow_symlinks=False)
+    assert victim.read_text(encoding="utf-8") == "precious\n"
+    assert not entry.is_symlink() and entry.read_text(encoding="utf-8") == "entry\n"
+
+
+def test_unfollowed_a_fifo_at_the_name_is_replaced_without_waiting(fifo: Path) -> None:
+    write_atomic(fifo, "entry\n", follow_symlinks=False)
+    assert stat.S_ISREG(os.lstat(fifo).st_mode)
 
 
 def test_a_symlink_loop_is_a_write_error(tmp_path: Path) -> None:
@@ -168,17 +207,35 @@ def test_a_full_device_is_a_write_error(tmp_path: Path) -> None:
 
 def test_stale_temporaries_of_our_naming_are_removed(tmp_path: Path) -> None:
     old = time.time() - files.STALE_SECONDS - 60
-    stale = tmp_path / ".mcs1.path.json.k2j_x9qa.tmp"
-    fresh = tmp_path / ".mcs2.path.json.abcdefgh.tmp"
-    theirs = tmp_path / ".notes.tmp"
-    for path in (stale, fresh, theirs):
+    stale = tmp_path / ".mcs1.path.json.navlang-k2j_x9qa.tmp"
+    fresh = tmp_path / ".mcs2.path.json.navlang-abcdefgh.tmp"
+    # Users' own hidden files, of the shape navlang's temporaries had before the marker.
+    theirs = [tmp_path / ".budget.20240101.tmp", tmp_path / ".notes.tmp"]
+    for path in (stale, fresh, *theirs):
         path.write_text("left by a killed run", encoding="utf-8")
-    os.utime(stale, (old, old))
-    os.utime(theirs, (old, old))
+    for path in (stale, *theirs):
+        os.utime(path, (old, old))
     write_atomic(tmp_path / "mcs3.path.json", "{}\n")
+    assert all(path.exists() for path in theirs), "a file not of our naming is never touched"
     assert not stale.exists(), "an old temporary of ours goes"
     assert fresh.exists(), "a recent one may belong to a write under way"
-    assert theirs.exists(), "a file not of our naming is never touched"
+
+
+def test_a_write_makes_its_temporary_of_the_naming_that_is_removed(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    seen: list[str] = []
+    real_fsync = os.fsync
+
+    def fsync(fd: int) -> None:
+        seen.extend(p.name for p in tmp_path.iterdir())
+        real_fsync(fd)
+
+    monkeypatch.setattr(files.os, "fsync", fsync)
+    write_atomic(tmp_path / "mcs1.path.json", "{}\n")
+    (temporary,) = seen
+    assert files._OUR_TEMPORARY.fullmatch(temporary), temporary
+    assert temporary.startswith(".mcs1.path.json.navlang-")
 
 
 # --- reading --------------------------------------------------------------------------------

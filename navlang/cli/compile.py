@@ -26,7 +26,7 @@ from navlang.cli.common import (
 )
 from navlang.cli.worlds import add_world_option, world_argument, world_near
 from navlang.diagnostics import Diagnostic, DiagnosticError, Severity, error
-from navlang.files import write_atomic
+from navlang.files import SYMLINK_LOOP, what_is, write_atomic
 from navlang.names import normal_name
 from navlang.report import Sources
 from navlang.workspace.worlds import WorldRegistry, WorldState
@@ -222,7 +222,7 @@ def run(args: argparse.Namespace) -> int:
         if target is None:
             sys.stdout.write(text)
             continue
-        write_atomic(target, text)
+        write_atomic(target, text, parents=bool(args.out_dir))
         say(args, f"wrote {target.as_posix()}: {outcome.path.summary()}")
     return emit(args, diagnostics, session.sources)
 
@@ -234,10 +234,22 @@ def _no_shared_outputs(
     for (_, display, _), target in zip(jobs, targets, strict=True):
         if target is None:
             continue
+        _no_symlink_loop(target)
         key = target.resolve()
         if key in seen and seen[key] != display:
             raise UsageError(f"`{seen[key]}` and `{display}` would both be written to {target}")
         seen[key] = display
+
+
+def _no_symlink_loop(target: Path) -> None:
+    # `resolve` raises RuntimeError on a loop; said here, before anything is built, naming the
+    # link that loops (the file itself or a folder above it, as with `--out-dir LOOP`).
+    if what_is(target) != "a symlink loop":
+        return
+    chain = [*reversed(target.parents), target]
+    link = next((p for p in chain if what_is(p) == "a symlink loop"), target)
+    which = "it" if link == target else link.as_posix()
+    raise UsageError(f"cannot write {target.as_posix()}: {which} is a {SYMLINK_LOOP}")
 
 
 def relative(path: Path, folder: Path) -> str:

@@ -65,7 +65,7 @@ def run_generate(args: argparse.Namespace) -> int:
     if not args.force:
         _refuse_edited(args.directory, files)
     for relative, data in files.items():
-        write_atomic(args.directory / relative, data)
+        write_atomic(args.directory / relative, data, parents=True)
     say(args, f"wrote {len(files)} files of the {args.kind} world to {args.directory}")
     return EXIT_OK
 

@@ -43,7 +43,7 @@ class Declaration:
         """The new thumbnail first, under a name the old entry does not use, then the landmark
         file, then the old thumbnail goes: an interruption at any point leaves an entry whose
         box and crop agree (the old pair, or the new one, at worst beside an unused file)."""
-        write_atomic(self.thumbnail, self.image)
+        write_atomic(self.thumbnail, self.image, parents=True)
         write_atomic(self.landmark_file, self.text)
         if self.replaced is not None and self.replaced != self.thumbnail:
             self.replaced.unlink(missing_ok=True)

@@ -82,7 +82,9 @@ class FeatureCache:
 
     def save(self, key: str, features: Features) -> None:
         try:
-            write_atomic(self._path(key), encode(features, key))
+            write_atomic(
+                self._path(key), encode(features, key), parents=True, follow_symlinks=False
+            )
         except WriteError:
             return  # a read-only or full cache folder only costs time
 

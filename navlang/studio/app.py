@@ -269,7 +269,7 @@ class Studio:
             raise ApiError(409, "the file changed on disk since it was opened: reload it first")
         data = text.encode("utf-8")
         try:
-            write_atomic(path, data)
+            write_atomic(path, data, parents=True)
         except WriteError as exc:
             raise ApiError(500, str(exc)) from None
         return Response.of_json({"hash": digest(data)})

@@ -145,6 +145,11 @@ def _save(entry: Path, key: dict[str, str], spans: dict[str, Span], same: list[l
         for name, s in spans.items()
     ]
     try:
-        write_atomic(entry, json.dumps({**key, "names": names, "same": same}))
+        write_atomic(
+            entry,
+            json.dumps({**key, "names": names, "same": same}),
+            parents=True,
+            follow_symlinks=False,
+        )
     except WriteError:
         return  # a read-only or full cache folder only costs start-up time

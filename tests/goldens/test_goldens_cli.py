@@ -129,6 +129,7 @@ def test_junit_xml_has_one_case_per_program_with_the_diff(
     (programs / "E503_turn.stderr").write_bytes(b"\xff\n")
     (programs / "new.nav").write_text(NEW)
     report = tree / "reports" / "navlang.xml"
+    report.parent.mkdir()
     assert main(["test", "world/programs", "--junit-xml", str(report)]) == 1
     first = report.read_bytes()
     assert main(["test", "world/programs", "--junit-xml", str(report)]) == 1

@@ -129,7 +129,7 @@ def test_fmt_through_a_symlink_edits_the_target_and_keeps_its_mode(
 def test_stale_temporaries_of_a_killed_compile_are_removed(
     office: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    stale = office / ".mcs1.path.json.q1w2e3r4.tmp"
+    stale = office / ".mcs1.path.json.navlang-q1w2e3r4.tmp"
     stale.write_text('{"half": ', encoding="utf-8")
     old = time.time() - 3600
     os.utime(stale, (old, old))
@@ -164,12 +164,12 @@ which = int(sys.argv[1])
 real = files.write_atomic
 count = 0
 
-def write_atomic(path, data):
+def write_atomic(path, data, **options):
     global count
     count += 1
     if count > which:
         os._exit(137)
-    real(path, data)
+    real(path, data, **options)
 
 files.write_atomic = write_atomic
 import navlang.pano.declare as declare

@@ -61,6 +61,21 @@ def test_the_bound_holds_after_a_store_and_old_entries_go(tmp_path: Path) -> Non
     assert [p.name for p in entries(cache.folder)] == [f"roadmap-{cache_key(world)}.bin"]
 
 
+def test_a_symlink_at_an_entry_name_is_replaced_not_written_through(tmp_path: Path) -> None:
+    # Another job sharing the folder (CI caches keep symlinks) may plant a link at the name.
+    world = load_world_file(make_world(tmp_path / "w"))
+    cache = CacheFolder(tmp_path / "cache")
+    cache.folder.mkdir()
+    victim = tmp_path / "victim.txt"
+    victim.write_bytes(b"not yours\n")
+    entry = cache.entry("roadmap", cache_key(world))
+    entry.symlink_to(victim)
+    roadmap = cached_roadmap(world, cache)
+    assert victim.read_bytes() == b"not yours\n"
+    assert not entry.is_symlink() and entry.is_file()
+    assert cached_roadmap(world, cache).edge_count == roadmap.edge_count
+
+
 RACER = """
 import sys
 from pathlib import Path

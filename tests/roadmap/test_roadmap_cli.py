@@ -112,6 +112,7 @@ def test_landmarks_in_two_components_warn(tmp_path, capsys) -> None:
 def test_geojson_export(tmp_path, capsys) -> None:
     world = make_world(tmp_path / "w")
     target = tmp_path / "out" / "graph.geojson"
+    target.parent.mkdir()
     code, out, err = run(
         capsys, "roadmap", "--world", str(world), "--export", str(target), "--format", "json"
     )

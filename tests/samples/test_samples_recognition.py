@@ -26,7 +26,7 @@ SAME_BOX = 0.3
 def office(tmp_path_factory: pytest.TempPathFactory) -> Path:
     folder = tmp_path_factory.mktemp("office")
     for relative, data in generate("office", keyframes=KEYFRAMES).items():
-        write_atomic(folder / relative, data)
+        write_atomic(folder / relative, data, parents=True)
     return folder
 
 
