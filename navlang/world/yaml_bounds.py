@@ -5,7 +5,8 @@ laughs"); every walk over such a tree, and every message quoting a value from it
 for them. So aliases may stand for at most `MAX_ALIAS_NODES` nodes in all (each node counted
 once per alias that reaches it, computed once per node while composing), an alias may not
 point into the node it sits in (that would be a cycle), nesting stops at `MAX_DEPTH`, and an
-integer longer than Python's 4300-digit limit is a YAML error at its position, not a crash.
+integer longer than Python's 4300-digit limit is a YAML error at its position, not a crash,
+as is a merge key (`<<`), whose keys have no place in the file to point at.
 Each breach is a `MarkedYAMLError`. `yaml_problem` turns any error of these readers into what
 is wrong and where, so every reader reports it with file and line, including a character YAML
 refuses (a control character), which ruamel gives as an offset rather than a mark.
@@ -27,6 +28,7 @@ from ruamel.yaml.scanner import RoundTripScanner, ScannerError
 
 from navlang.textlimits import MAX_DEPTH, MAX_DIGITS
 
+MERGE = "tag:yaml.org,2002:merge"
 # Far beyond a real file's use of aliases (a shared camera model, a default entry).
 MAX_ALIAS_NODES = 100_000
 
@@ -71,6 +73,17 @@ class BoundedComposer(Composer):
                 )
             return node
         self._weights[id(node)] = 1 + sum(self._weights[id(child)] for child in _children(node))
+        if isinstance(node, MappingNode):
+            for key, _ in node.value:
+                if key.tag == MERGE:
+                    # Merged keys have no place in the file of their own, so no message or
+                    # edit could point at them, and an edit would not know where to write.
+                    raise ComposerError(
+                        None,
+                        None,
+                        "a merge key (`<<`) is not read here: write the keys out in the entry",
+                        key.start_mark,
+                    )
         return node
 
 

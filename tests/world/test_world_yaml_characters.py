@@ -64,3 +64,25 @@ def test_the_position_is_the_characters_line_and_column() -> None:
     found = yaml_problem(caught.value, text)
     assert (found.line, found.column) == (2, 3)
     assert found.problem == "character U+001B is not allowed in YAML"
+
+
+MERGED = {
+    "landmarks": "base: &b\n  note: x\nlandmarks:\n  a:\n    <<: *b\n    node: 1\n",
+    "map": "base: &b\n  image: m.pgm\n<<: *b\nresolution: 0.05\norigin: [0, 0, 0]\n",
+    "rig": "base: &b\n  width: 4\ncameras:\n  - name: c\n    <<: *b\n    height: 3\n",
+    "landmark edit": "base: &b\n  note: x\nlandmarks:\n  a:\n    <<: *b\n    node: 1\n",
+}
+
+
+@pytest.mark.parametrize("kind", sorted(READERS))
+def test_a_merge_key_is_an_error_at_its_line(kind: str, tmp_path: Path) -> None:
+    # Merged keys have no line of their own: reading on would crash where a message or an
+    # edit needs the key's place (it did, for the landmark file).
+    read, code, _ = READERS[kind]
+    text = MERGED[kind]
+    with pytest.raises(DiagnosticError) as caught:
+        read(text, tmp_path)
+    found: Diagnostic = caught.value.diagnostics[0]
+    assert found.code == code and "merge key" in found.message
+    assert found.primary is not None
+    assert found.primary.span.line == 1 + text.count("\n", 0, text.index("<<"))
