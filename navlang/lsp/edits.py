@@ -4,6 +4,7 @@ stay put; a range request gets the edits inside its lines) and quick fixes."""
 from __future__ import annotations
 
 import difflib
+import re
 
 from lsprotocol import types
 
@@ -13,12 +14,19 @@ from navlang.lsp.positions import from_position, span_range
 from navlang.source import SourceFile
 from navlang.workspace.fixes import fixes
 
+# A line as LSP counts lines: only CR LF, CR and LF end one. `str.splitlines` also breaks at
+# U+2028, U+0085 and others, which may sit in a comment or a quoted name.
+_LINE = re.compile(r"[^\r\n]*(?:\r\n|\r|\n)|[^\r\n]+\Z")
+
+
+def _lines(text: str) -> list[str]:
+    return _LINE.findall(text)
+
 
 def _line_edits(source: SourceFile, formatted: str) -> list[tuple[int, int, str]]:
     """(first line, end line exclusive, 0-based, new text) for each changed line, or for each
     changed run of lines whose count the formatter changes (a line split in two)."""
-    old = source.text.splitlines(keepends=True)
-    new = formatted.splitlines(keepends=True)
+    old, new = _lines(source.text), _lines(formatted)
     matcher = difflib.SequenceMatcher(None, old, new, autojunk=False)
     edits: list[tuple[int, int, str]] = []
     for tag, i1, i2, j1, j2 in matcher.get_opcodes():
@@ -38,7 +46,7 @@ def _line_edits(source: SourceFile, formatted: str) -> list[tuple[int, int, str]
 
 
 def _edit(source: SourceFile, first: int, end: int, text: str) -> types.TextEdit:
-    lines = source.text.splitlines(keepends=True)
+    lines = _lines(source.text)
     if end < len(lines) or (lines and lines[-1].endswith("\n")):
         stop = types.Position(end, 0)
     else:  # the last line has no newline: end at its end

@@ -402,3 +402,21 @@ async def test_the_server_asks_for_open_landmark_files(client: LanguageClient) -
         options[types.TEXT_DOCUMENT_DID_CHANGE]["syncKind"]
         == types.TextDocumentSyncKind.Incremental
     )
+
+
+@pytest.mark.asyncio
+async def test_formatting_counts_lines_as_lsp_does(client: LanguageClient, tmp_path: Path) -> None:
+    # U+2028 in a comment is no line break for LSP (nor for navlang); Python's splitlines
+    # would count one and put the edit a line too low.
+    write_world(tmp_path)
+    program = tmp_path / "a.nav"
+    open_document(client, program, "# a\u2028b\nstart at  dock\nstop at dock\n")
+    await diagnostics_for(client, program, 1)
+    edits = await client.text_document_formatting_async(
+        types.DocumentFormattingParams(
+            types.TextDocumentIdentifier(uri(program)), types.FormattingOptions(4, True)
+        )
+    )
+    assert edits is not None and list(edits) == [
+        types.TextEdit(types.Range(types.Position(1, 0), types.Position(2, 0)), "start at dock\n")
+    ]
