@@ -220,7 +220,10 @@ def write_atomic(
             )
         _replace(target, payload, status)
     except OSError as exc:
-        raise WriteError(f"cannot write {path}: {(exc.strerror or str(exc)).lower()}") from exc
+        # The system's "No such file or directory" starts lower case mid-sentence; our own
+        # words (a FIFO) keep their capitals.
+        said = exc.strerror or str(exc)
+        raise WriteError(f"cannot write {path}: {said[:1].lower()}{said[1:]}") from exc
 
 
 def _folder_problem(directory: Path) -> str | None:

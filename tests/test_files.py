@@ -184,7 +184,7 @@ def test_a_fifo_is_written_through_not_replaced(fifo: Path) -> None:
 
 
 def test_a_fifo_nobody_reads_is_an_error_not_a_hang(fifo: Path) -> None:
-    with pytest.raises(WriteError, match="no process is reading"):
+    with pytest.raises(WriteError, match="it is a FIFO that no process is reading"):
         write_atomic(fifo, "x")
     assert stat.S_ISFIFO(os.stat(fifo).st_mode)
 

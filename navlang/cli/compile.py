@@ -143,7 +143,9 @@ class Session:
             )
         try:
             if graph_input:
-                graph = load_graph(read_source(program, display, GRAPH_LIMIT).text, display)
+                graph = load_graph(
+                    read_source(program, display, GRAPH_LIMIT, "a graph JSON file").text, display
+                )
                 shown = graph_source(graph)
                 if shown is None:
                     self.sources.withhold(graph.program)

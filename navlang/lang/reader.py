@@ -11,7 +11,9 @@ from navlang.source import SourceFile
 MAX_BYTES = 4 * 2**20
 
 
-def read_source(path: Path, display: str, max_bytes: int = MAX_BYTES) -> SourceFile:
+def read_source(
+    path: Path, display: str, max_bytes: int = MAX_BYTES, kind: str = "a .nav file"
+) -> SourceFile:
     """The file's text as a `SourceFile` named `display` (the path as the user gave it).
     Raises `DiagnosticError` for a file over `max_bytes`, one that is not a regular file (a
     folder, FIFO, device: E060), invalid UTF-8 or NUL bytes; `FileNotFoundError` when nothing
@@ -22,18 +24,13 @@ def read_source(path: Path, display: str, max_bytes: int = MAX_BYTES) -> SourceF
         if exc.kind == "size":
             raise DiagnosticError([too_large(display, max_bytes)]) from None
         if exc.kind == "type":
-            raise DiagnosticError([not_a_file(display, exc.reason)]) from None
+            raise DiagnosticError([not_a_file(display, exc.reason, kind)]) from None
         raise (FileNotFoundError if exc.missing else OSError)(exc.reason) from None
     return decode(data, display)
 
 
-def not_a_file(display: str, reason: str) -> Diagnostic:
-    return error(
-        "E060",
-        f"`{display}` {reason}",
-        file=display,
-        help="give the path of a .nav file",
-    )
+def not_a_file(display: str, reason: str, kind: str) -> Diagnostic:
+    return error("E060", f"`{display}` {reason}", file=display, help=f"give the path of {kind}")
 
 
 def too_large(display: str, max_bytes: int) -> Diagnostic:

@@ -236,6 +236,7 @@ def test_a_fifo_graph_is_named_not_read(office: Path) -> None:
     os.mkfifo(office / "g.json")
     done = process(office, "compile", "--graph", "g.json", "-o", "out.json")
     assert done.returncode == 1 and "is a FIFO" in done.stderr
+    assert "help: give the path of a graph JSON file" in done.stderr
 
 
 @pytest.mark.parametrize("what", ["folder", "fifo", "symlink loop"])
