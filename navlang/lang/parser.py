@@ -148,6 +148,12 @@ def _token_span(source: SourceFile, token: Token) -> Span:
     start = token.start_pos or 0
     if token.type == "OPEN_STRING" and str(token).endswith("\r"):
         return source.span(start, start + len(token) - 1)
+    if token.type == "_NEWLINE":
+        # The end of the line's text, on that line: a CR before the LF is no part of it, and
+        # a span over the line break itself would end on the next line.
+        while start > 0 and source.text[start - 1] == "\r":
+            start -= 1
+        return source.span(start, start)
     if token.line is None or token.end_line is None or token.type == "$END":
         return source.span(start, token.end_pos if token.end_pos is not None else start)
     return Span(

@@ -175,3 +175,17 @@ def test_error_limit_stops_the_parser_once() -> None:
     diagnostics = parse(SourceFile("p.nav", "start at a\n" + ">\n" * 300)).diagnostics
     codes = [d.code for d in diagnostics]
     assert codes.count("E003") == 100 and codes.count("E009") == 1
+
+
+@pytest.mark.parametrize("newline", ["\n", "\r\n"])
+@pytest.mark.parametrize(
+    ("text", "column"), [("start at door{nl}go to{nl}go to exit{nl}", 6), ("wait 5{nl}", 7)]
+)
+def test_the_end_of_a_line_is_pointed_at_on_that_line(newline: str, text: str, column: int) -> None:
+    # Not over the line break (which ends on the next line), and a CR is no part of the text.
+    program = text.format(nl=newline)
+    (found,) = [d for d in front_end(SourceFile("p.nav", program)).diagnostics if d.code == "E001"]
+    assert found.primary is not None
+    span = found.primary.span
+    line = program[: span.start].count("\n") + 1
+    assert (span.line, span.column, span.end_line, span.end_column) == (line, column, line, column)
