@@ -1,6 +1,7 @@
 """ROS map_server / Nav2 occupancy maps: the YAML, the image, and world <-> cell transforms.
 
-Cell values follow Nav2's map_io: with shade s in [0, 1] (channel mean, 1 = white) and
+Cell values follow Nav2's map_io: with shade s in [0, 1] (colour channel mean, 1 = white; in
+trinary mode an alpha channel is averaged in as a fourth) and
 p = 1 - s (p = s with `negate: 1`): trinary gives 100 where p > occupied_thresh, 0 where
 p < free_thresh, else -1; scale gives the same ends and rint(100 (p - free) / (occ - free))
 between them (transparent pixels -1); raw gives round(255 s) where that is 0..100, else -1.
@@ -306,6 +307,11 @@ def occupancy_values(
         shade = pixels.astype(np.float64).mean(axis=2) / full
     else:
         shade = pixels.astype(np.float64) / full
+    if mode == "trinary" and alpha is not None:
+        # Nav2's map_io (and ROS 1 map_server) average the alpha in with the three colour
+        # channels in trinary mode (a grey pixel's three are equal), so a transparent pixel
+        # counts darker.
+        shade = (3.0 * shade + alpha.astype(np.float64) / full) / 4.0
     if mode == "raw":
         value = np.round(shade * 255.0)
         grid = np.where((value >= 0) & (value <= 100), value, -1)

@@ -69,6 +69,15 @@ def test_colour_and_alpha(tmp_path: Path) -> None:
     assert m.grid.tolist() == [[0, -1, 0], [100, 0, 0]]
 
 
+def test_trinary_averages_alpha_in_as_nav2_does(tmp_path: Path) -> None:
+    # Nav2 map_io: shade = (R + G + B + A) / 4 in trinary mode. Opaque grey 205 is free
+    # ((3·205 + 255) / 4 → occupancy 0.147), transparent white unknown (0.25), transparent
+    # black occupied.
+    grey = np.array([[205, 255, 0]], dtype=np.uint8)
+    rgba = np.dstack([cv2.cvtColor(grey, cv2.COLOR_GRAY2BGR), np.array([[255, 0, 0]], np.uint8)])
+    assert load_map(write_map(tmp_path, rgba)).grid.tolist() == [[0, -1, 100]]
+
+
 def test_pgm_image(tmp_path: Path) -> None:
     (tmp_path / "m.pgm").write_bytes(b"P5\n# a comment\n3 2\n255\n" + IMAGE.tobytes())
     path = tmp_path / "map.yaml"
