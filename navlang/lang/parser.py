@@ -64,6 +64,8 @@ _STATEMENT_STARTS = (
 )
 _SEPARATORS = frozenset({"_SEMI", "_NEWLINE"})
 _SYNC = _SEPARATORS | {"CLOSE", "$END"}
+# The first word of each statement (`_STATEMENT_STARTS`) as a terminal.
+_STATEMENT_TERMINALS = frozenset(start.split()[0].upper() for start in _STATEMENT_STARTS)
 _WORD_BREAKS = frozenset(' \t\r\n\f\v;,<>#"')
 
 
@@ -489,7 +491,7 @@ class _Recovery:
             f"expected {wanted} after `{context}`, found {found}",
             span,
             f"expected {wanted}",
-            help=_help(expected, token, partial),
+            help=_help(expected, token, partial, self.source.text),
         )
 
     def _context(self, partial: list[Token]) -> str:
@@ -599,20 +601,37 @@ def _statement_help(token: Token) -> str:
     return close or f"a statement begins with {listed} or `{_STATEMENT_STARTS[-1]}`"
 
 
-def _help(expected: set[str], token: Token, partial: list[Token]) -> str | None:
+def _two_words_help(previous: Token, token: Token, text: str) -> str:
+    """Help for a name followed by another word on its line."""
+    gap = text[previous.end_pos or 0 : token.start_pos or 0]
+    if "\r" in gap:
+        return (
+            "this line ends with a bare CR, which is no line break here: save the file with "
+            "LF or CRLF line endings"
+        )
+    if token.type in _STATEMENT_TERMINALS:
+        return f"end the statement before `{token}` with `;` or a line break"
+    if not gap:  # `"a"b`
+        return f'write the name inside one pair of quotes: `"{_name_text(previous)}{token}"`'
+    return f'quote a name that contains spaces: `"{_name_text(previous)} {_name_text(token)}"`'
+
+
+def _help(expected: set[str], token: Token, partial: list[Token], text: str) -> str | None:
     previous = partial[-1]
     keyword = str(token).upper()
     if token.type == "NAME" and keyword in expected and keyword in _KEYWORD_TERMINALS:
         return f"keywords are lower case: `{str(token).lower()}`"
     if "NAME" in expected and token.type == "NUMBER":
-        return f'quote a name that starts with a digit: `"{token}"`'
+        # The whole word: `3rd` is lexed as the number 3 and then a name.
+        word = _word_around(text, token.start_pos or 0)
+        return f'quote a name that starts with a digit: `"{word}"`'
     if (
         token.type in _NAME_TERMINALS
         and previous.type in _NAME_TERMINALS
         and previous.end_line == token.line
         and expected & _SEPARATORS
     ):
-        return f'quote a name that contains spaces: `"{_name_text(previous)} {token}"`'
+        return _two_words_help(previous, token, text)
     if token.type == "OPEN" and expected & _SEPARATORS:
         return "only `loop N` and `avoid L` take a block"
     if expected & {"S", "MIN"} and "NAME" not in expected:

@@ -189,3 +189,20 @@ def test_the_end_of_a_line_is_pointed_at_on_that_line(newline: str, text: str, c
     span = found.primary.span
     line = program[: span.start].count("\n") + 1
     assert (span.line, span.column, span.end_line, span.end_column) == (line, column, line, column)
+
+
+@pytest.mark.parametrize(
+    ("text", "help_text"),
+    [
+        ("go to 3rd\n", 'quote a name that starts with a digit: `"3rd"`'),
+        ("go to exit\tgo to door\n", "end the statement before `go` with `;` or a line break"),
+        ("start at door\rgo to exit\r", "this line ends with a bare CR"),
+        ('go to "a"b\n', 'write the name inside one pair of quotes: `"ab"`'),
+        ('go to "loading" bay\n', 'quote a name that contains spaces: `"loading bay"`'),
+        ("go to loading bay\n", 'quote a name that contains spaces: `"loading bay"`'),
+    ],
+)
+def test_the_help_of_a_word_too_many_is_the_fix_it_needs(text: str, help_text: str) -> None:
+    found = front_end(SourceFile("p.nav", f"start at door\n{text}")).diagnostics
+    assert found and found[0].code == "E001"
+    assert found[0].help is not None and found[0].help.startswith(help_text), found[0].help
