@@ -52,7 +52,8 @@ class Sources:
 
 
 def use_colour(stream_is_tty: bool) -> bool:
-    return stream_is_tty and "NO_COLOR" not in os.environ and os.environ.get("TERM") != "dumb"
+    # no-color.org: NO_COLOR turns colour off when it is set and not empty.
+    return stream_is_tty and not os.environ.get("NO_COLOR") and os.environ.get("TERM") != "dumb"
 
 
 def render(
@@ -138,12 +139,17 @@ def _text_one(d: Diagnostic, sources: Sources, colour: bool) -> str:
         lines.append(f"{gutter} = note: {note}")
     if d.help:
         lines.append(f"{gutter} = {_paint('help', _BOLD, colour)}: {d.help}")
-    return "\n".join(lines) + "\n"
+    return ("\n".join(lines) + "\n").translate(_BIDI)
 
 
+# Bidirectional controls reorder what a terminal shows after them (a right-to-left override
+# in a name can make a line read as something else): shown as U+FFFD wherever text is shown.
+_BIDI = dict.fromkeys(
+    [0x061C, 0x200E, 0x200F, *range(0x202A, 0x202F), *range(0x2066, 0x206A)], 0xFFFD
+)
 # Control characters would garble the terminal; show them as their Unicode pictures (one
 # column each, so carets still line up).
-_VISIBLE = {c: 0x2400 + c for c in range(0x20)} | {0x7F: 0x2421}
+_VISIBLE = {c: 0x2400 + c for c in range(0x20)} | {0x7F: 0x2421} | _BIDI
 _MAX_SHOWN = 120
 _CONTEXT = 40
 

@@ -55,11 +55,33 @@ def test_control_characters_are_shown_visibly_and_long_lines_are_cut() -> None:
     assert pointer.index("^") == len(line) and line.endswith(" go to")
 
 
+def test_bidirectional_controls_and_invisible_characters_are_shown_as_what_they_are() -> None:
+    # A right-to-left override would make the terminal show the rest of the line reversed.
+    source = SourceFile("p.nav", "go to \u202eab\n")
+    shown = render_text(
+        [error("E201", "unknown landmark `\u202eab`", source.span(6, 9), "here")],
+        Sources({"p.nav": source}),
+    )
+    assert "\u202e" not in shown and "unknown landmark `\ufffdab`" in shown
+    assert "1 | go to \ufffdab\n" in shown and "  |       ^^^ here" in shown
+    from navlang.lang.pipeline import front_end
+
+    for text, named, fix in [
+        ("go\u00a0to a\n", "U+00A0 (no-break space)", "replace it with a plain space"),
+        ("go to\u200b a\n", "U+200B (zero width space)", "delete it: it is invisible"),
+    ]:
+        (found,) = front_end(SourceFile("p.nav", text)).diagnostics
+        assert found.message == f"unexpected character {named}"
+        assert found.help is not None and found.help.startswith(fix)
+
+
 def test_colour_only_on_a_tty_without_no_color(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.delenv("NO_COLOR", raising=False)
     monkeypatch.setenv("TERM", "xterm")
     assert use_colour(True) and not use_colour(False)
-    monkeypatch.setenv("NO_COLOR", "")
+    monkeypatch.setenv("NO_COLOR", "")  # no-color.org: an empty value does not count
+    assert use_colour(True)
+    monkeypatch.setenv("NO_COLOR", "1")
     assert not use_colour(True)
     painted = render([_unknown()], "text", SOURCES, colour=True)  # type: ignore[list-item]
     assert "\x1b[1;31merror[E201]" in painted

@@ -467,7 +467,7 @@ class _Recovery:
             word = _word_around(self.source.text, span.start)
             # A combining accent (`e` + U+0301) shows on the letter before it, not alone.
             mark = unicodedata.combining(char) != 0
-            shown = f"U+{ord(char):04X} (a combining mark)" if mark else f"`{char}`"
+            shown = _shown_character(char, mark)
             return error(
                 "E004",
                 f"unexpected character {shown}",
@@ -583,9 +583,28 @@ def _expected_words(expected: set[str], previous: Token) -> str:
     return ", ".join(words[:-1]) + " or " + words[-1]
 
 
+def _invisible(char: str) -> bool:
+    """A character a terminal shows as nothing, as a space, or by reordering what follows
+    (a no-break space, a zero-width space, a right-to-left override)."""
+    return unicodedata.category(char) in ("Zs", "Zl", "Zp", "Cf", "Cc", "Co", "Cn")
+
+
+def _shown_character(char: str, mark: bool) -> str:
+    if mark:
+        return f"U+{ord(char):04X} (a combining mark)"
+    if _invisible(char):
+        name = unicodedata.name(char, "").lower()
+        return f"U+{ord(char):04X}" + (f" ({name})" if name else "")
+    return f"`{char}`"
+
+
 def _character_help(char: str, mark: bool, word: str) -> str | None:
     if char in "{}":
         return "blocks are written between `<` and `>`: `loop 2 < … >`"
+    if unicodedata.category(char) == "Zs":
+        return "replace it with a plain space"
+    if _invisible(char):
+        return "delete it: it is invisible, or changes how the text around it is shown"
     if char.isalpha() or mark:
         return f'write a name with other characters in double quotes: `"{word}"`'
     return None
