@@ -27,6 +27,13 @@ CODES: dict[str, CodeDoc] = {
         "pass 4294967295, cannot be exported.",
         "VERTEX_SE2 -1 0 0 0   # then navlang roadmap --export graph.geojson",
     ),
+    "E404": CodeDoc(
+        "a roadmap without edges cannot be a Nav2 route graph",
+        "Nav2's route server refuses a graph file with no edges as malformed. A roadmap has "
+        "none when the pose graph has no edges and no two vertices are within `radius` of "
+        "each other (or there is a single vertex).",
+        "VERTEX_SE2 0 0 0 0   # one vertex; then navlang roadmap --export graph.geojson",
+    ),
     "W401": CodeDoc(
         "landmarks in separate roadmap components",
         "No roadmap path joins two landmarks of different connected components, so a program "

@@ -57,7 +57,8 @@ def nav2_geojson(
     checked: bool = False,
     ids_from: Span | None = None,
 ) -> str:
-    """The Nav2 route graph text; DiagnosticError (E403) when ids do not fit Nav2's range.
+    """The Nav2 route graph text; DiagnosticError when ids do not fit Nav2's range (E403) or
+    there is no edge (E404), which Nav2's loader refuses.
     `landmarks` names the landmarks on each vertex id (in landmark-file order); `crossings`
     are the pose-graph edges through obstacles; `checked` says the collision check ran;
     `ids_from` is where the world names the pose graph the ids come from (E403 points there)."""
@@ -76,6 +77,20 @@ def nav2_geojson(
                         f"vertex ids run from {int(ids.min())} to {int(ids.max())}; edge ids "
                         f"would run from {first_edge} to {last_id}"
                     ],
+                )
+            ]
+        )
+    if roadmap.indices.shape[0] == 0:
+        # Nav2's GeoJsonGraphFileLoader refuses a graph without nodes or edges as malformed.
+        raise DiagnosticError(
+            [
+                error(
+                    "E404",
+                    "the roadmap has no edges, and a Nav2 route graph needs at least one",
+                    ids_from,
+                    f"this pose graph gives {ids.size} node{'s' if ids.size != 1 else ''} "
+                    "and no edge",
+                    help="a larger `radius` or `k` in `[roadmap]` adds nearest-neighbour edges",
                 )
             ]
         )

@@ -154,6 +154,18 @@ def test_ids_past_nav2s_range_point_at_the_pose_graph_line(tmp_path, capsys) -> 
     assert "vertex ids run from -7 to" in err
 
 
+def test_a_roadmap_without_edges_is_no_nav2_route_graph(tmp_path, capsys) -> None:
+    # Nav2's loader refuses such a file as malformed, so none is written.
+    folder = tmp_path / "w"
+    folder.mkdir()
+    (folder / "pg.g2o").write_text("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 9 0 0\n")
+    (folder / "world.toml").write_text('[world]\nposegraph = "pg.g2o"\n')
+    target = tmp_path / "graph.geojson"
+    code, _, err = run(capsys, "roadmap", "--world", str(folder), "--export", str(target))
+    assert code == 1 and not target.exists()
+    assert "error[E404]: the roadmap has no edges" in err and "2 nodes and no edge" in err
+
+
 def test_dot_export(tmp_path, capsys) -> None:
     world = make_world(tmp_path / "w")
     target = tmp_path / "graph.dot"
