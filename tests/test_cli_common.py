@@ -27,3 +27,17 @@ def test_a_failed_write_is_a_usage_error_and_leaves_no_temporary(tmp_path: Path)
     with pytest.raises(WriteError, match="cannot write"):
         write_atomic(blocker / "inside.json", "{}")
     assert [p.name for p in tmp_path.iterdir()] == ["file"]
+
+
+def test_an_output_folder_that_is_a_file_or_a_loop_says_what_it_is(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from navlang.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    Path("p.nav").write_text("start at a\n", encoding="utf-8")
+    Path("afile").write_text("x", encoding="utf-8")
+    os.symlink("loop", "loop")
+    for folder, said in (("afile", "a regular file"), ("loop", "a symlink loop")):
+        assert main(["graph", "p.nav", "-o", f"{folder}/g.dot"]) == 2
+        assert f"-o {folder}/g.dot: {folder} is {said}, not a folder" in capsys.readouterr().err

@@ -225,11 +225,17 @@ def existing_path(text: str) -> Path:
 def output_file(text: str) -> Path:
     """A file `-o` names: its folder must exist. Only `--out-dir` creates folders, so a typo in
     `-o` does not scatter new folders about (even at the file-system root)."""
+    from navlang.files import what_is
+
     path = Path(text)
     folder = path.parent
-    if not folder.is_dir():
-        what = "is not a folder" if folder.exists() else "does not exist"
-        raise UsageError(f"-o {text}: the folder {folder.as_posix()} {what}; create it first")
+    found = what_is(folder)
+    if found is None:
+        raise UsageError(
+            f"-o {text}: the folder {folder.as_posix()} does not exist; create it first"
+        )
+    if found != "a folder":
+        raise UsageError(f"-o {text}: {folder.as_posix()} is {found}, not a folder")
     return path
 
 

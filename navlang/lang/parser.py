@@ -482,7 +482,9 @@ class _Recovery:
                 f"expected a statement, found {found}",
                 span,
                 "expected a statement",
-                help=_statement_help(token),
+                help="a block's `<` goes on the line of its `loop N` or `avoid L`: `avoid sign <`"
+                if token.type == "OPEN"
+                else _statement_help(token),
             )
         wanted = _expected_words(expected, partial[-1])
         context = self._context(partial)

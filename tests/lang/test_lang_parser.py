@@ -206,3 +206,9 @@ def test_the_help_of_a_word_too_many_is_the_fix_it_needs(text: str, help_text: s
     found = front_end(SourceFile("p.nav", f"start at door\n{text}")).diagnostics
     assert found and found[0].code == "E001"
     assert found[0].help is not None and found[0].help.startswith(help_text), found[0].help
+
+
+def test_a_block_opened_on_the_next_line_gets_the_rule() -> None:
+    found = front_end(SourceFile("p.nav", "start at door\navoid sign\n< go to exit >\n")).diagnostics
+    assert found[0].code == "E001" and found[0].help is not None
+    assert found[0].help.startswith("a block's `<` goes on the line of its `loop N` or `avoid L`")
