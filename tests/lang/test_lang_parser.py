@@ -209,6 +209,7 @@ def test_the_help_of_a_word_too_many_is_the_fix_it_needs(text: str, help_text: s
 
 
 def test_a_block_opened_on_the_next_line_gets_the_rule() -> None:
-    found = front_end(SourceFile("p.nav", "start at door\navoid sign\n< go to exit >\n")).diagnostics
+    text = "start at door\navoid sign\n< go to exit >\n"
+    found = front_end(SourceFile("p.nav", text)).diagnostics
     assert found[0].code == "E001" and found[0].help is not None
     assert found[0].help.startswith("a block's `<` goes on the line of its `loop N` or `avoid L`")
