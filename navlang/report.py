@@ -150,6 +150,14 @@ _BIDI = dict.fromkeys(
 # Control characters would garble the terminal; show them as their Unicode pictures (one
 # column each, so carets still line up).
 _VISIBLE = {c: 0x2400 + c for c in range(0x20)} | {0x7F: 0x2421} | _BIDI
+
+
+def visible(text: str) -> str:
+    """`text` with control characters as their pictures and bidirectional controls as U+FFFD,
+    for a line of human output that names a file (a name may hold a newline)."""
+    return text.translate(_VISIBLE)
+
+
 _MAX_SHOWN = 120
 _CONTEXT = 40
 

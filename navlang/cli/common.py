@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import TextIO
 
 from navlang.diagnostics import Diagnostic, Severity, Sink
-from navlang.report import FORMATS, Sources, render, summary_line, use_colour
+from navlang.report import FORMATS, Sources, render, summary_line, use_colour, visible
 from navlang.sarif import Tool, repository_root
 
 EXIT_OK = 0
@@ -106,7 +106,7 @@ def human_stream(args: argparse.Namespace) -> TextIO:
 def say(args: argparse.Namespace, line: str) -> None:
     """Print one line for people on `human_stream`."""
     stream = human_stream(args)
-    stream.write(line + "\n")
+    stream.write(visible(line) + "\n")
     stream.flush()
 
 

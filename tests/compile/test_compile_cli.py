@@ -287,3 +287,12 @@ def test_a_world_or_test_file_named_as_a_program_is_a_usage_error(  # type: igno
     assert f"navlang: error: {named} is {what}" in err and "programs are .nav files" in err
     assert err.count("\n") == 1  # one line, not the file's lines as syntax errors
     assert sorted(p.relative_to(tree) for p in tree.rglob("*")) == before  # nothing written
+
+
+def test_a_file_name_with_a_newline_stays_on_its_line(tree: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    programs = tree / "world" / "programs"
+    (programs / "odd\nname.nav").write_bytes((programs / "tour.nav").read_bytes())
+    assert main(["compile", "world/programs/odd\nname.nav"]) == 0
+    (line,) = capsys.readouterr().out.splitlines()
+    assert line.startswith("wrote world/programs/odd\u240aname.path.json: ")
+    assert (programs / "odd\nname.path.json").is_file()  # the file itself has its real name
