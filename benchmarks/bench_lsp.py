@@ -13,7 +13,10 @@ Measured, each edit waited for before the next:
   * completion latency (p95 <= 20 ms) on the office sample;
   * the server's resident memory after 10,000 edits within 10 % of after 100.
 The first analysis of each world (loading it and building its roadmap) happens before timing.
-Prints a table with PASS/FAIL; exit 1 when a target fails (not with --smoke).
+The baseline of each latency row, measured in the same run, is what an editor without the
+server does at every save: one `navlang compile` process on the version's text (median of
+--baseline-runs), whose time over the server's p95 is the speed-up shown. Prints a table with
+PASS/FAIL on the targets; exit 1 when a target fails (not with --smoke).
 """
 
 from __future__ import annotations
@@ -38,6 +41,7 @@ from worlds import random_walk_world, write_world
 ROOT = Path(__file__).resolve().parents[1]
 OFFICE = ROOT / "programs" / "office" / "mcs2.nav"
 SERVER = [sys.executable, "-c", "import sys; from navlang.cli import main; sys.exit(main(['lsp']))"]
+CLI = "import sys; from navlang.cli import main; sys.exit(main(sys.argv[1:]))"
 TARGETS = {"office": 0.030, "large": 0.250, "completion": 0.020, "memory": 0.10}
 
 
@@ -136,6 +140,33 @@ def large_program(landmarks: int, *, new_radius: bool = False) -> list[str]:
     return out
 
 
+def cold_compile(program: Path, text: str, world: Path, runs: int) -> float:
+    """Median seconds of a `navlang compile` process on `text`, written beside `program`."""
+    import subprocess
+
+    source = program.with_name(f"baseline-{program.name}")
+    source.write_text(text, encoding="utf-8")
+    command = [sys.executable, "-c", CLI, "compile", str(source), "--world", str(world)]
+    seconds = []
+    for _ in range(runs):
+        start = time.perf_counter()
+        done = subprocess.run(
+            [*command, "-o", os.devnull],
+            capture_output=True,
+            text=True,
+            env={**os.environ, "NAVLANG_CACHE_DIR": ""},
+        )
+        seconds.append(time.perf_counter() - start)
+        if done.returncode != 0:
+            raise SystemExit(f"the baseline compile failed:\n{done.stderr[-2000:]}")
+    source.unlink()
+    return statistics.median(seconds)
+
+
+def against(p95: float, baseline: float) -> str:
+    return f"cold compile {baseline * 1e3:.0f} ms, {baseline / p95:.0f}x"
+
+
 async def edits(client: Client, path: Path, texts: list[str], count: int) -> list[float]:
     await client.open(path, texts[0])
     return [await client.edit(path, texts[v - 1], v) for v in range(2, count + 2)]
@@ -157,10 +188,14 @@ async def run(args: argparse.Namespace) -> list[tuple[str, str, bool]]:
         texts = office_texts()
         times = await edits(client, OFFICE, texts, args.edits)
         p50, p95 = percentiles(times)
+        with tempfile.TemporaryDirectory() as scratch:
+            base = cold_compile(
+                Path(scratch) / "o.nav", texts[args.edits], OFFICE.parent, args.baseline_runs
+            )
         rows.append(
             (
                 f"didChange -> diagnostics, office ({args.edits} edits)",
-                f"p50 {p50 * 1e3:.1f} ms, p95 {p95 * 1e3:.1f} ms",
+                f"p50 {p50 * 1e3:.1f} ms, p95 {p95 * 1e3:.1f} ms; {against(p95, base)}",
                 p95 <= TARGETS["office"],
             )
         )
@@ -184,11 +219,14 @@ async def run(args: argparse.Namespace) -> list[tuple[str, str, bool]]:
                 texts_large = large_program(10, new_radius=new_radius)
                 times = await edits(client, program, texts_large, args.edits)
                 p50, p95 = percentiles(times)
+                base = cold_compile(
+                    program, texts_large[args.edits], Path(folder), args.baseline_runs
+                )
                 rows.append(
                     (
                         f"didChange -> diagnostics, {args.size:.0e} nodes, {name} "
                         f"({args.edits} edits)",
-                        f"p50 {p50 * 1e3:.1f} ms, p95 {p95 * 1e3:.1f} ms",
+                        f"p50 {p50 * 1e3:.1f} ms, p95 {p95 * 1e3:.1f} ms; {against(p95, base)}",
                         p95 <= TARGETS["large"],
                     )
                 )
@@ -225,9 +263,10 @@ def main() -> int:
     parser.add_argument("--edits", type=int, default=200)
     parser.add_argument("--size", type=float, default=1e5)
     parser.add_argument("--memory-edits", type=int, default=10_000)
+    parser.add_argument("--baseline-runs", type=int, default=5)
     args = parser.parse_args()
     if args.smoke:
-        args.edits, args.size, args.memory_edits = 20, 2e4, 300
+        args.edits, args.size, args.memory_edits, args.baseline_runs = 20, 2e4, 300, 1
     args.size = int(args.size)
     rows = asyncio.run(run(args))
     width = max(len(r[0]) for r in rows)
