@@ -10,6 +10,7 @@ import functools
 import os
 import sys
 from collections.abc import Callable
+from concurrent.futures import Future
 from functools import partial
 from pathlib import Path
 from typing import Any, BinaryIO, TextIO, TypeVar, cast
@@ -18,6 +19,7 @@ from lsprotocol import types
 from pygls.capabilities import get_capability
 from pygls.exceptions import JsonRpcException
 from pygls.lsp.server import LanguageServer
+from pygls.protocol import LanguageServerProtocol
 
 from navlang.lsp import completion, edits, hover, navigation, outline
 from navlang.lsp.checker import Checker
@@ -67,7 +69,10 @@ def build(
     world: Path | None = None, max_steps: int = BUDGET, max_waypoints: int = BUDGET
 ) -> LanguageServer:
     server = LanguageServer(
-        "navlang", "0.1.0", text_document_sync_kind=types.TextDocumentSyncKind.Incremental
+        "navlang",
+        "0.1.0",
+        text_document_sync_kind=types.TextDocumentSyncKind.Incremental,
+        protocol_cls=_Protocol,
     )
     context = Context(server, Workspace(world, max_steps=max_steps, max_waypoints=max_waypoints))
     checker = Checker(context)
@@ -179,6 +184,19 @@ def build(
         server.feature(method, options)(guarded(context, doing, empty)(partial(answer, context)))
 
     return server
+
+
+class _Protocol(LanguageServerProtocol):
+    """pygls 2.1.1 keeps the future of every notification its built-in handlers run (`didOpen`,
+    `didChange`, ...) in `_request_futures` under a fresh id that no response ever pops: about
+    1.3 kB a keystroke, without end. A notification's future is done when this is called; its
+    entry goes with it (the others are the few requests in flight, so the scan is short)."""
+
+    def _check_handler_result(self, future: Future[Any]) -> None:
+        for key, pending in list(self._request_futures.items()):
+            if pending is future:
+                self._request_futures.pop(key, None)
+        super()._check_handler_result(future)
 
 
 def _landmark_sync() -> list[types.Registration]:
