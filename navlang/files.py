@@ -12,8 +12,9 @@ through, never renamed over: `-o /dev/null` must leave `/dev/null` a device. Mis
 are made only when the caller asks (`--out-dir`, a cache folder), so a typo in a file name
 does not scatter folders about. In a folder that others write into too (a shared cache) the
 caller asks that nothing be followed: the name itself is replaced, so a symlink planted there
-cannot redirect the write. Temporaries of our own naming (`.NAME.navlang-XXXXXXXX.tmp`) that
-a killed run left behind are removed on a later write into that folder.
+cannot redirect the write. Temporaries of our own naming (`.NAME.navlang-`, 8 random
+characters, `.tmp`) that a killed run left behind are removed on a later write into that
+folder.
 
 Stdlib only, and no command-line types: the CLI, the language server and the studio all read
 and write through here, and each turns `ReadError`/`WriteError` into its own kind of failure.

@@ -30,6 +30,15 @@ def utf16(text: str) -> int:
     return len(text.encode("utf-16-le")) // 2
 
 
+async def opened(client: LanguageClient, folder: Path, text: str) -> Path:
+    """`a.nav` with `text` in a world written to `folder`, open and checked once."""
+    write_world(folder)
+    program = folder / "a.nav"
+    open_document(client, program, text)
+    await diagnostics_for(client, program, 1)
+    return program
+
+
 @pytest.mark.asyncio
 async def test_positions_are_utf16_code_units(client: LanguageClient, tmp_path: Path) -> None:
     write_world(tmp_path)
@@ -75,11 +84,8 @@ async def test_positions_are_utf16_code_units(client: LanguageClient, tmp_path: 
 
 @pytest.mark.asyncio
 async def test_completion_offers_the_worlds_actions(client: LanguageClient, tmp_path: Path) -> None:
-    write_world(tmp_path)
-    program = tmp_path / "a.nav"
     text = "start at dock\ndo \n"
-    open_document(client, program, text)
-    await diagnostics_for(client, program, 1)
+    program = await opened(client, tmp_path, text)
     result = await client.text_document_completion_async(
         types.CompletionParams(
             text_document=types.TextDocumentIdentifier(uri(program)),
@@ -328,11 +334,8 @@ async def test_range_formatting_edits_only_the_lines_asked_for(
 
 @pytest.mark.asyncio
 async def test_no_completion_inside_a_comment(client: LanguageClient, tmp_path: Path) -> None:
-    write_world(tmp_path)
-    program = tmp_path / "a.nav"
     text = 'start at dock\ngo to gate  # note \ngo to "a # b\n'
-    open_document(client, program, text)
-    await diagnostics_for(client, program, 1)
+    program = await opened(client, tmp_path, text)
 
     async def labels(line: int, character: int) -> list[str]:
         result = await client.text_document_completion_async(
