@@ -60,6 +60,16 @@ def unusable(folder: Path) -> str | None:
     return None
 
 
+def refusal(folder: Path) -> str | None:
+    """The warning every face gives for a cache folder that `unusable` refuses, else None."""
+    why = unusable(folder)
+    return (
+        None
+        if why is None
+        else f"cache folder {folder} cannot be used ({why}); running without the cache"
+    )
+
+
 def through(
     cache: CacheFolder,
     kind: str,

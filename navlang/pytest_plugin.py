@@ -84,14 +84,11 @@ def pytest_configure(config: pytest.Config) -> None:
         raise pytest.UsageError(f"--navlang-cache-max-mb: must be at least 1: {max_mb}")
     folder = _cache_folder(config)
     if folder is not None and not hasattr(config, "workerinput"):  # once, not per xdist worker
-        from navlang.cachedir import unusable
+        from navlang.cachedir import refusal
 
-        why = unusable(folder)
-        if why is not None:
-            config.stash[_CACHE_PROBLEM] = (
-                f"navlang: warning: cache folder {folder} cannot be used ({why}); running "
-                "without the cache"
-            )
+        problem = refusal(folder)
+        if problem is not None:
+            config.stash[_CACHE_PROBLEM] = f"navlang: warning: {problem}"
 
 
 def pytest_terminal_summary(terminalreporter: Any, config: pytest.Config) -> None:

@@ -194,15 +194,15 @@ def add_cache_options(parser: argparse.ArgumentParser) -> None:
 
 
 def cache_option(args: argparse.Namespace) -> CacheFolder | None:
-    from navlang.cachedir import CacheFolder, unusable
+    from navlang.cachedir import CacheFolder, refusal
     from navlang.files import warn
 
     if not args.cache_dir:
         return None
     folder = Path(args.cache_dir)
-    why = unusable(folder)
-    if why is not None:
-        warn(f"cache folder {folder} cannot be used ({why}); running without the cache")
+    problem = refusal(folder)
+    if problem is not None:
+        warn(problem)
         return None
     return CacheFolder(folder, args.cache_max_mb * 1024 * 1024)
 

@@ -81,15 +81,15 @@ def world_files(path: Path, config: WorldConfig | None) -> list[Path]:
 
 
 def stamp(paths: list[Path]) -> Stamp:
-    out: list[tuple[str, int, int] | tuple[str, None, None]] = []
-    for path in paths:
-        try:
-            info = path.stat()
-        except OSError:
-            out.append((str(path), None, None))
-        else:
-            out.append((str(path), info.st_size, info.st_mtime_ns))
-    return tuple(out)
+    from navlang.world.files import file_stamp
+
+    return tuple(_entry(path, file_stamp(path)) for path in paths)
+
+
+def _entry(
+    path: Path, known: tuple[int, int] | None
+) -> tuple[str, int, int] | tuple[str, None, None]:
+    return (str(path), *known) if known else (str(path), None, None)
 
 
 def read_world(path: Path) -> WorldState:
@@ -121,9 +121,7 @@ def load_parts(state: WorldState, cache: CacheFolder | None = None) -> None:
         state.world = load_world(state.config, cache)
         grid_map = state.world.map
         if grid_map is not None:  # now one of `files()`: an edited image is a change
-            known = grid_map.image_stamp
-            image = str(grid_map.image)
-            state.stamp += ((image, *known),) if known else ((image, None, None),)
+            state.stamp += (_entry(grid_map.image, grid_map.image_stamp),)
         state.diagnostics.extend(state.world.warnings)
         state.roadmap = cached_roadmap(state.world, cache)
     except DiagnosticError as exc:
