@@ -3,15 +3,20 @@
 from __future__ import annotations
 
 import os
+import re
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from navlang.diagnostics import Diagnostic, Label, Severity
 from navlang.files import ReadError, read_regular
-from navlang.sarif import Tool, render_sarif, repository_root, utf8_text
 from navlang.source import SourceFile
 
+if TYPE_CHECKING:
+    from navlang.sarif import Tool
+
 FORMATS = ("text", "json", "github", "sarif")
+SURROGATE = re.compile("[\ud800-\udfff]")
 # The program size limit (navlang.lang.reader): no snippet comes from a larger file.
 SNIPPET_LIMIT = 4 * 2**20
 
@@ -73,10 +78,19 @@ def render(
     if fmt == "github":
         return utf8_text(render_github(diagnostics))
     if fmt == "sarif":
+        # SARIF's imports (json, hashlib, urllib) are kept off `check`'s start-up.
+        from navlang.sarif import Tool, render_sarif, repository_root
+
         if tool is None:
             tool = Tool(version="0", root=repository_root(Path.cwd()), rules={})
         return render_sarif(diagnostics, tool, sources)
     return render_text(diagnostics, sources, colour=colour, omitted=omitted)
+
+
+def utf8_text(text: str) -> str:
+    """`text` with U+FFFD for each surrogate escape: a message naming a file whose name is not
+    UTF-8 holds them, and a machine-read document must stay UTF-8 text."""
+    return SURROGATE.sub("\ufffd", text)
 
 
 # --- text -------------------------------------------------------------------------------

@@ -22,7 +22,6 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import re
 import unicodedata
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -31,12 +30,12 @@ from typing import Protocol
 from urllib.parse import quote
 
 from navlang.diagnostics import CodeDoc, Diagnostic, Label, Severity
+from navlang.report import utf8_text
 from navlang.source import SourceFile
 
 SCHEMA = "https://json.schemastore.org/sarif-2.1.0.json"
 ROOT_ID = "%SRCROOT%"
 FINGERPRINT = "navlang/v1"
-SURROGATE = re.compile("[\ud800-\udfff]")
 # Where the project and its diagnostic reference live: `informationUri` and every rule's
 # `helpUri` (an anchor into the page generated from the code registries).
 HOMEPAGE = "https://github.com/navlang/navlang"
@@ -211,9 +210,3 @@ def render_sarif(diagnostics: Sequence[Diagnostic], tool: Tool, sources: Texts) 
     }
     # The artifact URIs name such a file exactly; its messages show U+FFFD.
     return utf8_text(json.dumps(log, indent=2, ensure_ascii=False) + "\n")
-
-
-def utf8_text(text: str) -> str:
-    """`text` with U+FFFD for each surrogate escape: a message naming a file whose name is not
-    UTF-8 holds them, and a machine-read document must stay UTF-8 text."""
-    return SURROGATE.sub("\ufffd", text)

@@ -6,11 +6,13 @@ import argparse
 import sys
 from collections.abc import Iterable
 from pathlib import Path
-from typing import TextIO
+from typing import TYPE_CHECKING, TextIO
 
 from navlang.diagnostics import Diagnostic, Severity, Sink
 from navlang.report import FORMATS, Sources, render, summary_line, use_colour, visible
-from navlang.sarif import Tool, repository_root
+
+if TYPE_CHECKING:
+    from navlang.sarif import Tool
 
 EXIT_OK = 0
 EXIT_INPUT = 1
@@ -154,6 +156,7 @@ def sarif_tool() -> Tool:
     from importlib.metadata import PackageNotFoundError, version
 
     from navlang.codes import all_codes
+    from navlang.sarif import Tool, repository_root
 
     try:
         installed = version("navlang")
