@@ -145,12 +145,10 @@ def _report(result: Result, named: bool, out: TextIO, counts: dict[str, int]) ->
         counts["passed"] += 1
         return None
     if verdict.status is Status.MISSING:
-        counts["missing"] += 1
         print(f"no expected file: {program}", file=out)
-        if not named:
-            return None
-        counts["failed"] += 1
-        return _no_expected(program)
+        # Each program is counted once: a named one fails, so it is not also "without".
+        counts["failed" if named else "missing"] += 1
+        return _no_expected(program) if named else None
     counts["failed"] += 1
     print(f"FAIL {program}", file=out)
     if verdict.status is Status.BROKEN:

@@ -49,7 +49,7 @@ def test_a_program_named_on_the_command_line_without_expected_file_is_an_error(
     new.write_text("start at nowhere\n")
     assert main(["test", "world/programs/new.nav"]) == 1
     captured = capsys.readouterr()
-    assert captured.out.endswith("0 passed, 1 failed, 1 without expected file\n")
+    assert captured.out.endswith("no expected file: world/programs/new.nav\n0 passed, 1 failed\n")
     assert "error[E092]: `world/programs/new.nav` has no expected file" in captured.err
     assert "navlang test --bless world/programs/new.nav" in captured.err
     # A program that does not compile gets an expected .stderr on its first bless.
