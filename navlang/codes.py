@@ -17,6 +17,7 @@ REGISTRIES = (
     ("Compiling paths", "navlang.compile.codes"),
     ("Golden tests (`navlang test`, the pytest plugin)", "navlang.goldens.codes"),
     ("Panorama and landmark tools", "navlang.pano.codes"),
+    ("Command line", "navlang.cli.codes"),
 )
 
 
@@ -34,9 +35,10 @@ def errors_markdown() -> str:
     out = [
         "# Diagnostic codes",
         "",
-        "Every diagnostic navlang prints has a stable code. `E` codes are errors (exit code 1),",
-        "`W` codes are warnings (exit code 0). This page is generated from the code registries in",
-        "`navlang/*/codes.py` (`pytest --update-goldens` rewrites it; a test keeps it current).",
+        "Every diagnostic navlang prints has a stable code. `E` codes are errors (exit code 1,",
+        "or 2 for the command line's own E90x), `W` codes are warnings (exit code 0). This page",
+        "is generated from the code registries in `navlang/*/codes.py` (`pytest",
+        "--update-goldens` rewrites it; a test keeps it current).",
         "",
     ]
     area_now = None

@@ -5,6 +5,8 @@
   `uri-reference`s, with `uriBaseId: "%SRCROOT%"` and the root in `originalUriBaseIds`, so a
   result lands on the right file whatever folder the command ran in. A file outside the root
   gets an absolute `file:` URI.
+- A problem that names no file (a usage error, no world found) is a notification of the run's
+  invocation, not a result: code scanning refuses a result without a location.
 - Columns are code points (`columnKind: unicodeCodePoints`); `endColumn` is exclusive, as
   SARIF defines it.
 - Each rule carries its `docs/errors.md` entry (short and full description, help, an anchor
@@ -162,13 +164,17 @@ def render_sarif(diagnostics: Sequence[Diagnostic], tool: Tool, sources: Texts) 
     """One SARIF log with one run. `sources` maps file names to their text (None for files
     whose text is not shown)."""
     root = tool.root
+    # Code scanning refuses a result without a location ("expected at least one location"),
+    # so a problem with no file (a usage error, no world found) is a notification of the run.
+    unplaced = [d for d in diagnostics if not d.primary and not d.file]
+    diagnostics = [d for d in diagnostics if d.primary or d.file]
     rule_ids = sorted({d.code for d in diagnostics})
     results = []
     for d, fingerprint in zip(diagnostics, _fingerprints(diagnostics, sources, root), strict=True):
         result: dict[str, object] = {
             "ruleId": d.code,
             "ruleIndex": rule_ids.index(d.code),
-            "level": "note" if d.severity is Severity.NOTE else d.severity.value,
+            "level": _level(d),
             "message": {"text": d.plain_text()},
         }
         if d.primary:
@@ -183,30 +189,51 @@ def render_sarif(diagnostics: Sequence[Diagnostic], tool: Tool, sources: Texts) 
             ]
         result["partialFingerprints"] = {FINGERPRINT: fingerprint}
         results.append(result)
+    run: dict[str, object] = {
+        "tool": {
+            "driver": {
+                "name": "navlang",
+                "version": tool.version,
+                "semanticVersion": tool.version,
+                "informationUri": HOMEPAGE,
+                "rules": [_rule(code, tool.rules.get(code)) for code in rule_ids],
+            }
+        },
+        "originalUriBaseIds": {
+            ROOT_ID: {
+                "uri": root.as_uri() + ("" if root.as_uri().endswith("/") else "/"),
+                "description": {"text": "the repository root"},
+            }
+        },
+        "columnKind": "unicodeCodePoints",
+        "results": results,
+    }
+    if unplaced:
+        run["invocations"] = [_invocation(unplaced)]
     log = {
         "$schema": SCHEMA,
         "version": "2.1.0",
-        "runs": [
-            {
-                "tool": {
-                    "driver": {
-                        "name": "navlang",
-                        "version": tool.version,
-                        "semanticVersion": tool.version,
-                        "informationUri": HOMEPAGE,
-                        "rules": [_rule(code, tool.rules.get(code)) for code in rule_ids],
-                    }
-                },
-                "originalUriBaseIds": {
-                    ROOT_ID: {
-                        "uri": root.as_uri() + ("" if root.as_uri().endswith("/") else "/"),
-                        "description": {"text": "the repository root"},
-                    }
-                },
-                "columnKind": "unicodeCodePoints",
-                "results": results,
-            }
-        ],
+        "runs": [run],
     }
     # The artifact URIs name such a file exactly; its messages show U+FFFD.
     return utf8_text(json.dumps(log, indent=2, ensure_ascii=False) + "\n")
+
+
+def _level(d: Diagnostic) -> str:
+    return "note" if d.severity is Severity.NOTE else d.severity.value
+
+
+def _invocation(unplaced: Sequence[Diagnostic]) -> dict[str, object]:
+    """The run's invocation: it did not succeed when one of its placeless problems is an error
+    (SARIF: finding problems in the inputs is success, being unable to look is not)."""
+    return {
+        "executionSuccessful": not any(d.severity is Severity.ERROR for d in unplaced),
+        "toolExecutionNotifications": [
+            {
+                "descriptor": {"id": d.code},
+                "level": _level(d),
+                "message": {"text": d.plain_text()},
+            }
+            for d in unplaced
+        ],
+    }

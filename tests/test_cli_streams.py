@@ -77,7 +77,9 @@ def test_a_main_output_on_stdout_and_a_document_there_is_a_usage_error(
     monkeypatch.chdir(ROOT)
     assert main([*argv, "--error-format", "json"]) == 2
     out, err = capsys.readouterr()
-    assert out == "" and "writes the diagnostics to stdout" in err
+    assert "writes the diagnostics to stdout" in err
+    (problem,) = json.loads(out)["diagnostics"]  # stdout holds the document alone
+    assert problem["code"] == "E900" and "writes the diagnostics to stdout" in problem["message"]
     assert main(argv) == 0  # without it, the output goes to stdout as before
     assert capsys.readouterr().out or argv[0] == "fmt"  # (a formatted file has no diff)
 
@@ -130,3 +132,62 @@ def test_check_says_why_names_went_unchecked_when_a_world_was_found(
     assert "error[E301]: `site.toml` is not valid TOML" in capsys.readouterr().err
     assert main(["check", "p.nav", "--world", "p.nav"]) == 2
     assert "--world p.nav: give a world file (world.toml)" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["check", "nosuch.nav"],
+        ["compile", "programs/office/mcs1.nav", "--from", "nosuch"],
+        ["test", "programs/office", "--shard", "5/4"],
+        ["roadmap", "--world", "nosuch"],
+    ],
+    ids=lambda argv: " ".join(argv[:2]),
+)
+@pytest.mark.parametrize("fmt", ["json", "sarif", "github"])
+def test_a_usage_error_reaches_the_diagnostics_document(
+    argv: list[str], fmt: str, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(ROOT)
+    assert main([*argv, "--error-format", fmt]) == 2
+    out, err = capsys.readouterr()
+    message = err.removeprefix("navlang: error: ").rstrip("\n")
+    assert message != err and "\n" not in message  # one line for people, as without a format
+    if fmt == "json":
+        (problem,) = json.loads(out)["diagnostics"]
+        assert (problem["code"], problem["severity"], problem["message"]) == (
+            "E900",
+            "error",
+            message,
+        )
+    elif fmt == "sarif":
+        (run,) = json.loads(out)["runs"]
+        assert run["results"] == []  # code scanning refuses results without a location
+        (invocation,) = run["invocations"]
+        assert invocation["executionSuccessful"] is False
+        (note,) = invocation["toolExecutionNotifications"]
+        assert (note["descriptor"]["id"], note["message"]["text"]) == ("E900", message)
+    else:
+        assert out.startswith("::error title=navlang E900::") and out.count("\n") == 1
+
+
+def test_a_usage_error_in_text_leaves_stdout_empty(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(ROOT)
+    assert main(["check", "nosuch.nav"]) == 2
+    assert capsys.readouterr() == ("", "navlang: error: no such file or folder: nosuch.nav\n")
+
+
+def test_a_failed_write_reaches_the_document_as_e901(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # A folder that exists but takes no new files, even for root.
+    if not Path("/proc/self").is_dir():
+        pytest.skip("needs Linux's /proc")
+    monkeypatch.chdir(ROOT)
+    target = "/proc/self/p.path.json"
+    argv = ["compile", "programs/office/mcs1.nav", "-o", target, "--error-format", "json"]
+    assert main(argv) == 2
+    (problem,) = json.loads(capsys.readouterr().out)["diagnostics"]
+    assert problem["code"] == "E901" and target in problem["message"]

@@ -47,7 +47,14 @@ def validator():  # type: ignore[no-untyped-def]
 
 
 def _errors(validator, log: dict) -> list[str]:  # type: ignore[no-untyped-def]
-    return [f"{list(e.absolute_path)}: {e.message}" for e in validator.iter_errors(log)]
+    """The schema's complaints, and code scanning's own rule on top of it: its upload refuses
+    a result without a location ("locationFromSarifResult: expected at least one location")."""
+    found = [f"{list(e.absolute_path)}: {e.message}" for e in validator.iter_errors(log)]
+    for run in log["runs"]:
+        for i, result in enumerate(run["results"]):
+            if not result.get("locations"):
+                found.append(f"result {i} ({result['ruleId']}) has no location")
+    return found
 
 
 def _every_code(file: str) -> list:  # type: ignore[type-arg]
@@ -237,3 +244,29 @@ def test_json_and_github_diagnostics_stay_utf8_for_a_name_that_is_not(
     assert main(["check", ".", "--format", fmt]) == 1
     out = capsys.readouterr().out
     assert "bad\ufffdname.nav" in out.encode("utf-8").decode("utf-8")  # strict both ways
+
+
+def test_a_problem_with_no_file_is_a_notification_of_the_run(validator) -> None:  # type: ignore[no-untyped-def]
+    problems = [
+        diagnostic(Severity.ERROR, "E201", "unknown landmark", Span("p.nav", 1, 1, 1, 5), "here"),
+        diagnostic(Severity.ERROR, "E402", "no world anywhere"),
+        diagnostic(Severity.WARNING, "W620", "drawn with the built-in font"),
+    ]
+    log = json.loads(render(problems, "sarif", tool=sarif_tool()))
+    assert _errors(validator, log) == []
+    run = log["runs"][0]
+    assert [r["ruleId"] for r in run["results"]] == ["E201"]
+    assert [rule["id"] for rule in run["tool"]["driver"]["rules"]] == ["E201"]
+    (invocation,) = run["invocations"]
+    assert invocation["executionSuccessful"] is False
+    assert [
+        (n["descriptor"]["id"], n["level"]) for n in invocation["toolExecutionNotifications"]
+    ] == [
+        ("E402", "error"),
+        ("W620", "warning"),
+    ]
+    only_a_warning = json.loads(render(problems[2:], "sarif", tool=sarif_tool()))
+    assert only_a_warning["runs"][0]["invocations"][0]["executionSuccessful"] is True
+    assert (
+        "invocations" not in json.loads(render(problems[:1], "sarif", tool=sarif_tool()))["runs"][0]
+    )

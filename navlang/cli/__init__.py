@@ -11,9 +11,16 @@ import importlib
 import sys
 from collections.abc import Sequence
 
-from navlang.cli.common import EXIT_USAGE, UsageError, internal_error
+from navlang.cli.common import (
+    EXIT_USAGE,
+    UsageError,
+    emit,
+    internal_error,
+    machine_diagnostics,
+    usage_diagnostic,
+)
 from navlang.cli.places import glued
-from navlang.files import GuardedStream, WriteError
+from navlang.files import GuardedStream, StdoutError, WriteError
 
 # One module per subcommand, in the order `navlang --help` lists them.
 COMMANDS = (
@@ -52,12 +59,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     command = argv[0] if argv and argv[0] in COMMANDS else None
     args = build_parser(command).parse_args(argv)
     stdout = sys.stdout
-    sys.stdout = GuardedStream(stdout)
+    guarded = sys.stdout = GuardedStream(stdout)
     try:
         code: int = args.run(args)
         sys.stdout.flush()
     except (UsageError, WriteError) as exc:
         print(f"navlang: error: {exc}", file=sys.stderr)
+        if machine_diagnostics(args) and not guarded.written and not isinstance(exc, StdoutError):
+            # A CI step reading the document from stdout gets one whatever went wrong.
+            emit(args, [usage_diagnostic(exc)], summary=False)
         return EXIT_USAGE
     except KeyboardInterrupt:
         print("navlang: interrupted", file=sys.stderr)

@@ -8,7 +8,7 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
 
-from navlang.diagnostics import Diagnostic, Severity, Sink
+from navlang.diagnostics import Diagnostic, Severity, Sink, error
 from navlang.report import FORMATS, Sources, render, summary_line, use_colour, visible
 
 if TYPE_CHECKING:
@@ -22,6 +22,11 @@ EXIT_INTERNAL = 2
 
 class UsageError(Exception):
     """A bad command line, a path on it that does not exist, or a failed write (exit 2)."""
+
+
+def usage_diagnostic(exc: Exception) -> Diagnostic:
+    """A usage error or failed write as a diagnostic, for the machine-readable formats."""
+    return error("E900" if isinstance(exc, UsageError) else "E901", str(exc))
 
 
 class DiagnosticFormat(argparse.Action):
