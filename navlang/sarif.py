@@ -167,10 +167,10 @@ def render_sarif(diagnostics: Sequence[Diagnostic], tool: Tool, sources: Texts) 
     # Code scanning refuses a result without a location ("expected at least one location"),
     # so a problem with no file (a usage error, no world found) is a notification of the run.
     unplaced = [d for d in diagnostics if not d.primary and not d.file]
-    diagnostics = [d for d in diagnostics if d.primary or d.file]
-    rule_ids = sorted({d.code for d in diagnostics})
+    placed = [d for d in diagnostics if d.primary or d.file]
+    rule_ids = sorted({d.code for d in placed})
     results = []
-    for d, fingerprint in zip(diagnostics, _fingerprints(diagnostics, sources, root), strict=True):
+    for d, fingerprint in zip(placed, _fingerprints(placed, sources, root), strict=True):
         result: dict[str, object] = {
             "ruleId": d.code,
             "ruleIndex": rule_ids.index(d.code),
