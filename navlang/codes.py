@@ -38,7 +38,8 @@ def errors_markdown() -> str:
         "Every diagnostic navlang prints has a stable code. `E` codes are errors (exit code 1,",
         "or 2 for the command line's own E90x), `W` codes are warnings (exit code 0). This page",
         "is generated from the code registries in `navlang/*/codes.py` (`pytest",
-        "--update-goldens` rewrites it; a test keeps it current).",
+        "--update-goldens` rewrites it; a test keeps it current); `navlang explain CODE` prints",
+        "one entry.",
         "",
     ]
     area_now = None
