@@ -161,8 +161,11 @@ Statement = Command | Avoid | AvoidBlock | Loop | Wait | Do | Visit | Budget
 
 @dataclass(frozen=True)
 class Program:
+    """`comments`: the span of every comment, in order (the parser's `Parsed.comments`)."""
+
     statements: tuple[Statement, ...]
     span: Span = field(compare=False)
+    comments: tuple[Span, ...] = field(default=(), compare=False)
 
 
 def walk(statements: tuple[Statement, ...]) -> Iterator[tuple[Statement, int]]:

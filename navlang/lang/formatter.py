@@ -13,7 +13,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from navlang.lang.ast import AvoidBlock, Loop, Program, Statement, head_text
-from navlang.lang.grammar import parser as lark_parser
 from navlang.source import SourceFile
 
 INDENT = "    "
@@ -22,12 +21,13 @@ WIDTH = 100
 
 @dataclass
 class _Line:
-    """One output line and the source lines it came from."""
+    """One output line, the source lines it came from and the offset where its code ends."""
 
     depth: int
     text: str
     first: int
     last: int
+    end: int
     role: str = "statement"  # statement | open | close | comment
     comment: str = ""
 
@@ -37,11 +37,13 @@ class _Comment:
     text: str
     line: int
     offset: int
-    trailing: bool
 
 
 def format_program(program: Program, source: SourceFile) -> str:
-    comments = _comments(source)
+    """`program` as parsed from `source`, with the comments the parser recorded."""
+    comments = [
+        _Comment(source.text[c.start : c.end].rstrip(), c.line, c.start) for c in program.comments
+    ]
     offsets = [c.offset for c in comments]
     lines = _layout(program, offsets)
     entries = _place_comments(lines, comments)
@@ -61,19 +63,6 @@ def format_program(program: Program, source: SourceFile) -> str:
         out.append(text)
         previous = entry
     return "".join(line + "\n" for line in out)
-
-
-def _comments(source: SourceFile) -> list[_Comment]:
-    found: list[_Comment] = []
-    code_line = 0  # the last line that has a token other than a comment or a line end
-    for token in lark_parser().lex(source.text, dont_ignore=True):
-        if token.type == "COMMENT":
-            line = token.line or 0
-            text = str(token).rstrip()
-            found.append(_Comment(text, line, token.start_pos or 0, code_line == line))
-        elif token.type != "_NEWLINE" and not token.type.startswith("__IGNORE"):
-            code_line = token.end_line or 0
-    return found
 
 
 def _inline(block: AvoidBlock | Loop, depth: int, comments: list[int]) -> str | None:
@@ -99,28 +88,30 @@ def _layout(program: Program, comments: list[int]) -> list[_Line]:
         if not pending:
             stack.pop()
             if block is not None:
-                close = block.close.line
-                lines.append(_Line(depth - 1, ">", close, close, "close"))
+                close = block.close
+                lines.append(_Line(depth - 1, ">", close.line, close.line, close.end, "close"))
             continue
         statement = pending.pop()
         span = statement.span
         if not isinstance(statement, AvoidBlock | Loop):
-            lines.append(_Line(depth, head_text(statement), span.line, span.end_line))
+            lines.append(_Line(depth, head_text(statement), span.line, span.end_line, span.end))
             continue
         one_line = _inline(statement, depth, comments)
         if one_line is not None:
-            lines.append(_Line(depth, one_line, span.line, span.end_line))
+            lines.append(_Line(depth, one_line, span.line, span.end_line, span.end))
             continue
-        opened = statement.open.line
-        lines.append(_Line(depth, f"{head_text(statement)} <", span.line, opened, "open"))
+        opened = statement.open
+        head = f"{head_text(statement)} <"
+        lines.append(_Line(depth, head, span.line, opened.line, opened.end, "open"))
         stack.append((list(reversed(statement.body)), depth + 1, statement))
     return lines
 
 
 def _place_comments(lines: list[_Line], comments: list[_Comment]) -> list[_Line]:
-    """Trailing comments go after the last output line that ends on their source line; a
-    comment on its own line goes before the next output line, indented like it (one level
-    deeper when that line closes a block)."""
+    """A comment after code goes after the last output line that ends on its source line
+    (one comment to a line); a comment on its own line goes before the next output line,
+    indented like it (one level deeper when that line closes a block). Code can follow a
+    comment on its line only past a bare CR, which is no line break here."""
     by_last: dict[int, _Line] = {}
     for line in lines:
         by_last[line.last] = line
@@ -129,13 +120,13 @@ def _place_comments(lines: list[_Line], comments: list[_Comment]) -> list[_Line]
     starts = [line.first for line in lines]
     cursor = 0
     for comment in comments:
-        owner = by_last.get(comment.line) if comment.trailing else None
-        if owner is not None:
+        owner = by_last.get(comment.line)
+        if owner is not None and owner.end <= comment.offset and not owner.comment:
             owner.comment = comment.text
             continue
         while cursor < len(lines) and starts[cursor] <= comment.line:
             cursor += 1
-        entry = _Line(0, comment.text, comment.line, comment.line, "comment")
+        entry = _Line(0, comment.text, comment.line, comment.line, comment.offset, "comment")
         if cursor == len(lines):
             tail.append(entry)
             continue

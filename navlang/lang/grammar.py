@@ -6,11 +6,18 @@ shipped (`pytest --update-goldens` regenerates it; a test fails while it is stal
 records the grammar text it was built from. When `grammar/navlang.lark` has been edited since (a
 developer's editable install), lark builds the tables of the edited grammar for the same runtime,
 so the grammar file is always what parses.
+
+The grammar ignores comments; lark's `lexer_callbacks` still hands the lexer's COMMENT tokens to
+`_comment`, which keeps them for whoever records them (`comment_tokens`): the parser, whose
+result carries every comment's span (`navlang fmt` keeps them, an editor knows where they are).
 """
 
 from __future__ import annotations
 
 import importlib.util
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
 from functools import cache
 from pathlib import Path
 from typing import Any
@@ -35,13 +42,40 @@ def grammar_text() -> str:
     return Path(spec.origin).with_name("navlang.lark").read_text(encoding="utf-8")
 
 
+# Per thread: the workspace engine parses documents in several threads at once.
+_recording = threading.local()
+
+
+def _comment(token: _lalr.Token) -> _lalr.Token:
+    found: list[_lalr.Token] | None = getattr(_recording, "comments", None)
+    if found is not None:
+        found.append(token)
+    return token
+
+
+_CALLBACKS = {"COMMENT": _comment}
+
+
+@contextmanager
+def comment_tokens() -> Iterator[list[_lalr.Token]]:
+    """The COMMENT tokens `parser()`'s lexer meets in this thread while the block runs, in the
+    order it meets them (a lexer stopped early has met only those before its stop)."""
+    outer = getattr(_recording, "comments", None)
+    found: list[_lalr.Token] = []
+    _recording.comments = found
+    try:
+        yield found
+    finally:
+        _recording.comments = outer
+
+
 @cache
 def parser() -> _lalr.Lark:
     text = grammar_text()
     if text == _lalr.GRAMMAR:
-        return _lalr.Lark_StandAlone()
+        return _lalr.Lark_StandAlone(lexer_callbacks=_CALLBACKS)
     data, memo = _built(text).memo_serialize(_memo_types())
-    return _lalr.Lark._load_from_dict(data, memo)
+    return _lalr.Lark._load_from_dict(data, memo, lexer_callbacks=_CALLBACKS)
 
 
 def generate(text: str) -> str:

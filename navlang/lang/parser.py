@@ -6,6 +6,9 @@ explained and the parser recovers: the bad statement is dropped (the parser stat
 a copy taken where the statement began) and parsing resumes at the next `;`, line end or `>`,
 so one run reports every bad statement. Neither pass recurses, so nesting depth is only bounded
 by `max_depth` (its own diagnostic).
+
+Both passes record the comments their lexer meets (`grammar.comment_tokens`), so the result
+knows every comment's span also when the program does not parse.
 """
 
 from __future__ import annotations
@@ -34,6 +37,7 @@ from navlang.lang.ast import (
     Visit,
     Wait,
 )
+from navlang.lang.grammar import comment_tokens
 from navlang.lang.grammar import parser as lark_parser
 from navlang.lang.motion import Kind
 from navlang.source import SourceFile, Span
@@ -71,20 +75,46 @@ _WORD_BREAKS = frozenset(' \t\r\n\f\v;,<>#"')
 
 @dataclass(frozen=True)
 class Parsed:
-    """`program` is None when there is any syntax error (then `diagnostics` says why)."""
+    """`program` is None when there is any syntax error (then `diagnostics` says why).
+    `comments` are the spans of every comment of the text, in order, from its `#` to the end
+    of its line (without a CR), whether or not the program parses; `program.comments` too."""
 
     program: Program | None
     diagnostics: tuple[Diagnostic, ...] = field(default=())
+    comments: tuple[Span, ...] = field(default=())
 
 
 def parse(source: SourceFile, *, max_depth: int = 200) -> Parsed:
-    with without_gc():
+    with without_gc(), comment_tokens() as found:
         parser = lark_parser()
         try:
             tree = parser.parse(source.text)
         except UnexpectedInput:
-            return Parsed(None, tuple(_Recovery(source, max_depth).run()))
-        return _Builder(source, max_depth).build(tree)
+            found.clear()  # those before the error; the second pass lexes the whole text
+            diagnostics = tuple(_Recovery(source, max_depth).run())
+            return Parsed(None, diagnostics, _comment_spans(source, found))
+        return _Builder(source, max_depth).build(tree, _comment_spans(source, found))
+
+
+def line_comments(source: SourceFile, line: int) -> tuple[Span, ...]:
+    """The comments on one line of `source` (none or one), found by lexing that line alone: no
+    token runs past a line end, so the line lexes as it does within the whole text. For text
+    with no parse at hand (an editor's newest version, a file over the size limit)."""
+    if not 1 <= line <= source.line_count:
+        return ()
+    start = source.line_starts[line - 1]
+    end = source.line_starts[line] if line < source.line_count else len(source.text)
+    with comment_tokens() as found:
+        for _ in lark_parser().lex(source.text[start:end]):
+            pass
+    return _comment_spans(source, found, start)
+
+
+def _comment_spans(source: SourceFile, tokens: list[Token], offset: int = 0) -> tuple[Span, ...]:
+    """The spans of COMMENT tokens lexed from `source.text[offset:]`."""
+    return tuple(
+        source.span(offset + (t.start_pos or 0), offset + (t.end_pos or 0)) for t in tokens
+    )
 
 
 # The words before a landmark name at a statement's start (`visit` also takes `, name`s).
@@ -224,7 +254,7 @@ class _Builder:
         self.max_depth = max_depth
         self.problems: list[Diagnostic] = []
 
-    def build(self, tree: Tree[Token]) -> Parsed:
+    def build(self, tree: Tree[Token], comments: tuple[Span, ...]) -> Parsed:
         top: list[Statement] = []
         frames = [_Frame(None, iter(tree.children), top, 0)]
         while frames:
@@ -242,13 +272,15 @@ class _Builder:
                 if frame.depth >= self.max_depth:
                     opener = block.children[0]
                     assert isinstance(opener, Token)
-                    return Parsed(None, (_too_deep(self.source, opener, self.max_depth),))
+                    too_deep = _too_deep(self.source, opener, self.max_depth)
+                    return Parsed(None, (too_deep,), comments)
                 frames.append(_Frame(child, iter(block.children[1:-1]), [], frame.depth + 1))
             else:
                 frame.out.append(self._simple(child))
         if self.problems:
-            return Parsed(None, tuple(self.problems))
-        return Parsed(Program(tuple(top), self.source.span(0, len(self.source.text))))
+            return Parsed(None, tuple(self.problems), comments)
+        whole = self.source.span(0, len(self.source.text))
+        return Parsed(Program(tuple(top), whole, comments), comments=comments)
 
     def _span(self, first: Token, last: Token) -> Span:
         return _join(_token_span(self.source, first), _token_span(self.source, last))
@@ -354,9 +386,14 @@ class _Recovery:
         self.syntax_errors = 0
 
     def run(self) -> list[Diagnostic]:
-        parser = lark_parser()
-        tokens = iter(parser.lex(self.source.text))
-        ip = parser.parse_interactive("")
+        tokens = iter(lark_parser().lex(self.source.text))
+        diagnostics = self._run(tokens)
+        for _ in tokens:  # lexed to the end after an early stop, for the comments there
+            pass
+        return diagnostics
+
+    def _run(self, tokens: Iterator[Token]) -> list[Diagnostic]:
+        ip = lark_parser().parse_interactive("")
         # `snapshot` is the parser state where the current statement began; `partial` holds
         # the tokens of that statement so far. Both are stacked per open block.
         snapshot = ip.copy(deepcopy_values=False)

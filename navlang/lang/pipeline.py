@@ -12,18 +12,20 @@ from navlang.lang.motion import MotionGraph
 from navlang.lang.names import ActionTable, LandmarkTable, resolve, resolve_actions
 from navlang.lang.parser import parse, without_gc
 from navlang.lang.reader import MAX_BYTES, too_large
-from navlang.source import SourceFile
+from navlang.source import SourceFile, Span
 
 
 @dataclass(frozen=True)
 class FrontEnd:
     """`program` is None after syntax errors; `graph` is None after any error.
-    `diagnostics` are sorted and deduplicated."""
+    `diagnostics` are sorted and deduplicated. `comments` are the parser's (`Parsed.comments`,
+    also after syntax errors), None when the text was not parsed (over the size limit)."""
 
     source: SourceFile
     program: Program | None
     graph: MotionGraph | None
     diagnostics: list[Diagnostic]
+    comments: tuple[Span, ...] | None = None
 
 
 def front_end(
@@ -55,7 +57,7 @@ def _front_end(
     sink.extend(parsed.diagnostics)
     program = parsed.program
     if program is None:
-        return FrontEnd(source, None, None, sink.sorted())
+        return FrontEnd(source, None, None, sink.sorted(), parsed.comments)
     sink.extend(check_structure(program, max_steps=max_steps))
     if landmarks is not None:
         sink.extend(resolve(program, landmarks))
@@ -74,7 +76,7 @@ def _front_end(
                     help="move it before the `go to` it should change, or delete it",
                 )
             )
-    return FrontEnd(source, program, graph, sink.sorted())
+    return FrontEnd(source, program, graph, sink.sorted(), parsed.comments)
 
 
 def too_big(text: str, max_bytes: int) -> bool:

@@ -31,18 +31,6 @@ def _word_start(line: str, column: int) -> int:
     return start
 
 
-def _in_comment(line: str, column: int) -> bool:
-    """Whether a `#` outside a quoted name comes before the 1-based `column` (a comment runs
-    to the line's end; a quoted name, closed or not, holds no comment)."""
-    quoted = False
-    for character in line[: column - 1]:
-        if character == '"':
-            quoted = not quoted
-        elif character == "#" and not quoted:
-            return True
-    return False
-
-
 def _detail(facts: LandmarkFacts | None) -> str | None:
     if facts is None:
         return None
@@ -77,7 +65,7 @@ def complete(context: Context, params: types.CompletionParams) -> types.Completi
     line, column = from_position(source, params.position, encoding)
     text = source.line_text(line)
     # `" "` triggers completion, so every word typed in a comment would ask for names.
-    if _in_comment(text, column):
+    if context.engine.comment_at(path, line, column) is not None:
         return types.CompletionList(is_incomplete=False, items=[])
     start = _word_start(text, column)
     # Up to the end of the word under the cursor, and a closing quote after it.

@@ -10,6 +10,7 @@ its version is stale. Compiles run one at a time (a search blocks roadmap edges 
 
 from __future__ import annotations
 
+import bisect
 import threading
 from collections.abc import Iterable
 from dataclasses import dataclass, field, replace
@@ -19,6 +20,7 @@ from typing import TYPE_CHECKING
 from navlang.diagnostics import Diagnostic, DiagnosticError, Sink
 from navlang.files import read_regular
 from navlang.lang.reader import MAX_BYTES
+from navlang.source import SourceFile, Span
 from navlang.workspace.routes import RouteCache
 from navlang.workspace.worlds import WorldRegistry, WorldState
 from navlang.world.discover import FILENAME, find_world
@@ -28,7 +30,6 @@ if TYPE_CHECKING:
     from navlang.compile.path import CompiledPath
     from navlang.lang.ast import Program
     from navlang.lang.motion import MotionGraph
-    from navlang.source import SourceFile
 
 BUDGET = 100_000
 
@@ -51,6 +52,8 @@ class Analysis:
     """What is true of one version of a document. `diagnostics` are sorted; those of the
     program name it by `str(path)` (spans are 1-based, in code points). `program` is None after
     syntax errors, `graph` after any front-end error, `compiled` unless the compile succeeded.
+    `comments` are the spans of the text's comments, also after syntax errors (None when the
+    text was not parsed: not UTF-8 text, a NUL byte, over the size limit).
     A `superseded` analysis was abandoned for a newer version and holds nothing else."""
 
     path: Path
@@ -61,6 +64,7 @@ class Analysis:
     graph: MotionGraph | None = None
     compiled: CompiledPath | None = None
     world: WorldState | None = None
+    comments: tuple[Span, ...] | None = None
     superseded: bool = False
 
 
@@ -196,6 +200,28 @@ class Workspace:
 
     # --- analysis -----------------------------------------------------------------------------
 
+    def comment_at(self, path: Path, line: int, column: int) -> Span | None:
+        """The comment that the 1-based code-point position `line`:`column` of the open
+        document is in (after the comment's `#`, up to the end of its line), or None. From the
+        kept analysis's comments when it has them; otherwise (no analysis of this version yet,
+        text that was not parsed) that line alone is lexed, which finds the same. The text is
+        read as the analysis reads it, without a byte order mark."""
+        from navlang.lang.parser import line_comments
+
+        with self._lock:
+            entry = self._documents.get(path.resolve())
+            if entry is None:
+                return None
+            document, analysis = entry.document, entry.analysis
+        kept = analysis.comments if analysis is not None else None
+        if kept is not None:
+            first = bisect.bisect_left(kept, line, key=lambda c: c.line)
+            found = kept[first : bisect.bisect_right(kept, line, key=lambda c: c.line)]
+        else:
+            text = document.text.removeprefix("\ufeff")
+            found = line_comments(SourceFile(str(document.path), text), line)
+        return next((c for c in found if c.column < column <= c.end_column), None)
+
     def is_current(self, path: Path, version: int) -> bool:
         document = self.document(path)
         return document is not None and document.version == version
@@ -247,7 +273,13 @@ class Workspace:
             actions = ActionTable(world.config.path.as_posix(), world.config.action_spans())
         front = front_end(source, landmarks=table, actions=actions, max_steps=self.max_steps)
         checkpoint()
-        base = replace(base, source=source, program=front.program, graph=front.graph)
+        base = replace(
+            base,
+            source=source,
+            program=front.program,
+            graph=front.graph,
+            comments=front.comments,
+        )
         if front.graph is None or world is None or world.config is None:
             return _with(base, [*front.diagnostics, *(world.diagnostics if world else [])])
         with self._compile_lock:

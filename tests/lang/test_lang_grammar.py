@@ -71,7 +71,8 @@ def test_an_edited_grammar_parses_without_regenerating(
     edited = grammar.grammar_text().replace('M: "m"', 'M: "metres"')
     assert edited != grammar.grammar_text()
     monkeypatch.setattr(grammar, "grammar_text", lambda: edited)
-    source = "start at door\navoid sign within 2 metres\ngo to exit\n"
+    source = "start at door\navoid sign within 2 metres  # still recorded\ngo to exit\n"
     parsed = parse(SourceFile("p.nav", source))
     assert parsed.program is not None, parsed.diagnostics
+    assert [(c.line, c.column) for c in parsed.program.comments] == [(2, 29)]
     assert parse(SourceFile("p.nav", "start at a\navoid b within 2 m\n")).program is None

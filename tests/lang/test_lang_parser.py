@@ -12,12 +12,13 @@ import pytest
 from navlang.diagnostics import DiagnosticError
 from navlang.lang.ast import AvoidBlock, Command, Loop
 from navlang.lang.dot import to_dot
+from navlang.lang.formatter import format_program
 from navlang.lang.graph_json import dump_graph, load_graph
 from navlang.lang.motion import Kind
-from navlang.lang.parser import normalise_number, parse
+from navlang.lang.parser import line_comments, normalise_number, parse
 from navlang.lang.pipeline import front_end
 from navlang.lang.reader import read_source
-from navlang.source import SourceFile
+from navlang.source import SourceFile, Span
 
 
 def _program(text: str):  # type: ignore[no-untyped-def]
@@ -36,6 +37,62 @@ def test_spans_are_code_points_and_one_based() -> None:
 
 def test_spans_do_not_take_part_in_equality() -> None:
     assert _program("start at a\ngo to b\n") == _program("start  at a ;   go to   b")
+
+
+def _comments(spans: tuple[Span, ...], text: str) -> list[tuple[int, int, int, int, str]]:
+    return [(c.line, c.column, c.end_line, c.end_column, text[c.start : c.end]) for c in spans]
+
+
+def test_comments_are_recorded_as_spans_to_the_line_end() -> None:
+    text = '# top\r\nstart at "a # b"  # café 🚀 \r\ngo to c#d\u2028e\n\tgo to "x#\n#'
+    parsed = parse(SourceFile("p.nav", text))
+    found = [
+        (1, 1, 1, 6, "# top"),  # the CR before the LF is no part of it
+        (2, 19, 2, 28, "# café 🚀 "),  # code points: the rocket is one column
+        (3, 8, 3, 12, "#d\u2028e"),  # U+2028 is no line break
+        (5, 1, 5, 2, "#"),
+    ]
+    # A `#` in a quoted name, closed or not, is no comment (the open quote is an error).
+    assert parsed.program is None and [d.code for d in parsed.diagnostics] == ["E005"]
+    assert _comments(parsed.comments, text) == found
+    program = _program(text.replace('"x#', '"x"'))
+    assert _comments(program.comments, text) == found
+    assert program == _program('start at "a # b"\ngo to c\ngo to x\n')  # no part of meaning
+
+
+def test_comments_are_recorded_when_the_program_does_not_parse() -> None:
+    # The fast path fails at `go to ;`; the error path lexes the whole text again.
+    text = "# one\nstart at a\ngo to ;  # two\nloop 2 < # three\n"
+    parsed = parse(SourceFile("p.nav", text))
+    assert [d.code for d in parsed.diagnostics] == ["E001", "E002"]
+    assert [text[c.start : c.end] for c in parsed.comments] == ["# one", "# two", "# three"]
+    front = front_end(SourceFile("p.nav", text))
+    assert front.program is None and front.comments == parsed.comments
+    # Stopped early (at the error limit, or too deep): the rest is still lexed for comments.
+    stopped = "start at a\n" + ">\n" * 150 + "# last\n"
+    assert [c.line for c in parse(SourceFile("p.nav", stopped)).comments] == [152]
+    deep = "start at a\n" + "loop 2 < " * 201 + "go to\n# last\n"
+    assert [d.code for d in parse(SourceFile("p.nav", deep)).diagnostics] == ["E021"]
+    assert [c.line for c in parse(SourceFile("p.nav", deep)).comments] == [3]
+    # Text over the size limit is not parsed: its comments are unknown, not none.
+    assert front_end(SourceFile("p.nav", "# big\n"), max_bytes=3).comments is None
+
+
+def test_one_line_lexes_to_the_comments_the_parse_finds_there() -> None:
+    text = 'start at "a # b"  # c\r\ngo to\n\n  # d\u2028e\n"#'
+    source = SourceFile("p.nav", text)
+    parsed = parse(source)
+    by_line = [line_comments(source, line) for line in range(1, source.line_count + 1)]
+    assert [c for found in by_line for c in found] == list(parsed.comments)
+    assert [len(found) for found in by_line] == [1, 0, 0, 1, 0]
+    assert line_comments(source, 0) == line_comments(source, 6) == ()
+
+
+def test_fmt_keeps_two_comments_on_a_line_a_bare_cr_splits() -> None:
+    # A bare CR is no line break: `# y` is a second comment on the line of `go to a`.
+    text = "start at a # x\r# y\n"
+    formatted = format_program(_program(text), SourceFile("p.nav", text))
+    assert formatted == "start at a  # x\n# y\n"
 
 
 def test_keywords_are_names_where_a_name_is_expected() -> None:

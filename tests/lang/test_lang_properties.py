@@ -1,5 +1,6 @@
 """Hypothesis properties: fmt keeps meaning and is idempotent; the front end never raises on
-arbitrary text or bytes; the lowered graph executes like the program reads."""
+arbitrary text or bytes; the lowered graph executes like the program reads; the comments the
+parser records are comments, and lexing one line finds the same."""
 
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ from navlang.lang.ast import names as names_of
 from navlang.lang.formatter import format_program
 from navlang.lang.lower import lower
 from navlang.lang.motion import MotionGraph
-from navlang.lang.parser import landmark_uses, parse
+from navlang.lang.parser import landmark_uses, line_comments, parse
 from navlang.lang.pipeline import front_end
 from navlang.lang.reader import decode
 from navlang.source import SourceFile
@@ -182,3 +183,35 @@ def test_the_token_scan_finds_the_names_the_parser_finds(text: str, visited: lis
     source = SourceFile("p.nav", text)
     tree = [(n.text, n.span) for n in names_of(_parse(text).statements)]
     assert [(n.text, n.span) for n in landmark_uses(source)] == tree
+
+
+@FAST
+@given(statement_lists())
+def test_recorded_comments_start_with_a_hash_and_lie_outside_quoted_names(text: str) -> None:
+    """The generated comments hold `#`, `"`, `;`, `<` and `>`, and quoted names `#`."""
+    source = SourceFile("p.nav", text)
+    program = _parse(text)
+    spans = [n.span for n in names_of(program.statements)]
+    for comment in program.comments:
+        assert text[comment.start : comment.end].startswith("#")
+        assert text[comment.end : comment.end + 1] in ("", "\n")  # it runs to the line end
+        assert not any(n.start < comment.end and comment.start < n.end for n in spans)
+    # Every `#` outside the quoted names starts a comment or lies in one.
+    hashes = {i for i, c in enumerate(text) if c == "#"}
+    quoted = {i for n in spans for i in range(n.start, n.end)}
+    covered = {i for c in program.comments for i in range(c.start, c.end)}
+    assert hashes - quoted <= covered
+    assert [c for line in range(1, source.line_count + 1) for c in line_comments(source, line)] == [
+        *program.comments
+    ]
+
+
+@FAST
+@given(st.text(st.sampled_from('go to a"#;<>\n\r\u2028 \t'), max_size=80))
+def test_a_broken_program_records_the_comments_its_lines_hold(text: str) -> None:
+    """Parsed or not, the recorded comments are those lexing each line alone finds."""
+    source = SourceFile("p.nav", text)
+    parsed = parse(source)
+    by_line = [c for line in range(1, source.line_count + 1) for c in line_comments(source, line)]
+    assert list(parsed.comments) == by_line
+    assert all(text[c.start] == "#" and "\n" not in text[c.start : c.end] for c in by_line)

@@ -332,30 +332,66 @@ async def test_range_formatting_edits_only_the_lines_asked_for(
     ]
 
 
+async def completion_labels(
+    client: LanguageClient, program: Path, line: int, character: int
+) -> list[str]:
+    """The labels of the completion offered at a position, as typing a space asks for it."""
+    result = await client.text_document_completion_async(
+        types.CompletionParams(
+            text_document=types.TextDocumentIdentifier(uri(program)),
+            position=types.Position(line, character),
+            context=types.CompletionContext(
+                trigger_kind=types.CompletionTriggerKind.TriggerCharacter,
+                trigger_character=" ",
+            ),
+        )
+    )
+    assert isinstance(result, types.CompletionList)
+    return [i.label for i in result.items]
+
+
 @pytest.mark.asyncio
 async def test_no_completion_inside_a_comment(client: LanguageClient, tmp_path: Path) -> None:
     text = 'start at dock\ngo to gate  # note \ngo to "a # b\n'
     program = await opened(client, tmp_path, text)
 
     async def labels(line: int, character: int) -> list[str]:
-        result = await client.text_document_completion_async(
-            types.CompletionParams(
-                text_document=types.TextDocumentIdentifier(uri(program)),
-                position=types.Position(line, character),
-                context=types.CompletionContext(
-                    trigger_kind=types.CompletionTriggerKind.TriggerCharacter,
-                    trigger_character=" ",
-                ),
-            )
-        )
-        assert isinstance(result, types.CompletionList)
-        return [i.label for i in result.items]
+        return await completion_labels(client, program, line, character)
 
     assert await labels(1, len("go to gate  # note ")) == []
     assert await labels(1, len("go to gate  #")) == []
+    assert "dock" in await labels(1, len("go to gate  "))  # right before the `#`
     assert "dock" in await labels(1, len("go to "))
     # A `#` inside a quoted name, closed or not, starts no comment.
     assert "dock" in await labels(2, len('go to "a # '))
+
+
+@pytest.mark.asyncio
+async def test_no_completion_inside_a_comment_of_a_broken_program(
+    client: LanguageClient, tmp_path: Path
+) -> None:
+    """A program with syntax errors, CRLF line ends and a U+2028 in a comment: asked once the
+    check of a version is published (its parse's comments) and at once after an edit."""
+    text = 'start at dock\r\ngo to  # why\r\ngo to "x#y" # z\u2028 \r\nloop 2 <\r\n'
+    program = await opened(client, tmp_path, text)
+
+    async def answers() -> list[bool]:
+        where = [
+            (1, "go to  #"),
+            (1, "go to  # why"),  # the line's end: the CR LF is no part of the line
+            (2, 'go to "x#y" # z\u2028 '),  # U+2028 is no line break
+            (1, "go to  "),  # right before the `#`
+            (2, 'go to "x#'),  # inside a quoted name
+        ]
+        return [
+            "dock" in await completion_labels(client, program, line, len(before))
+            for line, before in where
+        ]
+
+    expected = [False, False, False, True, True]
+    assert await answers() == expected
+    replace_text(client, program, text.replace("why", "why not"), 2)
+    assert await answers() == expected
 
 
 @pytest.mark.asyncio

@@ -1,5 +1,5 @@
-"""The editor's questions answered by the engine: names at a position, uses across programs,
-renames as text edits, landmark facts, and the searches kept between checks."""
+"""The editor's questions answered by the engine: names at a position, comments, uses across
+programs, renames as text edits, landmark facts, and the searches kept between checks."""
 
 from __future__ import annotations
 
@@ -38,6 +38,37 @@ def test_positions_name_the_innermost_statement_and_its_segments(tmp_path: Path)
     segments = segments_of(analysis.compiled, statement)
     assert [s.iterations for s in segments] == [(1,), (2,)]
     assert segments_of(analysis.compiled, loop) == []
+
+
+def test_the_comment_at_a_position_with_and_without_an_analysis(tmp_path: Path) -> None:
+    # A syntax error (`go to` without a name) and CRLF line ends.
+    text = 'start at dock\r\ngo to  # why "\r\ngo to "a#b" # c\u2028d\r\n'
+    workspace, program = opened(tmp_path, text, 1)
+
+    def at(line: int, before: str) -> tuple[int, int] | None:
+        found = workspace.comment_at(program, line, len(before) + 1)
+        return (found.column, found.end_column) if found is not None else None
+
+    def answers() -> list[tuple[int, int] | None]:
+        return [
+            at(2, "go to  "),  # right before the `#`: code
+            at(2, "go to  #"),
+            at(2, 'go to  # why "'),  # the line's end, before the CR
+            at(3, 'go to "a#'),  # inside a quoted name
+            at(3, 'go to "a#b" # c\u2028'),  # U+2028 is no line break
+        ]
+
+    expected = [None, (8, 15), (8, 15), None, (13, 18)]
+    assert answers() == expected  # no analysis yet: the line is lexed
+    analysis = workspace.analyse(program)
+    assert analysis is not None and analysis.program is None and analysis.comments is not None
+    assert answers() == expected  # the analysis's comments
+    assert workspace.comment_at(tmp_path / "closed.nav", 1, 2) is None
+    # Text that is no program (a NUL byte) has no parse: its lines are lexed.
+    workspace.change(program, "start at dock\0 # c\n", 2)
+    analysis = workspace.analyse(program)
+    assert analysis is not None and analysis.source is None and analysis.comments is None
+    assert at(1, "start at dock\0 #") == (16, 19)
 
 
 def test_uses_are_found_after_nfc_normalisation(tmp_path: Path) -> None:
