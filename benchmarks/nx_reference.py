@@ -210,7 +210,9 @@ class _Walker:
             self.visit(node)
 
     def visit(self, node) -> None:  # type: ignore[no-untyped-def]
-        """Every permutation, lengths from plain Dijkstra runs; then the legs as searches."""
+        """Every permutation, lengths from plain Dijkstra runs; then the legs as searches.
+        The pending edits are for the first leg that moves (docs/language.md): a listed
+        landmark where the robot stands is reached without moving and leaves them in force."""
         targets = [self.node_of(name) for name in node.targets]
         if self.current is None:
             raise _Failed("E511")
@@ -219,8 +221,7 @@ class _Walker:
             scoped_edges |= edges
             if any(t in nodes for t in targets):
                 raise _Failed("E507")
-        first_edges = self.pending | scoped_edges
-        first_avoided = [a for a in self.pending_avoided]
+        here = self.current
 
         def lengths(source: int, blocked: set[Edge]) -> dict[int, float]:
             def weight(a: int, b: int, data: dict[str, float]) -> float | None:
@@ -228,27 +229,33 @@ class _Walker:
 
             return nx.single_source_dijkstra_path_length(self.g, source, weight=weight)
 
-        first = lengths(self.current, first_edges)
+        first = lengths(here, self.pending | scoped_edges)
         later = {t: lengths(t, scoped_edges) for t in set(targets)}
-        best: tuple[float, tuple[int, ...]] | None = None
         tours = []
         for order in itertools.permutations(range(len(targets))):
-            head = targets[order[0]]
-            if head not in first or any(head in a for a in first_avoided):
-                continue
-            total = first[head]
-            for i, j in itertools.pairwise(order):
-                total += later[targets[i]].get(targets[j], math.inf)
+            total, at = 0.0, None
+            for j in order:
+                t = targets[j]
+                if at is not None:
+                    total += later[at].get(t, math.inf)
+                elif t != here:  # the first leg that moves
+                    if any(t in a for a in self.pending_avoided):
+                        total = math.inf
+                    total += first.get(t, math.inf)
+                at = t if at is not None or t != here else None
             tours.append((total, order))
-            if best is None or total < best[0]:
-                best = (total, order)
-        if best is None or not math.isfinite(best[0]):
+        best = min((total for total, _ in tours), default=math.inf)
+        if not math.isfinite(best):
             raise _Failed("E532")
-        limit = best[0] + 1e-9 * max(1.0, best[0])
+        limit = best + 1e-9 * max(1.0, best)
         chosen = next(order for total, order in tours if total <= limit)
         self.result.visits.append([node.targets[j] for j in chosen])
         for j in chosen:
-            self.go(node.text, targets[j])
+            if targets[j] == self.current and self.pending:
+                start = len(self.result.nodes) - 1
+                self.result.segments.append(RefSegment(node.text, start, start, 0.0, frozenset()))
+            else:
+                self.go(node.text, targets[j])
 
     def avoided(self, node) -> set[int]:  # type: ignore[no-untyped-def]
         centre = self.node_of(node.landmark)

@@ -121,7 +121,8 @@ CODES: dict[str, CodeDoc] = {
         "cells of the map. The roadmap keeps pose-graph edges through obstacles, because the "
         "robot drove them, but many of them usually mean the pose graph and the map are not "
         "aligned (or the map changed since), and the path then drives through a wall. The "
-        "warning names the statement, the edge's vertex ids, the first blocked cell and how "
+        "warning names the statement, the edge's vertex ids, the first blocked cell in the "
+        "direction the statement drives the edge (both, when it drives it both ways) and how "
         "many cells it crosses. Set `drop_pose_edges_through_obstacles = true` in "
         "`[roadmap]` to plan around such edges instead.",
         "start at desk\ngo to door   # over edge 1 - 2, which the map shows through a wall",

@@ -591,21 +591,29 @@ class _Run:
         source = state.current
         assert source is not None
         # One search from the robot (with the pending edits) and one from each landmark (the
-        # scoped avoids only) give every leg's length and route.
+        # scoped avoids only) give every leg's length and route. A listed landmark where the
+        # robot stands is reached without moving, so the pending edits stay for the first leg
+        # that moves (which leaves from the robot's node, along the first search's tree).
         first, first_tree = distances_from(self.roadmap, [source], _blocked([*pending, *scoped]))
         between, trees = distances_from(self.roadmap, known, _blocked(scoped))
-        order = self.visit_order(node, known, names, first[0, known], between[:, known], pending)
+        standing = [t == source for t in known]
+        order = self.visit_order(
+            node, known, names, first[0, known], between[:, known], pending, standing
+        )
         if order is None:
             self.lose_track(known[-1], names[-1])
             return
-        here, tree = source, first_tree[0]
+        here, tree, moved = source, first_tree[0], False
         for j in order:
             if here == known[j]:
                 start = len(state.nodes) - 1
                 state.labels[-1] = state.labels[-1] or names[j]
                 self.add_segment(node, start, start, 0.0, names[j])
+                if not moved:
+                    continue
             else:
                 self.append(node, route_along(self.roadmap, tree, here, known[j]), names[j])
+                moved = True
             here, tree = known[j], trees[j]
 
     def visit_order(
@@ -616,25 +624,38 @@ class _Run:
         first: npt.NDArray[np.float64],
         between: npt.NDArray[np.float64],
         pending: list[_Edit],
+        standing: list[bool],
     ) -> list[int] | None:
         """The listed indices in visiting order, from the first legs' and the later legs'
-        lengths (E532 when no order reaches them all)."""
+        lengths (E532 when no order reaches them all); `standing[j]`: landmark j is where the
+        robot stands."""
         first = first.copy()
         # The first leg may not end on a node that a pending avoid keeps clear.
+        kept_clear: dict[int, _Edit] = {}
         for j, target in enumerate(targets):
-            if any(e.avoided is not None and bool(np.any(e.avoided == target)) for e in pending):
+            clear = [e for e in pending if e.avoided is not None and np.any(e.avoided == target)]
+            if clear:
                 first[j] = np.inf
-        found = best_order(first, between)
+                kept_clear[j] = clear[0]
+        found = best_order(first, between, standing)
         if found is not None:
             return found[0]
-        cut = [names[j] for j in range(len(targets)) if not np.isfinite(first[j])]
+        cut = [
+            names[j]
+            for j in range(len(targets))
+            if not np.isfinite(first[j]) and j not in kept_clear
+        ]
         apart = [
             f"`{names[i]}` → `{names[j]}`"
             for i in range(len(targets))
             for j in range(len(targets))
             if i != j and not np.isfinite(between[i, j])
         ]
-        notes = []
+        notes = [
+            f"`{names[j]}` is inside the area `{edit.command.text}` at {edit.command.span.at()} "
+            "keeps clear for the first leg"
+            for j, edit in kept_clear.items()
+        ]
         if cut:
             notes.append(
                 f"from {self.state.here} no route reaches " + ", ".join(f"`{n}`" for n in cut)

@@ -9,7 +9,7 @@ import json
 from dataclasses import dataclass
 
 from navlang.compile.path import CompiledPath, Segment
-from navlang.compile.writers import num
+from navlang.compile.rounding import num
 
 FORMAT = "navlang.explain/1"
 

@@ -18,6 +18,7 @@ import json
 from typing import TYPE_CHECKING
 
 from navlang.compile.path import Action, CompiledPath, Segment
+from navlang.compile.rounding import plain
 
 if TYPE_CHECKING:
     from navlang.compile.writers import WriteContext
@@ -66,7 +67,7 @@ def _go(name: str) -> dict[str, object]:
 
 def _action(action: Action) -> dict[str, object]:
     if action.kind == "wait":
-        category, detail = WAIT_CATEGORY, f"wait {action.duration:g} s"
+        category, detail = WAIT_CATEGORY, f"wait {plain(action.duration)} s"
     else:
         category = action.category or action.name or ""
         detail = action.description or action.name or ""

@@ -3,7 +3,8 @@
 The roadmap keeps such edges (the robot drove them, unless `drop_pose_edges_through_obstacles`
 drops them), so a path may use one and, on the map, drive through a wall. Each statement whose
 path does gets one warning per such edge, at the statement, with the edge's ids, the first
-blocked cell and how many cells it crosses; the number of times it is driven is a note.
+blocked cell in the direction the statement drives it (for each direction it does) and how many
+cells it crosses; the number of times it is driven is a note.
 """
 
 from __future__ import annotations
@@ -40,27 +41,36 @@ def crossing_steps(
 
 
 def wall_warnings(
-    path: CompiledPath, graph: MotionGraph | None, crossings: tuple[Crossing, ...]
+    path: CompiledPath,
+    graph: MotionGraph | None,
+    crossings: tuple[Crossing, ...],
 ) -> list[Diagnostic]:
-    """One W521 per (statement, crossing edge) the path drives."""
-    driven: dict[tuple[int, int, int, int], list[Segment]] = {}
-    for _, segment, crossing in crossing_steps(path, crossings):
+    """One W521 per (statement, crossing edge) the path drives. Its note names the first
+    blocked cell in the direction the statement drives the edge, once per direction driven."""
+    driven: dict[tuple[int, int, int, int], list[tuple[int, Segment]]] = {}
+    for i, segment, crossing in crossing_steps(path, crossings):
         key = (segment.line, segment.column, crossing.start, crossing.end)
-        driven.setdefault(key, []).append(segment)
+        driven.setdefault(key, []).append((i, segment))
     spans = _statement_spans(graph)
     by_edge = {(c.start, c.end): c for c in crossings}
     out = []
-    for (line, column, start, end), segments in driven.items():
+    for (line, column, start, end), steps in driven.items():
         crossing = by_edge[(start, end)]
-        command = segments[0].command
+        command = steps[0][1].command
         span = spans.get((line, column)) or Span(
             path.program, line, column, line, column + len(command)
         )
         cells = f"{crossing.cells} blocked cell{'s' if crossing.cells != 1 else ''}"
-        x, y = (round(v, 6) + 0.0 for v in crossing.cell)
-        notes = [f"the first blocked cell from node {start} is at ({x:g}, {y:g}) in `{path.frame}`"]
-        if len(segments) > 1:
-            notes.append(f"this statement drives that edge {len(segments)} times")
+        notes = []
+        # One note per direction, in the order the statement first drives it.
+        for i in _first_step_each_way(path, steps):
+            origin = path.waypoints[i].node
+            x, y = (round(v, 6) + 0.0 for v in crossing.first_cell_from(origin))
+            notes.append(
+                f"the first blocked cell from node {origin} is at ({x:g}, {y:g}) in `{path.frame}`"
+            )
+        if len(steps) > 1:
+            notes.append(f"this statement drives that edge {len(steps)} times")
         out.append(
             warning(
                 "W521",
@@ -75,6 +85,14 @@ def wall_warnings(
             )
         )
     return out
+
+
+def _first_step_each_way(path: CompiledPath, steps: list[tuple[int, Segment]]) -> list[int]:
+    """Of the steps over one edge, the first that leaves each of its two ends."""
+    found: dict[int, int] = {}
+    for i, _ in steps:
+        found.setdefault(path.waypoints[i].node, i)
+    return list(found.values())
 
 
 def _statement_spans(graph: MotionGraph | None) -> dict[tuple[int, int], Span]:

@@ -14,8 +14,9 @@ import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
-from navlang.compile.path import Action, CompiledPath, Waypoint
+from navlang.compile.path import Action, CompiledPath, Segment, Waypoint
 from navlang.compile.rmf_task import write_rmf_task
+from navlang.compile.rounding import num
 
 FORMAT = "navlang.path/2"
 
@@ -29,11 +30,6 @@ class WriteContext:
     program: str
     world: str
     places: Mapping[int, str] | None = None
-
-
-def num(x: float) -> float:
-    """Rounded to 1e-6, without negative zero."""
-    return round(float(x), 6) + 0.0
 
 
 def _dump(value: object) -> str:
@@ -119,7 +115,12 @@ def write_csv(path: CompiledPath, ctx: WriteContext) -> str:
     """One row per waypoint; `command`/`line`/`duration` name the command whose segment ends
     there and its seconds. Each `wait` and `do` adds a row after its waypoint's, with the same
     index and position (`kind` tells the rows apart)."""
-    ends = {s.end: s for s in path.segments}
+    # The first segment to end at a waypoint is the one that drove there (or `start at`'s);
+    # later ones there have zero length and zero seconds (`go to` where the robot already is,
+    # a `visit` leg to a landmark on the same node), and would hide its command and time.
+    ends: dict[int, Segment] = {}
+    for segment in path.segments:
+        ends.setdefault(segment.end, segment)
     at: dict[int, list[Action]] = {}
     for action in path.actions:
         at.setdefault(action.waypoint, []).append(action)

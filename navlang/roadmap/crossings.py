@@ -3,8 +3,8 @@
 The collision check keeps pose-graph edges (the robot drove them) and only counts those whose
 segment touches a blocked cell. A pose graph misaligned with its map, or a map that changed
 since, makes such edges common, and a path over one drives through a wall. This module names
-each: its two vertex ids, the first blocked cell the segment meets going from the smaller id to
-the larger, and how many blocked cells it touches — for the roadmap report, the compiler's
+each: its two vertex ids, the first blocked cell the segment meets going either way, and how
+many blocked cells it touches — for the roadmap report, the compiler's
 warning per path step, the route export's edge metadata and the picture.
 
 The same blocked cells and the same supercover as the collision check (`collision.py`), so an
@@ -26,12 +26,18 @@ from navlang.world.model import World
 @dataclass(frozen=True)
 class Crossing:
     """`start` < `end` are vertex ids; `cell` the frame (x, y) of the centre of the first
-    blocked cell met from `start`; `cells` how many blocked cells the segment touches."""
+    blocked cell met from `start`, `cell_from_end` of the first met from `end` (a path may
+    drive the edge either way); `cells` how many blocked cells the segment touches."""
 
     start: int
     end: int
     cell: tuple[float, float]
     cells: int
+    cell_from_end: tuple[float, float]
+
+    def first_cell_from(self, node: int) -> tuple[float, float]:
+        """The first blocked cell driving the edge away from vertex `node` (one of its ends)."""
+        return self.cell if node == self.start else self.cell_from_end
 
 
 # Worlds are loaded once per process and never change, so each one's answer is kept (a few).
@@ -75,17 +81,17 @@ def _crossings(world: World) -> tuple[Crossing, ...]:
     for i, j in unique[hit].tolist():
         if ids[i] > ids[j]:  # walk from the smaller vertex id
             i, j = j, i
-        first, count = _first_blocked(obs, points[i], points[j])
-        found.append(Crossing(int(ids[i]), int(ids[j]), first, count))
+        first, last, count = _first_blocked(obs, points[i], points[j])
+        found.append(Crossing(int(ids[i]), int(ids[j]), first, count, last))
     # Ordered by vertex id, whatever the file's row order, so outputs are stable.
     return tuple(sorted(found, key=lambda c: (c.start, c.end)))
 
 
 def _first_blocked(
     obs: Obstacles, a: npt.NDArray[np.float64], b: npt.NDArray[np.float64]
-) -> tuple[tuple[float, float], int]:
-    """The centre of the first blocked cell the segment a→b touches, and how many it touches
-    (over the map and its one-cell margin: beyond lie only unknown cells)."""
+) -> tuple[tuple[float, float], tuple[float, float], int]:
+    """The centres of the first blocked cell the segment a→b touches from a and from b, and how
+    many it touches (over the map and its one-cell margin: beyond lie only unknown cells)."""
     from navlang.world.occupancy import cell_to_world
 
     rows, cols = obs.shape
@@ -97,15 +103,14 @@ def _first_blocked(
     ]
     if not blocked:
         # Only with `unknown_is_obstacle`: the segment lies wholly off the map, where every
-        # cell is unknown; its start is the first place it is blocked.
-        return (float(a[0]), float(a[1])), 0
+        # cell is unknown; each end is the first place it is blocked from there.
+        return (float(a[0]), float(a[1])), (float(b[0]), float(b[1])), 0
     centres = cell_to_world(
         obs.occupancy, np.array([r for r, _ in blocked]), np.array([c for _, c in blocked])
     )
-    direction = b[:2] - a[:2]
-    along = (centres - a[:2]) @ direction
-    x, y = centres[int(np.argmin(along))]
-    return (float(x), float(y)), len(blocked)
+    along = (centres - a[:2]) @ (b[:2] - a[:2])
+    (x, y), (u, v) = centres[int(np.argmin(along))], centres[int(np.argmax(along))]
+    return (float(x), float(y)), (float(u), float(v)), len(blocked)
 
 
 def crossing_pairs(crossings: tuple[Crossing, ...]) -> dict[tuple[int, int], Crossing]:
