@@ -519,8 +519,8 @@ class _Run:
             if spec is None:
                 self.unknown_action(node)
                 return
-            name, seconds = spec.name, spec.duration
-            category, description = spec.rmf_category or spec.name, spec.description
+            name, seconds = spec.written, spec.duration
+            category, description = spec.rmf_category or spec.written, spec.description
         if not self.has_position(node):
             return
         state.actions.append(

@@ -102,12 +102,12 @@ def complete(context: Context, params: types.CompletionParams) -> types.Completi
                 detail += f": {action.description}"
             items.append(
                 types.CompletionItem(
-                    label=action.name,
+                    label=action.written,
                     kind=types.CompletionItemKind.Function,
                     detail=detail,
-                    filter_text=quote(action.name),
-                    sort_text=f"0{action.name}",
-                    text_edit=types.TextEdit(replace, quote(action.name)),
+                    filter_text=quote(action.written),
+                    sort_text=f"0{action.written}",
+                    text_edit=types.TextEdit(replace, quote(action.written)),
                 )
             )
     for word in dict.fromkeys(KEYWORDS):

@@ -416,7 +416,7 @@ class _Checker:
             category = self._get_in(path, "rmf_category", None, _text)
             description = self._get_in(path, "description", None, _text)
             found[key] = ActionSpec(
-                key, float(duration), category, description, self.where.key(path)
+                key, float(duration), category, description, self.where.key(path), written=name
             )
         return tuple(found.values())
 

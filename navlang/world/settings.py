@@ -41,14 +41,16 @@ class RobotParams:
 
 @dataclass(frozen=True)
 class ActionSpec:
-    """`[actions.NAME]`: `name` NFC-normalised as programs are compared with it; `duration`
-    in seconds; `span` is where the action is declared (its table header or key)."""
+    """`[actions.NAME]`: `name` NFC-normalised as programs are compared with it, `written` as
+    `world.toml` spells it (what outputs write, DECISIONS: Names); `duration` in seconds;
+    `span` is where the action is declared (its table header or key)."""
 
     name: str
     duration: float
     rmf_category: str | None = None
     description: str | None = None
     span: Span | None = field(default=None, compare=False)
+    written: str = field(kw_only=True)
 
 
 @dataclass(frozen=True)

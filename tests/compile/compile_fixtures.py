@@ -61,7 +61,7 @@ def make_world(
         posegraph=Path("world/poses.g2o"),
         frame=frame,
         turns=turns or TurnParams(),
-        actions=tuple(ActionSpec(n, d) for n, d in (actions or {}).items()),
+        actions=tuple(ActionSpec(n, d, written=n) for n, d in (actions or {}).items()),
     )
     empty = np.zeros(0, dtype=np.int64)
     posegraph = PoseGraph(Path("world/poses.g2o"), empty, np.zeros((0, 3)), np.zeros((0, 2)))
