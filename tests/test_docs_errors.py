@@ -257,14 +257,7 @@ SETUPS: dict[str, tuple[Setup, ...]] = {
 FASTER: dict[str, Prepare] = {"W631": _no_feature_pool}
 
 # The example is wrong, in navlang/*/codes.py: these flip to passing when it is fixed.
-WRONG = {
-    "E611": "the office's six cameras overlap by 25°, so camera 1 sees all of the box "
-    "0.30-0.40 and the example writes landmark `wall` (exit 0); a box such as "
-    "`0.28,0.4,0.42,0.6` spans cameras 0 and 1 (navlang/pano/codes.py)",
-    "E901": "without a machine-readable format a failed write prints `navlang: error: ...` and "
-    "no code (docs/cli.md), so the example shows no E901; E900's example adds "
-    "`--error-format json` for that reason (navlang/cli/codes.py)",
-}
+WRONG: dict[str, str] = {}
 AS_ROOT = {"E093": "root reads a file whatever its mode, so `chmod 000` takes nothing away"}
 
 

@@ -24,6 +24,6 @@ CODES: dict[str, CodeDoc] = {
         "navlang could not write an output file: no permission, a full disk, or a folder in the "
         "way. Nothing is left half-written: the file at that name, if any, is as it was. The "
         "exit code is 2.",
-        "navlang compile mcs1.nav -o /proc/mcs1.path.json",
+        "navlang compile mcs1.nav -o /proc/mcs1.path.json --error-format json",
     ),
 }

@@ -26,7 +26,7 @@ CODES: dict[str, CodeDoc] = {
         "about the world's up vector, from the robot's heading) is between `[turns] min_angle` "
         "and `max_angle`; `right at` the mirror range. No edge at L is in that range. The notes "
         "list every exit with its angle.",
-        "start at door\ngo to corner\nleft at corner   # the corridor only goes right",
+        "start at door\ngo to corner\nright at corner   # the corridor only goes left\ngo to exit",
     ),
     "E504": CodeDoc(
         "turn requested away from its landmark",
@@ -153,7 +153,7 @@ CODES: dict[str, CodeDoc] = {
         "Some landmark of `visit a, b, c` cannot be reached from the robot's position or from "
         "another listed landmark under the avoids in force, so no order visits them all. The "
         "notes name the legs without a route.",
-        "start at door\navoid pillar within 100 m < visit sign, exit >",
+        "start at sign\navoid exit\nvisit sign, exit   # the first leg that moves ends at `exit`",
     ),
     "E533": CodeDoc(
         "the program's duration is too large to be a number",

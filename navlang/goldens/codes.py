@@ -11,7 +11,7 @@ CODES: dict[str, CodeDoc] = {
         "--bless` writes it. A file in another encoding cannot be compared; that program's test "
         "fails with this error and the other programs are still tested. Rewrite the file with "
         "`navlang test --bless X.nav`.",
-        "printf '\\xff' > mcs1.path.json && navlang test mcs1.nav",
+        "printf '\\377' > mcs1.path.json && navlang test mcs1.nav",
     ),
     "E091": CodeDoc(
         "expected file cannot be read",

@@ -57,7 +57,7 @@ CODES: dict[str, CodeDoc] = {
         "A landmark is a box in one camera image, and no single camera sees the whole "
         "panorama box. The box is not split: draw it inside one camera's view (the message "
         "says which cameras see which share of it), or declare two landmarks.",
-        "navlang landmark add wall --keyframe 3 --pano-box 0.30,0.4,0.40,0.6",
+        "navlang landmark add wall --keyframe 3 --pano-box 0.28,0.4,0.42,0.6",
     ),
     "E612": CodeDoc(
         "box reaches behind the camera",
