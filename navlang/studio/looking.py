@@ -19,8 +19,9 @@ from navlang.pano import show
 from navlang.pano.images import SUFFIXES, encode
 from navlang.pano.keyframe import open_keyframe
 from navlang.roadmap.model import Roadmap
-from navlang.studio.mapdata import plane_nodes
+from navlang.studio.mapdata import plane_nodes, plane_of
 from navlang.world.model import Landmark, World
+from navlang.world.posegraph import forward_axes
 from navlang.world.settings import WorldConfig
 
 PANORAMA_WIDTH = 2048
@@ -78,14 +79,23 @@ class Panoramas:
 
 
 def heading(world: World, roadmap: Roadmap, node: int) -> float:
-    """The keypose's heading in the picture plane (radians, counter-clockwise): the direction
-    the robot drove on to the next pose-graph vertex (from the previous one at the end). The
-    loaded pose graph keeps positions only, and camera 0 looks along the heading."""
+    """The direction camera 0 looks in at the keypose, in the picture plane (radians,
+    counter-clockwise from the plane's right, as `plane_nodes`): the keypose's own x axis
+    (`PoseGraph.orientations`, in frame coordinates; camera 0 looks along it) projected into
+    the plane of `world.up`. Only when the pose graph has no orientations, or the x axis is
+    along up, is it guessed as the direction the robot drove on to the next pose-graph vertex
+    (from the previous one at the end)."""
     ids = world.posegraph.ids
     rows = np.flatnonzero(ids == node)
     if rows.size == 0:
         return 0.0
     row = int(rows[0])
+    orientations = world.posegraph.orientations
+    if orientations is not None:
+        forward = forward_axes(orientations[row])
+        du, dv = plane_of(world).project(forward)[0]
+        if math.hypot(du, dv) > 1e-9:
+            return math.atan2(dv, du)
     points = plane_nodes(roadmap, world.up)
     for a, b in ((row, row + 1), (row - 1, row)):
         if a < 0 or b >= len(ids) or not (roadmap.has_node(ids[a]) and roadmap.has_node(ids[b])):

@@ -1,8 +1,10 @@
 """g2o pose graphs: `VERTEX_SE2`, `VERTEX_SE3:QUAT`, `EDGE_SE2`, `EDGE_SE3:QUAT`.
 
 Positions: `VERTEX_SE2 id x y theta` -> (x, y, 0); `VERTEX_SE3:QUAT id x y z qx qy qz qw` ->
-(x, y, z). A file with edges but no vertex lines gets positions chained from the edge
-measurements along a breadth-first spanning tree from the smallest id.
+(x, y, z). Orientations (`PoseGraph.orientations`, unit quaternions qx qy qz qw): theta -> a
+turn by theta about +z; (qx, qy, qz, qw) -> itself, normalised. A file with edges but no vertex
+lines gets positions and orientations chained from the edge measurements along a breadth-first
+spanning tree from the smallest id.
 """
 
 from __future__ import annotations
@@ -21,6 +23,11 @@ from navlang.world.posecheck import (
     check_quaternions,
     rotation_from_quaternions,
 )
+from navlang.world.posegraph import (
+    quaternions_about_z,
+    quaternions_from_rotations,
+    unit_quaternions,
+)
 from navlang.world.table import Floats, Ints, Rows, TextTable, whole_ids
 
 # tag -> numbers after the tag
@@ -36,8 +43,8 @@ def read_g2o(path: Path, table: TextTable) -> PoseGraph:
     rows, skipped, first_skipped = _classify(table)
     v2, v3 = rows[b"VERTEX_SE2"], rows[b"VERTEX_SE3:QUAT"]
     e2, e3 = rows[b"EDGE_SE2"], rows[b"EDGE_SE3:QUAT"]
-    check_quaternions(table, v3, 4, "vertex")
-    check_quaternions(table, e3, 5, "edge")
+    check_quaternions(table, _finite(table, v3), 4, "vertex")
+    check_quaternions(table, _finite(table, e3), 5, "edge")
     v_ids = [whole_ids(table, r, [0], "vertex") for r in (v2, v3)]
     e_ids = [whole_ids(table, r, [0, 1], "edge") for r in (e2, e3)]
     table.stop()
@@ -47,6 +54,9 @@ def read_g2o(path: Path, table: TextTable) -> PoseGraph:
     ids = np.concatenate((v_ids[0][:, 0], v_ids[1][:, 0]))[order]
     positions = np.concatenate(
         (np.column_stack((v2.values[:, 1:3], np.zeros(len(v2.values)))), v3.values[:, 1:4])
+    )[order]
+    orientations = np.concatenate(
+        (quaternions_about_z(v2.values[:, 3]), unit_quaternions(v3.values[:, 4:8]))
     )[order]
     vertex_lines = vertex_lines[order]
     edge_lines = np.concatenate((e2.lines, e3.lines))
@@ -73,7 +83,7 @@ def read_g2o(path: Path, table: TextTable) -> PoseGraph:
         check_edge_ends(table, ids, edges, edge_lines, token_offset=1)
         table.stop()
     else:
-        ids, positions, parts = _chain(e2, e3, e_ids[0], e_ids[1])
+        ids, positions, orientations, parts = _chain(e2, e3, e_ids[0], e_ids[1])
         if parts > 1:
             warnings.append(
                 warning(
@@ -112,6 +122,7 @@ def read_g2o(path: Path, table: TextTable) -> PoseGraph:
         ids=ids,
         positions=positions,
         edges=edges,
+        orientations=orientations,
         skipped=skipped,
         indefinite_information=indefinite,
         format="g2o",
@@ -155,6 +166,15 @@ def _classify(table: TextTable) -> tuple[dict[bytes, Rows], dict[str, int], int]
             main = Rows(np.concatenate((main.values, extra.values))[order], merged[order])
         rows[tag] = main
     return rows, skipped, first_skipped
+
+
+def _finite(table: TextTable, rows: Rows) -> Rows:
+    """`rows` without the lines already reported for a value that is not finite (E312), so a
+    NaN quaternion is one clear error, not also one of length nan. Free when nothing is wrong."""
+    if not table.problems:
+        return rows
+    keep = np.isfinite(rows.values).all(axis=1)
+    return Rows(rows.values[keep], rows.lines[keep])
 
 
 def _indefinite(e2: Rows, e3: Rows) -> tuple[int, int]:
@@ -206,8 +226,9 @@ def _relative(e2: Rows, e3: Rows) -> Floats:
     return out
 
 
-def _chain(e2: Rows, e3: Rows, ids2: Ints, ids3: Ints) -> tuple[Ints, Floats, int]:
-    """Positions from edge measurements along a BFS tree from the smallest id of each part."""
+def _chain(e2: Rows, e3: Rows, ids2: Ints, ids3: Ints) -> tuple[Ints, Floats, Floats, int]:
+    """Positions and orientations (unit quaternions) from edge measurements along a BFS tree
+    from the smallest id of each part."""
     pairs = np.concatenate((ids2, ids3)).reshape(-1, 2)
     lines = np.concatenate((e2.lines, e3.lines))
     measured = _relative(e2, e3)
@@ -240,7 +261,8 @@ def _chain(e2: Rows, e3: Rows, ids2: Ints, ids3: Ints) -> tuple[Ints, Floats, in
                 step = measured[k] if forward else _inverse(measured[k])
                 poses[there] = poses[here] @ step
                 queue.append(there)
-    return ids.astype(np.int64), poses[:, :3, 3].copy(), parts
+    orientations = quaternions_from_rotations(poses[:, :3, :3])
+    return ids.astype(np.int64), poses[:, :3, 3].copy(), orientations, parts
 
 
 def _inverse(transform: Floats) -> Floats:

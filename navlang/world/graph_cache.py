@@ -7,6 +7,8 @@ module in `navlang/world/` (the readers and what they use), navlang's version an
 keys mean the reader would return the same arrays. Only graphs read without warnings are kept
 (warnings are diagnostics with spans, which an entry does not carry), so a hit is exactly what
 reading gives. An entry repeats its key and a digest of its arrays; anything else is a miss.
+Orientations are kept as an (n, 4) array, or (0, 4) with `"oriented": false` when the graph
+has none (format 3: entries of format 2, which had no orientations, are misses).
 """
 
 from __future__ import annotations
@@ -24,10 +26,10 @@ from navlang.files import ReadError, read_regular
 from navlang.world.files import POSEGRAPH_LIMIT
 from navlang.world.model import PoseGraph
 
-FORMAT = "navlang.posegraph-cache/2"
+FORMAT = "navlang.posegraph-cache/3"
 KIND = "posegraph"
-_ARRAYS = ("ids", "positions", "edges")
-_DTYPES = {"ids": np.int64, "positions": np.float64, "edges": np.int64}
+_ARRAYS = ("ids", "positions", "edges", "orientations")
+_DTYPES = {"ids": np.int64, "positions": np.float64, "edges": np.int64, "orientations": np.float64}
 
 
 def cached_posegraph(
@@ -67,11 +69,16 @@ def _key(data: bytes, fmt: str) -> str:
 
 
 def _encode(graph: PoseGraph, key: str) -> bytes:
-    arrays = {name: np.asarray(getattr(graph, name), dtype=_DTYPES[name]) for name in _ARRAYS}
+    oriented = graph.orientations is not None
+    stored = {name: getattr(graph, name) for name in _ARRAYS}
+    if not oriented:
+        stored["orientations"] = np.zeros((0, 4))
+    arrays = {name: np.asarray(stored[name], dtype=_DTYPES[name]) for name in _ARRAYS}
     meta = {
         "skipped": graph.skipped,
         "indefinite_information": graph.indefinite_information,
         "format": graph.format,
+        "oriented": oriented,
     }
     return pack(FORMAT, key, json.dumps(meta, sort_keys=True), arrays)
 
@@ -81,7 +88,7 @@ def _decode(data: bytes, key: str, source: Path) -> PoseGraph | None:
     if found is None:
         return None
     meta_text, arrays = found
-    ids, positions, edges = (arrays[name] for name in _ARRAYS)
+    ids, positions, edges, orientations = (arrays[name] for name in _ARRAYS)
     if any(arrays[name].dtype != _DTYPES[name] for name in _ARRAYS) or not (
         ids.ndim == 1 and positions.shape == (ids.shape[0], 3) and edges.ndim == 2
     ):
@@ -90,13 +97,18 @@ def _decode(data: bytes, key: str, source: Path) -> PoseGraph | None:
         meta = json.loads(meta_text)
         skipped = {str(k): int(v) for k, v in dict(meta["skipped"]).items()}
         indefinite, read_format = int(meta["indefinite_information"]), str(meta["format"])
+        oriented = meta["oriented"]
     except (ValueError, KeyError, TypeError):
+        return None
+    kept = ids.shape[0] if oriented is True else 0
+    if not isinstance(oriented, bool) or orientations.shape != (kept, 4):
         return None
     return PoseGraph(
         source=source,
         ids=ids,
         positions=positions,
         edges=edges,
+        orientations=orientations if oriented else None,
         skipped=skipped,
         indefinite_information=indefinite,
         format=read_format,

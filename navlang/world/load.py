@@ -1,9 +1,10 @@
 """`load_world`: the pose graph, map, landmarks and rig of a `world.toml`, checked together.
 
 Positions in the returned `World.posegraph` are in frame coordinates (after
-`map_from_world`); `World.up` is the frame's unit up vector. With a map, `map_from_world`
-must be rigid and take `up` to +z. Each distinct world (same resolved paths, same file
-contents by size and modification time) is loaded once per process.
+`map_from_world`), its orientations turned by the same rotation; `World.up` is the frame's unit
+up vector. With a map, `map_from_world` must be rigid and take `up` to +z. Each distinct world
+(same resolved paths, same file contents by size and modification time) is loaded once per
+process.
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ from navlang.world.landmarks import LandmarkEntry, LandmarkFile, read_landmark_f
 from navlang.world.model import Landmark, OccupancyMap, PoseGraph, Rig, World
 from navlang.world.plane import frame_problem, map_from_world_line
 from navlang.world.plausible import far_vertices
+from navlang.world.posegraph import framed_orientations
 from navlang.world.settings import RoadmapParams, WorldConfig
 
 UP_VECTORS = {
@@ -119,7 +121,9 @@ def _load(config: WorldConfig, cache: CacheFolder | None = None) -> World:
     if grid_map is not None:
         warnings.extend(grid_map.warnings)
     framed = dataclasses.replace(
-        posegraph, positions=posegraph.positions @ rotation.T + translation
+        posegraph,
+        positions=posegraph.positions @ rotation.T + translation,
+        orientations=framed_orientations(posegraph.orientations, rotation),
     )
     return World(
         config=config,

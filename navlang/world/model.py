@@ -21,12 +21,20 @@ class PoseGraph:
     `positions` (n, 3) float64 (world coordinates as read; `World.posegraph` holds them in
     frame coordinates); `edges` (m, 2) int64 pairs of vertex ids as the file lists them (may
     hold self-loops and duplicates; the roadmap cleans them). `skipped` counts ignored g2o
-    tags; `format` is the format that was read; `warnings` the non-fatal findings."""
+    tags; `format` is the format that was read; `warnings` the non-fatal findings.
+
+    `orientations` (n, 4) float64 unit quaternions (qx, qy, qz, qw), finite, one per row of
+    `ids`: the rotation taking the keypose's body frame (x forward, along camera 0's optical
+    axis; y left; z up) into world coordinates as read, into frame coordinates in
+    `World.posegraph`. None when they are unknown: the format gives none (TUM, KITTI), not
+    every keypose of a JSON file gives one, or `map_from_world` is no rotation (with scale).
+    `navlang/world/posegraph.py` has the conventions of each format and the helpers."""
 
     source: Path
     ids: Any
     positions: Any
     edges: Any
+    orientations: Any = None
     skipped: dict[str, int] = field(default_factory=dict)
     indefinite_information: int = 0
     format: str = ""
@@ -106,8 +114,9 @@ class Rig:
 @dataclass(frozen=True)
 class World:
     """A loaded world. `posegraph.positions` are in frame coordinates (after
-    `map_from_world`); `up` is the unit up vector in frame coordinates; `warnings` holds the
-    non-fatal findings of loading (e.g. indefinite information matrices)."""
+    `map_from_world`), and so are `posegraph.orientations` (turned by its rotation); `up` is
+    the unit up vector in frame coordinates; `warnings` holds the non-fatal findings of
+    loading (e.g. indefinite information matrices)."""
 
     config: WorldConfig
     posegraph: PoseGraph

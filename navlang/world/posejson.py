@@ -3,10 +3,13 @@
 `{"keyposes": [{"id": 0, "R": [[...], [...], [...]], "t": [x, y, z]}, ...], "edges": [[0, 1]]}`
 with R, t the world-to-camera pose of the reference camera, so the position is -R^T t (paper
 Sec. III-D). A hand-written keypose may give its `position` instead (x, y[, z] in world
-coordinates), with an optional `yaw` (radians) or `quaternion` ([qx, qy, qz, qw]) that is
-checked but, like R, not otherwise used. Other keys inside a keypose are ignored. The file is
-read with the fast C parser; only when something is wrong is it read again with a parser that
-remembers where each object and list starts, so the error can name its line.
+coordinates), with an optional `yaw` (radians, a turn about +z) or `quaternion` ([qx, qy, qz,
+qw]) giving the body's orientation in world coordinates (x forward, z up). Orientations
+(`PoseGraph.orientations`) are known when every keypose gives one: R (camera 0's, turned into
+the body's by `posegraph.body_from_camera`), `yaw` or `quaternion`; else they are None. Other
+keys inside a keypose are ignored. The file is read with the fast C parser; only when
+something is wrong is it read again with a parser that remembers where each object and list
+starts, so the error can name its line.
 """
 
 from __future__ import annotations
@@ -14,6 +17,7 @@ from __future__ import annotations
 import json
 import json.decoder
 import json.scanner
+import math
 import re
 from collections.abc import Callable
 from pathlib import Path
@@ -26,6 +30,7 @@ from navlang.source import SourceFile, Span
 from navlang.textlimits import limit_error
 from navlang.world.model import PoseGraph
 from navlang.world.posecheck import UNIT_TOLERANCE, bad_rotations
+from navlang.world.posegraph import body_from_camera
 from navlang.world.table import MAX_PROBLEMS
 
 TOP_KEYS = ("keyposes", "edges")
@@ -45,6 +50,17 @@ class _Object(dict[str, Any]):
 
 class _Array(list[Any]):
     offset = 0
+
+
+# What `_Reader._keypose` gives for a sound keypose: its id; its position, or None when `R`
+# and `t` give it; those (R, t); its orientation as a quaternion (qx, qy, qz, qw), or None
+# (given by R, or not given).
+_Checked = tuple[
+    int,
+    tuple[float, float, float] | None,
+    tuple[Any, Any] | None,
+    tuple[float, float, float, float] | None,
+]
 
 
 def _members(text: str, start: int) -> list[tuple[int, int]]:
@@ -247,22 +263,31 @@ class _Reader:
         elif not keyposes:
             self.problem("E316", "pose graph has no keyposes", keyposes, "empty list")
         self.stop()
-        # posed: (row, R, t) of the keyposes given by R and t
+        # posed: (row, R, t) of the keyposes given by R and t; turns: the orientation of the
+        # others, as a quaternion, or None
         ids: list[int] = []
         places: list[tuple[float, float, float] | None] = []
         posed: list[tuple[int, Any, Any]] = []
+        turns: list[tuple[float, float, float, float] | None] = []
         for index in range(len(keyposes)):
             checked = self._keypose(keyposes, index)
             if checked:
-                ident, place, pose = checked
+                ident, place, pose, turn = checked
                 if pose is not None:
                     posed.append((len(ids), *pose))
                 ids.append(ident)
                 places.append(place)
+                turns.append(turn)
         self.stop()
         positions = np.array(
             [p if p is not None else (0.0, 0.0, 0.0) for p in places], dtype=np.float64
         ).reshape(-1, 3)
+        # Known when every keypose gives one; the rows of R-and-t keyposes are filled below.
+        orientations = None
+        if all(t is not None or p is None for t, p in zip(turns, places, strict=True)):
+            orientations = np.array(
+                [t if t is not None else (0.0, 0.0, 0.0, 1.0) for t in turns], dtype=np.float64
+            ).reshape(-1, 4)
         if posed:
             rows = [row for row, _, _ in posed]
             rotation = np.array([r for _, r, _ in posed], dtype=np.float64)
@@ -275,19 +300,25 @@ class _Reader:
                 )
             translation = np.array([t for _, _, t in posed], dtype=np.float64)
             positions[rows] = -np.einsum("nji,nj->ni", rotation, translation)
+            if orientations is not None:
+                orientations[rows] = body_from_camera(rotation)
         id_array = np.array(ids, dtype=np.int64)
         self._duplicates(id_array, keyposes)
         edges = self._edges(data.get("edges", []), set(ids))
         self.stop()
         return PoseGraph(
-            source=self.path, ids=id_array, positions=positions, edges=edges, format="navlang-json"
+            source=self.path,
+            ids=id_array,
+            positions=positions,
+            edges=edges,
+            orientations=orientations,
+            format="navlang-json",
         )
 
-    def _keypose(
-        self, keyposes: list[Any], index: int
-    ) -> tuple[int, tuple[float, float, float] | None, tuple[Any, Any] | None] | None:
-        """(id, position, None) for a keypose given by `position`, (id, None, (R, t)) for
-        one given by `R` and `t`; None when it has problems (reported)."""
+    def _keypose(self, keyposes: list[Any], index: int) -> _Checked | None:
+        """(id, position, None, orientation or None) for a keypose given by `position`,
+        (id, None, (R, t), None) for one given by `R` and `t`; None when it has problems
+        (reported)."""
         keypose = keyposes[index]
         if not isinstance(keypose, dict):
             self.problem("E317", f"keypose {index} must be an object", self.at(keyposes, index))
@@ -308,7 +339,7 @@ class _Reader:
         name = f"`{ident}`" if _is_int(ident) else str(index)
         for key, check, shape in checks:
             ok = self._shaped(keypose, name, key, check, shape) and ok
-        return (int(ident), None, (keypose["R"], keypose["t"])) if ok else None
+        return (int(ident), None, (keypose["R"], keypose["t"]), None) if ok else None
 
     def _shaped(
         self, keypose: dict[str, Any], name: str, key: str, check: Callable[[Any], bool], shape: str
@@ -325,9 +356,7 @@ class _Reader:
             return False
         return True
 
-    def _placed(
-        self, keypose: dict[str, Any], index: int, ident: Any, ok: bool
-    ) -> tuple[int, tuple[float, float, float], None] | None:
+    def _placed(self, keypose: dict[str, Any], index: int, ident: Any, ok: bool) -> _Checked | None:
         """A keypose given by `position` and at most one of `yaw`, `quaternion`."""
         name = f"`{ident}`" if _is_int(ident) else str(index)
         both = [key for key in ("R", "t") if key in keypose]
@@ -374,7 +403,7 @@ class _Reader:
         if not ok:
             return None
         x, y, *z = (float(v) for v in keypose["position"])
-        return int(ident), (x, y, z[0] if z else 0.0), None
+        return int(ident), (x, y, z[0] if z else 0.0), None, _turn(keypose)
 
     def _duplicates(self, ids: Any, keyposes: list[Any]) -> None:
         first: dict[int, int] = {}
@@ -412,6 +441,19 @@ class _Reader:
                     )
             pairs.append(edge)
         return np.array(pairs, dtype=np.int64).reshape(-1, 2)
+
+
+def _turn(keypose: dict[str, Any]) -> tuple[float, float, float, float] | None:
+    """The unit quaternion of a checked keypose's `yaw` (a turn about +z) or `quaternion`
+    (normalised), or None. Plain floats: a file may hold 1e5 keyposes."""
+    if "yaw" in keypose:
+        half = float(keypose["yaw"]) / 2.0
+        return (0.0, 0.0, math.sin(half), math.cos(half))
+    if "quaternion" in keypose:
+        qx, qy, qz, qw = (float(v) for v in keypose["quaternion"])
+        length = math.hypot(qx, qy, qz, qw)
+        return (qx / length, qy / length, qz / length, qw / length)
+    return None
 
 
 def _vector3(value: Any) -> bool:
