@@ -162,7 +162,8 @@ def run_find(args: argparse.Namespace) -> int:
     else:
         sys.stdout.write(_text(result, names, spelled))
     tell = _teller(args)
-    tell(f"searched {result.images} image(s) of {result.keyframes} keyframe(s)")
+    if result.sightings:  # else nothing was searched, and the warnings say why
+        tell(f"searched {result.images} image(s) of {result.keyframes} keyframe(s)")
     problems = list(result.diagnostics)
     if args.save and any(d.severity is Severity.ERROR for d in problems):
         tell(f"not saved: some images could not be read, so {display} keeps its sightings")

@@ -142,6 +142,8 @@ def search(
             result.diagnostics.append(_plain(mark, spans.get(name), len(crop.features)))
             continue
         crops[name] = crop
+    if not crops:  # every landmark asked for was left out, with its warning: read no image
+        return result
     found: dict[str, list[Sighting]] = {name: [] for name in crops}
     position = _positions(world)
     searched = _first_round(world, rig, crops, cache, result, found, position)

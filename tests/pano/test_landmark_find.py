@@ -151,10 +151,8 @@ def test_a_blank_crop_is_a_warning_not_a_list_of_matches(
     assert code == 0
     assert "warning[W630]: landmark `wall` has too little texture to be found reliably" in err
     assert "landmarks.yaml:8:3" in err
-    assert out.splitlines() == [
-        "wall: not searched (see the warning)",
-        "searched 8 image(s) of 4 keyframe(s)",
-    ]
+    # Nothing is left to search for, so no image is read (there are 8).
+    assert out.splitlines() == ["wall: not searched (see the warning)"]
 
 
 def test_an_entry_without_a_box_and_an_unknown_name(
