@@ -7,9 +7,10 @@ roadmap edge, which is one lane of the navigation graph that `navlang roadmap --
 and no route between them is shorter than that straight lane, so RMF drives exactly the lanes
 of the path. The places are the graph's vertex names (`WriteContext.places`). The robot first
 goes to the path's first waypoint (where `start at` puts it); then each segment that moves (a
-`visit` has one per leg) and each `wait` and `do` is one phase: a `sequence` of `go_to_place` for a move (its display category the navlang command), a
-`perform_action` for `do` (category the action's `rmf_category`, else its name) and for `wait`
-(category `wait`), with `unix_millis_action_duration_estimate` from the time model.
+`visit` has one per leg) and each `wait` and `do` is one phase: a `sequence` of `go_to_place`
+for a move (its display category the navlang command), a `perform_action` for `do` (category
+the action's `rmf_category`, else its name) and for `wait` (category `wait`), with
+`unix_millis_action_duration_estimate` from the time model.
 """
 
 from __future__ import annotations

@@ -26,8 +26,8 @@ class PoseGraph:
     `orientations` (n, 4) float64 unit quaternions (qx, qy, qz, qw), finite, one per row of
     `ids`: the rotation taking the keypose's body frame (x forward, along camera 0's optical
     axis; y left; z up) into world coordinates as read, into frame coordinates in
-    `World.posegraph`. None when they are unknown: the format gives none (TUM, KITTI), not
-    every keypose of a JSON file gives one, or `map_from_world` is no rotation (with scale).
+    `World.posegraph`. None when they are unknown: not every keypose of a JSON file gives
+    one, or `map_from_world` is no rotation (with scale).
     `navlang/world/posegraph.py` has the conventions of each format and the helpers."""
 
     source: Path

@@ -12,7 +12,8 @@ keypose's body frame (x forward, y left, z up, as ROS's REP 103) into world coor
 an edges-only g2o file -> the rotations chained with its positions; navlang JSON `R`, `t` (camera
 0's world-to-camera pose) -> R^T @ `CAMERA_TO_BODY`.T (camera 0 looks along the body's x axis,
 its image's right is the body's -y, down is -z); JSON `yaw` -> a turn about +z, `quaternion` ->
-itself, normalised. TUM and KITTI are not read for orientation (None: unknown).
+itself, normalised; TUM's quaternion and KITTI's R (camera 0's camera-to-world rotation C) ->
+as JSON's R with R = C^T.
 """
 
 from __future__ import annotations

@@ -198,11 +198,19 @@ def test_a_broken_json_quaternion_is_an_error_at_its_line(
     assert (found_code, line, found_message) == (code, wanted, message)
 
 
-def test_tum_and_kitti_give_no_orientations(tmp_path: Path) -> None:
+def test_tum_and_kitti_give_the_body_of_their_camera(tmp_path: Path) -> None:
+    # Camera-to-world poses of camera 0: with no rotation the camera looks along world z
+    # (its z axis), so the body's forward axis is world z; KITTI's second pose turns the
+    # camera to look along world x (camera x -> -y, y -> -z, z -> x): the body is the world's.
     tum = write(tmp_path, "poses.txt", "0 0 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n")
-    kitti = write(tmp_path, "kitti.txt", "1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 1 0 1 0 0 0 0 1 0\n")
-    assert read_posegraph(tum).format == "tum" and read_posegraph(tum).orientations is None
-    assert read_posegraph(kitti).orientations is None
+    kitti = write(tmp_path, "kitti.txt", "1 0 0 0 0 1 0 0 0 0 1 0\n0 0 1 1 -1 0 0 0 0 -1 0 0\n")
+    graph = read_posegraph(tum)
+    assert graph.format == "tum" and graph.orientations is not None
+    assert np.allclose(forward_axes(graph.orientations), [[0, 0, 1], [0, 0, 1]])
+    turned = read_posegraph(kitti).orientations
+    assert turned is not None
+    assert np.allclose(forward_axes(turned), [[0, 0, 1], [1, 0, 0]])
+    assert np.allclose(np.abs(turned[1]), [0, 0, 0, 1])  # the identity, either sign
 
 
 # --- the helpers ------------------------------------------------------------------------------
@@ -284,7 +292,7 @@ def test_the_cache_keeps_orientations_and_their_absence(tmp_path: Path) -> None:
     cache = CacheFolder(tmp_path / "cache")
     for name, text in (
         ("pg.g2o", "VERTEX_SE2 0 0 0 0.25\nVERTEX_SE2 1 1 0 -1\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\n"),
-        ("pg.txt", "0 0 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n"),  # TUM: none
+        ("pg.txt", "0 0 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n"),  # TUM
     ):
         path = write(tmp_path, name, text)
         read = read_posegraph(path)
@@ -348,4 +356,6 @@ def test_real_pose_graphs_have_unit_orientations(datasets: Path) -> None:
         if not se2 and not se3:  # CSAIL: chained from the edges
             assert path.name == "CSAIL.g2o"
     for path in sorted((graphs / "trajectories").glob("*")):
-        assert read_posegraph(path).orientations is None  # TUM: not read for orientation
+        q = read_posegraph(path).orientations  # TUM: the body of camera 0, from its quaternion
+        assert q is not None and np.isfinite(q).all(), path.name
+        assert np.allclose(np.linalg.norm(q, axis=1), 1.0, atol=1e-12), path.name
