@@ -343,10 +343,14 @@ def dropped_actions(path: CompiledPath, path_format: str) -> list[Diagnostic]:
     # Each statement once, in source order (a loop runs it several times).
     places = sorted({(a.line, a.column): a.command for a in path.actions}.items())
     listed = [f"`{command}` at {line}:{column}" for (line, column), command in places]
+    runs, statements = len(path.actions), len(places)
+    dropped = f"{runs} dropped"
+    if runs != statements:  # the notes list statements, the count is of their runs
+        dropped += f" ({statements} statements, run {runs} times in all)"
     return [
         warning(
             "W530",
-            f"`{path_format}` cannot carry actions: {len(path.actions)} dropped",
+            f"`{path_format}` cannot carry actions: {dropped}",
             first.span,
             "not in the output file",
             notes=["dropped: " + ", ".join(listed)],
