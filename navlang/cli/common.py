@@ -81,6 +81,16 @@ def positive_int(text: str) -> int:
     return value
 
 
+def add_start_from(parser: argparse.ArgumentParser) -> None:
+    """`--from`, for the commands that compile a program (`compile`, `explain`)."""
+    parser.add_argument(
+        "--from",
+        dest="start_from",
+        metavar="LANDMARK|node:ID",
+        help="where the robot is: `start at` then searches from here",
+    )
+
+
 def add_budgets(parser: argparse.ArgumentParser, *, waypoints: bool = False) -> None:
     """`--max-steps`, and `--max-waypoints` on the commands that compile paths."""
     budgets = [("--max-steps", "most commands a program may execute")]

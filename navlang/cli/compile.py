@@ -17,6 +17,7 @@ from navlang.cli.common import (
     UsageError,
     add_budgets,
     add_common,
+    add_start_from,
     claim_stdout,
     emit,
     existing_path,
@@ -62,12 +63,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         "--format", dest="path_format", choices=FORMATS, default="json", help="path file format"
     )
     parser.add_argument("--graph", help="compile a motion-graph JSON (from `navlang graph`)")
-    parser.add_argument(
-        "--from",
-        dest="start_from",
-        metavar="LANDMARK|node:ID",
-        help="where the robot is: `start at` then searches from here",
-    )
+    add_start_from(parser)
     add_budgets(parser, waypoints=True)
     add_common(parser)
     parser.set_defaults(run=run)

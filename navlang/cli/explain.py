@@ -14,6 +14,7 @@ from navlang.cli.common import (
     UsageError,
     add_budgets,
     add_common,
+    add_start_from,
     claim_stdout,
     emit,
     existing_program,
@@ -40,6 +41,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     parser.add_argument(
         "--format", dest="table_format", choices=FORMATS, default="text", help="output format"
     )
+    add_start_from(parser)
     add_budgets(parser, waypoints=True)
     add_common(parser)
     parser.set_defaults(run=run)
@@ -55,7 +57,7 @@ def run(args: argparse.Namespace) -> int:
     if not program.is_file():
         raise UsageError(f"{args.program} is not a file")
     claim_stdout(args, "the explanation", "use --error-format text")
-    session = Session(args.world, None, args.max_steps, args.max_waypoints)
+    session = Session(args.world, args.start_from, args.max_steps, args.max_waypoints)
     outcome = session.compile(program, args.program)
     code = emit(args, outcome.diagnostics, session.sources)
     if outcome.path is not None:
