@@ -18,13 +18,11 @@ import numpy as np
 
 
 def navlang_version() -> str:
-    """The installed navlang's version, part of every key."""
-    from importlib.metadata import PackageNotFoundError, version
+    """navlang's version, part of every key (the code's own, also when run from a source
+    tree that is not the installed one)."""
+    from navlang import __version__
 
-    try:
-        return version("navlang")
-    except PackageNotFoundError:  # run from a source tree that was never installed
-        return "unknown"
+    return __version__
 
 
 def add_array(digest: Any, array: Any) -> None:

@@ -11,6 +11,7 @@ import importlib
 import sys
 from collections.abc import Sequence
 
+from navlang import __version__
 from navlang.cli.common import (
     EXIT_USAGE,
     UsageError,
@@ -47,7 +48,7 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
         prog="navlang",
         description="Compile robot navigation programs over named landmarks.",
     )
-    parser.add_argument("--version", action="version", version="navlang 0.1.0")
+    parser.add_argument("--version", action="version", version=f"navlang {__version__}")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name in COMMANDS if only is None else (only,):
         importlib.import_module(f"navlang.cli.{name}").register(subparsers)

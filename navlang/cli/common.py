@@ -166,19 +166,14 @@ def emit(
 
 
 def sarif_tool() -> Tool:
-    """navlang as SARIF names it: the installed version, the repository root of the current
+    """navlang as SARIF names it: its version, the repository root of the current
     folder, and every registered code's docs (only the codes used are written)."""
-    from importlib.metadata import PackageNotFoundError, version
-
+    from navlang import __version__
     from navlang.codes import all_codes
     from navlang.sarif import Tool, repository_root
 
-    try:
-        installed = version("navlang")
-    except PackageNotFoundError:  # run from a source tree that was never installed
-        installed = "0.0.0"
     rules = {code: doc for code, (_, doc) in all_codes().items()}
-    return Tool(version=installed, root=repository_root(Path.cwd()), rules=rules)
+    return Tool(version=__version__, root=repository_root(Path.cwd()), rules=rules)
 
 
 def _sink(diagnostics: Iterable[Diagnostic]) -> Sink:
