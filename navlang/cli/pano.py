@@ -127,8 +127,12 @@ def run_view(args: argparse.Namespace) -> int:
     from navlang.pano.keyframe import open_keyframe
     from navlang.pano.view import sample_panorama, view_directions
 
-    if not (0.0 < args.fov < 180.0) or not math.isfinite(args.yaw):
-        raise UsageError("--fov must lie strictly between 0 and 180 degrees, --yaw be finite")
+    if not 0.0 < args.fov < 180.0:
+        raise UsageError(
+            f"--fov {args.fov:g}: the field of view must lie between 0 and 180 degrees"
+        )
+    if not math.isfinite(args.yaw):
+        raise UsageError(f"--yaw {args.yaw:g}: the yaw must be a finite number of degrees")
     if not -90.0 <= args.pitch <= 90.0:
         raise UsageError("--pitch must lie in -90..90 degrees")
     width, height = args.size

@@ -54,3 +54,20 @@ def test_a_keyframe_without_images(world: Path, capsys: pytest.CaptureFixture[st
     assert code == 1 and err.count("error[E602]") == 1
     assert "keyframe 2 has no camera image (`cam0`, `cam1`, `cam2`, `cam3`)" in err
     assert not (world / "p.png").exists()
+
+
+@pytest.mark.parametrize(
+    ("option", "value", "said"),
+    [
+        ("--yaw", "nan", "--yaw nan: the yaw must be a finite number of degrees"),
+        ("--fov", "180", "--fov 180: the field of view must lie between 0 and 180 degrees"),
+        ("--fov", "0", "--fov 0: the field of view must lie between 0 and 180 degrees"),
+    ],
+)
+def test_a_bad_view_names_the_option_that_is_wrong(
+    world: Path, capsys: pytest.CaptureFixture[str], option: str, value: str, said: str
+) -> None:
+    argv = ["pano", "view", "--keyframe", "0", option, value, "-o", "v.jpg"]
+    code, out, err = run(capsys, *argv)
+    assert (code, out, err) == (2, "", f"navlang: error: {said}\n")
+    assert not (world / "v.jpg").exists()
