@@ -14,13 +14,14 @@ Exits 1 when a target is missed.
 from __future__ import annotations
 
 import argparse
-import os
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
+
+from timing import cold_env
 
 CHECK = "import sys; from navlang.cli import main; sys.exit(main(sys.argv[1:]))"
 # The same command line with only the `check` subcommand registered: shows what building every
@@ -61,9 +62,8 @@ def main() -> int:
     sys.setrecursionlimit(1000)
 
     with tempfile.TemporaryDirectory() as tmp:
-        env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
-        env["PYTHONPYCACHEPREFIX"] = str(Path(tmp) / "pycache")
-        env["NAVLANG_CACHE_DIR"] = str(Path(tmp) / "cache")  # landmark names, warmed up
+        # landmark names, warmed up
+        env = cold_env(Path(tmp) / "pycache", NAVLANG_CACHE_DIR=str(Path(tmp) / "cache"))
         small = Path(tmp) / "p100.nav"
         small.write_text(program(100), encoding="utf-8")
         commands = {

@@ -46,6 +46,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from bench_compile import many_programs
+from timing import cold_env
 from worlds import random_walk_world, write_world
 
 from navlang.cachedir import CacheFolder
@@ -94,14 +95,9 @@ def _env() -> dict[str, str]:
     # (in the run's temporary folder) as every installed or once-imported navlang has it:
     # PYTHONDONTWRITEBYTECODE in this machine's environment would otherwise make each process
     # compile navlang from source (~0.3 s, lark's tables alone 0.1 s), a start-up no user pays.
-    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
-    return {
-        **env,
-        "PYTHONPYCACHEPREFIX": _PYCACHE[0],
-        "NAVLANG_CACHE_DIR": "",
-        "PYTHONHASHSEED": "0",
-        "PYTEST_DISABLE_PLUGIN_AUTOLOAD": "1",
-    }
+    return cold_env(
+        _PYCACHE[0], NAVLANG_CACHE_DIR="", PYTHONHASHSEED="0", PYTEST_DISABLE_PLUGIN_AUTOLOAD="1"
+    )
 
 
 def make_empty(root: Path, worlds: int, programs: int) -> Path:

@@ -50,7 +50,7 @@ import bench_compile
 import bench_load
 import bench_roadmap
 import nx_reference
-from timing import median_time
+from timing import cold_env, median_time
 from worlds import BenchWorld, random_walk_world, spread_nodes, write_world
 
 from navlang.compile.execute import execute
@@ -324,9 +324,8 @@ def time_process(argv: list[str], env: dict[str, str], cwd: Path) -> tuple[float
 
 
 def stage_processes(report: Report, folder: Path, runs: int, warm: bool = True) -> None:
-    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
-    env["PYTHONPYCACHEPREFIX"] = str(folder / "pycache")  # as bench_check: warm bytecode
-    env["NAVLANG_CACHE_DIR"] = str(folder / "cache")  # and warm landmark names
+    # as bench_check: warm bytecode and warm landmark names
+    env = cold_env(folder / "pycache", NAVLANG_CACHE_DIR=str(folder / "cache"))
     work = folder / "office"
     shutil.copytree(OFFICE, work)
     small = folder / "p100.nav"
