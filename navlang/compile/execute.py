@@ -615,6 +615,8 @@ class _Run:
                 self.append(node, route_along(self.roadmap, tree, here, known[j]), names[j])
                 moved = True
             here, tree = known[j], trees[j]
+        if not moved:  # every landmark was where the robot stands: the edits wait for a move
+            state.pending = pending
 
     def visit_order(
         self,

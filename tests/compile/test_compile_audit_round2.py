@@ -95,6 +95,13 @@ def test_a_visit_from_one_of_its_landmarks_goes_there_first_and_says_so(
     assert path["duration"] == 14.0
 
 
+def test_a_visit_that_never_moves_leaves_the_edits_for_the_next_move(
+    grid: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    detour = _nodes("start at w2\navoid mid\ngo to e2\n", capsys)
+    assert _nodes("start at w2\navoid mid\nvisit w2\ngo to e2\n", capsys) == detour
+
+
 def test_a_pending_avoid_on_every_first_leg_says_so(
     grid: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
