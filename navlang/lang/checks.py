@@ -22,6 +22,7 @@ from navlang.lang.ast import (
     walk,
 )
 from navlang.lang.motion import MAX_VISIT, Kind
+from navlang.names import normal_name
 from navlang.source import Span
 from navlang.textlimits import quoted
 
@@ -156,17 +157,18 @@ def _visits(program: Program) -> Iterator[Diagnostic]:
             continue
         seen: dict[str, Span] = {}
         for name in statement.landmarks:
-            if name.text in seen:
+            key = normal_name(name.text)  # `café` with a combining accent is `café`
+            if key in seen:
                 yield error(
                     "E123",
                     f"`visit` lists `{name.text}` twice",
                     name.span,
                     "listed again here",
-                    secondary=[Label(seen[name.text], "first listed here")],
+                    secondary=[Label(seen[key], "first listed here")],
                     help="list each landmark once: `visit` goes to every one of them",
                 )
             else:
-                seen[name.text] = name.span
+                seen[key] = name.span
         if len(statement.landmarks) > MAX_VISIT:
             extra = statement.landmarks[MAX_VISIT]
             yield error(

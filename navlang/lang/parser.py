@@ -14,6 +14,7 @@ knows every comment's span also when the program does not parse.
 from __future__ import annotations
 
 import gc
+import re
 import unicodedata
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -71,6 +72,7 @@ _SYNC = _SEPARATORS | {"CLOSE", "$END"}
 # The first word of each statement (`_STATEMENT_STARTS`) as a terminal.
 _STATEMENT_TERMINALS = frozenset(start.split()[0].upper() for start in _STATEMENT_STARTS)
 _WORD_BREAKS = frozenset(' \t\r\n\f\v;,<>#"')
+_GAPS = re.compile(r'"[^"\n]*"?|[ \t\f\r\v]+')
 
 
 @dataclass(frozen=True)
@@ -539,7 +541,8 @@ class _Recovery:
         text = self.source.text[start:end]
         if "\n" in text or len(text) > 40:
             return str(last)
-        return text
+        # Tabs and runs of spaces between the words as one space (quoted names as written).
+        return _GAPS.sub(lambda m: m.group() if m.group()[0] == '"' else " ", text)
 
     def _end(
         self,
@@ -654,9 +657,47 @@ def _statement_help(token: Token) -> str:
     typed = [s for s in _STATEMENT_STARTS if s.split()[0] == str(token).lower()]
     if token.type == "NAME" and typed:
         return f"keywords are lower case: `{typed[0]}`"
-    close = suggestion_help(str(token), _STATEMENT_STARTS) if token.type == "NAME" else None
+    close = None
+    if token.type == "NAME":
+        swapped = [s for s in _STATEMENT_STARTS if _swapped(str(token), s.split()[0])]
+        close = f"did you mean `{swapped[0]}`?" if swapped else None
+        close = close or suggestion_help(str(token), _STATEMENT_STARTS)
     listed = ", ".join(f"`{s}`" for s in _STATEMENT_STARTS[:-1])
     return close or f"a statement begins with {listed} or `{_STATEMENT_STARTS[-1]}`"
+
+
+def _swapped(word: str, keyword: str) -> bool:
+    """`word` is `keyword` with two neighbouring letters swapped (`ot` for `to`), a typo
+    the similarity ratio misses in short words."""
+    if len(word) != len(keyword) or word == keyword:
+        return False
+    diff = [i for i, (a, b) in enumerate(zip(word, keyword, strict=True)) if a != b]
+    return (
+        len(diff) == 2
+        and diff[1] == diff[0] + 1
+        and word[diff[0]] == keyword[diff[1]]
+        and word[diff[1]] == keyword[diff[0]]
+    )
+
+
+# Statements whose first two words are a command (`go to`), not a word and a name.
+_TWO_WORDS = frozenset({"START", "GO", "STOP", "LEFT", "RIGHT"})
+_EXPONENT = re.compile(r"-?[0-9]+(\.[0-9]+)?[eE][+-]?[0-9]+")
+
+
+def _exponent_help(word: str) -> str | None:
+    """Help for a number written with an exponent (`1e3`), which the lexer reads as the number
+    `1` and the word `e3`."""
+    if not _EXPONENT.fullmatch(word):
+        return None
+    from decimal import Decimal  # only for this help: keep it off `navlang check`'s start-up
+
+    help = "write the number without an exponent"
+    mantissa, _, exponent = word.lower().partition("e")
+    if abs(int(exponent)) > 20:
+        return help
+    plain = format(Decimal(mantissa).scaleb(int(exponent)).normalize(), "f")
+    return f"{help}: `{plain}`"
 
 
 def _two_words_help(previous: Token, token: Token, text: str) -> str:
@@ -669,8 +710,9 @@ def _two_words_help(previous: Token, token: Token, text: str) -> str:
         )
     if token.type in _STATEMENT_TERMINALS:
         return f"end the statement before `{token}` with `;` or a line break"
-    if not gap:  # `"a"b`
-        return f'write the name inside one pair of quotes: `"{_name_text(previous)}{token}"`'
+    if not gap:  # `"a"b`, or `a"` (a stray closing quote opens a name that is empty)
+        joined = _name_text(previous) + _name_text(token)
+        return f'write the name inside one pair of quotes: `"{joined}"`'
     return f'quote a name that contains spaces: `"{_name_text(previous)} {_name_text(token)}"`'
 
 
@@ -679,6 +721,26 @@ def _help(expected: set[str], token: Token, partial: list[Token], text: str) -> 
     keyword = str(token).upper()
     if token.type == "NAME" and keyword in expected and keyword in _KEYWORD_TERMINALS:
         return f"keywords are lower case: `{str(token).lower()}`"
+    if previous.type == "NUMBER" and token.type == "NAME" and previous.end_pos == token.start_pos:
+        exponent = _exponent_help(_word_around(text, previous.start_pos or 0))
+        if exponent:
+            return exponent
+    keywords = [k for k in KEYWORDS if k.upper() in expected]
+    if token.type == "NAME" and "NAME" not in expected and keywords:
+        # `go too`, `go ot`, `avoid sign withn 2`: a keyword the statement takes here, misspelt.
+        swapped = [k for k in keywords if _swapped(str(token), k)]
+        close = suggestion_help(str(token), keywords) or (
+            f"did you mean `{swapped[0]}`?" if swapped else None
+        )
+        if close:
+            return close
+    if token.type == "_COMMA" and partial[0].type != "VISIT":
+        words = " ".join(str(t) for t in partial[: 2 if partial[0].type in _TWO_WORDS else 1])
+        what = "action" if partial[0].type == "DO" else "landmark"
+        help = f"`{words}` takes one {what}: write one `{words}` statement for each"
+        if partial[0].type == "GO":
+            help += ", or `visit` them all in the shortest order (`visit a, b, c`)"
+        return help
     if "NAME" in expected and token.type == "NUMBER":
         # The whole word: `3rd` is lexed as the number 3 and then a name.
         word = _word_around(text, token.start_pos or 0)

@@ -45,11 +45,12 @@ class Checker:
 
     def publish(self, analysis: Analysis) -> None:
         context = self.context
-        # Text that is no program at all (a NUL byte) has no parsed source: its own text then.
-        source = analysis.source or context.source(context.uri(analysis.path))
+        # Positions are the client's, in the text the analysis read (it is current: a newer
+        # version would be waiting to be checked).
+        source = context.source(context.uri(analysis.path))
         texts = context.texts()
         found = (
-            [to_lsp(d, source, texts, context.encoding) for d in analysis.diagnostics]
+            [to_lsp(d, source, texts, context.encoding, context.uri) for d in analysis.diagnostics]
             if source
             else []
         )

@@ -13,22 +13,44 @@ from navlang.lsp.positions import from_position, position
 from navlang.names import normal_name
 from navlang.workspace.facts import LandmarkFacts, landmark_facts
 
-# Characters that end a word being typed; a `"` may open the name.
-_BREAKS = frozenset(" \t;<>#")
+# Characters that end a word being typed (white space, separators, `,` between the names of a
+# `visit`); a `"` may open the name.
+_BREAKS = frozenset(" \t\r\f\v;,<>#")
 SNIPPETS = (
     ("loop N < … >", "loop ${1:2} <\n\t$0\n>"),
     ("avoid NAME within R m < … >", "avoid ${1:landmark} within ${2:1} m <\n\t$0\n>"),
 )
 
 
-def _word_start(line: str, column: int) -> int:
-    """1-based column where the word ending at `column` starts."""
-    start = column
+def _open_quote(line: str, column: int) -> int | None:
+    """1-based column of the `"` that opens the quoted name `column` is in, or None. A quoted
+    name ends on its line, so the line alone says (the cursor is in no comment)."""
+    opened = None
+    for index, character in enumerate(line[: column - 1]):
+        if character == '"':
+            opened = index + 1 if opened is None else None
+    return opened
+
+
+def _replaced(line: str, column: int) -> tuple[int, int]:
+    """1-based columns [start, end) of the name being typed at `column`: inside a quoted name,
+    from its opening quote to its closing one (included) or, unclosed, to the end of the word
+    under the cursor (spaces are part of a quoted name); else the word under the cursor."""
+    opened = _open_quote(line, column)
+    if opened is not None:
+        closing = line.find('"', column - 1)
+        if closing != -1:
+            return opened, closing + 2
+        end = column
+        while end <= len(line) and line[end - 1] not in _BREAKS:
+            end += 1
+        return opened, end
+    start = end = column
     while start > 1 and line[start - 2] not in _BREAKS and line[start - 2] != '"':
         start -= 1
-    if start > 1 and line[start - 2] == '"':
-        start -= 1
-    return start
+    while end <= len(line) and line[end - 1] not in _BREAKS and line[end - 1] != '"':
+        end += 1
+    return start, end
 
 
 def _detail(facts: LandmarkFacts | None) -> str | None:
@@ -63,17 +85,13 @@ def complete(context: Context, params: types.CompletionParams) -> types.Completi
         return types.CompletionList(is_incomplete=False, items=[])
     encoding = context.encoding
     line, column = from_position(source, params.position, encoding)
+    # The line as the front end reads it, in which `column` counts (no byte order mark).
     text = source.line_text(line)
+    text = text.removeprefix("\ufeff") if line == 1 else text
     # `" "` triggers completion, so every word typed in a comment would ask for names.
     if context.engine.comment_at(path, line, column) is not None:
         return types.CompletionList(is_incomplete=False, items=[])
-    start = _word_start(text, column)
-    # Up to the end of the word under the cursor, and a closing quote after it.
-    end = column
-    while end <= len(text) and text[end - 1] not in _BREAKS and text[end - 1] != '"':
-        end += 1
-    if end <= len(text) and text[end - 1] == '"' and text[start - 1 : start] == '"':
-        end += 1
+    start, end = _replaced(text, column)
     replace = types.Range(
         position(source, line, start, encoding), position(source, line, end, encoding)
     )

@@ -18,6 +18,10 @@ class Context:
     def __init__(self, server: LanguageServer, engine: Workspace) -> None:
         self.server = server
         self.engine = engine
+        # The URI the client opened each document as, by the file it is: through a symlinked
+        # folder (macOS's `/tmp` is `/private/tmp`) it names a file the engine knows by its
+        # real path, and only its own URI reaches the document it shows.
+        self._uris: dict[Path, str] = {}
 
     def log_error(self, doing: str, exc: BaseException) -> None:
         """An internal error, told to the client's log; the server goes on."""
@@ -44,16 +48,34 @@ class Context:
         found = to_fs_path(uri)
         return Path(found).resolve() if found else None
 
-    @staticmethod
-    def uri(path: Path | str) -> str:
-        return from_fs_path(str(path)) or str(path)
+    def uri(self, path: Path | str) -> str:
+        """The URI the client knows a file by: the one it opened the document as, else the
+        file's own."""
+        found = self._uris.get(Path(path))
+        if found is None and self._uris:
+            found = self._uris.get(Path(path).resolve())
+        return found or from_fs_path(str(path)) or str(path)
+
+    def opened(self, uri: str) -> None:
+        """The client opened (or changed) the document `uri`."""
+        path = self.path(uri)
+        if path is not None:
+            self._uris[path] = uri
+
+    def closed(self, uri: str) -> None:
+        path = self.path(uri)
+        if path is not None and self._uris.get(path) == uri:
+            del self._uris[path]
 
     def analysis(self, uri: str) -> Analysis | None:
         path = self.path(uri)
         return self.engine.analyse(path) if path is not None else None
 
     def source(self, uri: str) -> SourceFile | None:
-        """The open document's text as the project's `SourceFile` (named by its path)."""
+        """The open document's text as the client has it (a byte order mark included), as the
+        project's `SourceFile` named by its path: the text LSP positions are in
+        (`navlang.lsp.positions` converts them to the spans of the analysis, which reads the
+        text without its BOM)."""
         path = self.path(uri)
         document = self.engine.document(path) if path is not None else None
         return SourceFile(str(document.path), document.text) if document else None
@@ -67,7 +89,8 @@ class Context:
         return (document.source, document.version) if document is not None else None
 
     def texts(self) -> Texts:
-        """Open documents as the editor has them, other files from disk."""
+        """Open documents as the editor has them, other files from disk as navlang reads them
+        (without a byte order mark, as editors show them)."""
         on_disk = file_texts()
         documents = {str(d.path): d.text for d in self.engine.documents()}
 

@@ -44,33 +44,46 @@ def code_href(code: str) -> str | None:
 
 
 def file_texts() -> Texts:
-    """Reads each file diagnostics point into once (the landmark file, `world.toml`)."""
+    """Reads each file diagnostics point into once (the landmark file, `world.toml`), as
+    navlang's readers read it: without a byte order mark, so the positions are those of an
+    editor that opens it (editors take the BOM off too)."""
 
     @functools.cache
     def read(name: str) -> SourceFile | None:
         try:
             # Only a regular file under the snippet limit: a FIFO named there must not hang.
-            return SourceFile(name, read_regular(Path(name), SNIPPET_LIMIT).decode("utf-8"))
+            data = read_regular(Path(name), SNIPPET_LIMIT)
+            return SourceFile(name, data.decode("utf-8").removeprefix("\ufeff"))
         except (OSError, UnicodeDecodeError, ValueError):
             return None
 
     return read
 
 
-def _location(span: Span, texts: Texts, encoding: str) -> types.Location | None:
+def _location(
+    span: Span, texts: Texts, encoding: str, uri: Callable[[str], str]
+) -> types.Location | None:
     """Where a span is, in the text of its file (the open document's own, for its spans)."""
     source = texts(span.file)
-    uri = from_fs_path(str(Path(span.file)))
-    if source is None or uri is None:
+    if source is None:
         return None
-    return types.Location(uri, span_range(source, span, encoding))
+    return types.Location(uri(span.file), span_range(source, span, encoding))
+
+
+def _file_uri(name: str) -> str:
+    return from_fs_path(str(Path(name))) or name
 
 
 def to_lsp(
-    diagnostic: Diagnostic, program: SourceFile, texts: Texts, encoding: str
+    diagnostic: Diagnostic,
+    program: SourceFile,
+    texts: Texts,
+    encoding: str,
+    uri: Callable[[str], str] = _file_uri,
 ) -> types.Diagnostic:
-    """One diagnostic of the document `program`. A problem in another file (a broken landmark
-    file) sits on the document's first line and links to where it is."""
+    """One diagnostic of the document `program` (its text as the client has it). A problem in
+    another file (a broken landmark file) sits on the document's first line and links to
+    where it is. `uri` names a file as the client knows it."""
     primary = diagnostic.primary
     related: list[types.DiagnosticRelatedInformation] = []
     lines = [diagnostic.message]
@@ -82,13 +95,13 @@ def to_lsp(
         where = types.Range(types.Position(0, 0), types.Position(0, 0))
         if primary is not None:
             lines[0] += f" (in {primary.span.file}:{primary.span.at()})"
-            there = _location(primary.span, texts, encoding)
+            there = _location(primary.span, texts, encoding, uri)
             if there is not None:
                 related.append(types.DiagnosticRelatedInformation(there, primary.message or "here"))
         elif diagnostic.file is not None and diagnostic.file != program.name:
             lines[0] += f" (in {diagnostic.file})"
     for label in diagnostic.secondary:
-        there = _location(label.span, texts, encoding)
+        there = _location(label.span, texts, encoding, uri)
         if there is not None:
             related.append(types.DiagnosticRelatedInformation(there, label.message or "see here"))
     lines += [f"note: {note}" for note in diagnostic.notes]

@@ -4,29 +4,23 @@ stay put; a range request gets the edits inside its lines) and quick fixes."""
 from __future__ import annotations
 
 import difflib
-import re
 
 from lsprotocol import types
 
 from navlang.lang.formatter import format_program
 from navlang.lsp.context import Context
-from navlang.lsp.positions import from_position, span_range
+from navlang.lsp.positions import from_position, line_start, lsp_lines, span_range, units
 from navlang.source import SourceFile
 from navlang.workspace.fixes import fixes
 
-# A line as LSP counts lines: only CR LF, CR and LF end one. `str.splitlines` also breaks at
-# U+2028, U+0085 and others, which may sit in a comment or a quoted name.
-_LINE = re.compile(r"[^\r\n]*(?:\r\n|\r|\n)|[^\r\n]+\Z")
 
-
-def _lines(text: str) -> list[str]:
-    return _LINE.findall(text)
-
-
-def _line_edits(source: SourceFile, formatted: str) -> list[tuple[int, int, str]]:
-    """(first line, end line exclusive, 0-based, new text) for each changed line, or for each
-    changed run of lines whose count the formatter changes (a line split in two)."""
-    old, new = _lines(source.text), _lines(formatted)
+def _line_edits(document: SourceFile, formatted: str) -> list[tuple[int, int, str]]:
+    """(first line, end line exclusive, 0-based, new text) for each changed line of the
+    client's `document`, or for each changed run of lines whose count the formatter changes (a
+    line split in two). A byte order mark is no part of the first line's text."""
+    old, new = lsp_lines(document.text), lsp_lines(formatted)
+    if old:
+        old[0] = old[0].removeprefix("\ufeff")
     matcher = difflib.SequenceMatcher(None, old, new, autojunk=False)
     edits: list[tuple[int, int, str]] = []
     for tag, i1, i2, j1, j2 in matcher.get_opcodes():
@@ -45,13 +39,13 @@ def _line_edits(source: SourceFile, formatted: str) -> list[tuple[int, int, str]
     return edits
 
 
-def _edit(source: SourceFile, first: int, end: int, text: str) -> types.TextEdit:
-    lines = _lines(source.text)
-    if end < len(lines) or (lines and lines[-1].endswith("\n")):
-        stop = types.Position(end, 0)
-    else:  # the last line has no newline: end at its end
-        stop = types.Position(len(lines) - 1, len(lines[-1].encode("utf-16-le")) // 2)
-    return types.TextEdit(types.Range(types.Position(first, 0), stop), text)
+def _edit(document: SourceFile, first: int, end: int, text: str, encoding: str) -> types.TextEdit:
+    lines = lsp_lines(document.text)
+    if end < len(lines) or not lines or lines[-1].endswith(("\n", "\r")):
+        stop = line_start(document, end, encoding)  # an insertion at line 0 goes after a BOM
+    else:  # the last line has no line end: end at its end
+        stop = types.Position(len(lines) - 1, units(lines[-1], encoding))
+    return types.TextEdit(types.Range(line_start(document, first, encoding), stop), text)
 
 
 def format_document(
@@ -62,16 +56,16 @@ def format_document(
     run that reaches outside them is left out, not applied in part."""
     only = params.range if isinstance(params, types.DocumentRangeFormattingParams) else None
     analysis = context.analysis(params.text_document.uri)
-    if analysis is None or analysis.program is None or analysis.source is None:
+    document = context.source(params.text_document.uri)
+    if analysis is None or analysis.program is None or analysis.source is None or not document:
         return None
-    source = analysis.source
-    edits = _line_edits(source, format_program(analysis.program, source))
+    edits = _line_edits(document, format_program(analysis.program, analysis.source))
     if only is not None:
         first, last = only.start.line, only.end.line
         if only.end.character == 0 and last > first:
             last -= 1  # a selection of whole lines ends at the start of the next one
         edits = [e for e in edits if first <= e[0] and max(e[1], e[0] + 1) - 1 <= last]
-    return [_edit(source, *e) for e in edits]
+    return [_edit(document, *e, context.encoding) for e in edits]
 
 
 def code_actions(context: Context, params: types.CodeActionParams) -> list[types.CodeAction]:
@@ -79,9 +73,9 @@ def code_actions(context: Context, params: types.CodeActionParams) -> list[types
     matched to the analysis's own by code and start."""
     uri = params.text_document.uri
     analysis = context.analysis(uri)
-    if analysis is None or analysis.source is None:
+    source = context.source(uri)
+    if analysis is None or analysis.source is None or source is None:
         return []
-    source = analysis.source
     actions: list[types.CodeAction] = []
     for diagnostic in params.context.diagnostics:
         if diagnostic.source != "navlang":

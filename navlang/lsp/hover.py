@@ -69,9 +69,9 @@ def _statement(analysis: Analysis, line: int, column: int) -> str | None:
 
 def hover(context: Context, params: types.HoverParams) -> types.Hover | None:
     analysis = context.analysis(params.text_document.uri)
-    if analysis is None or analysis.source is None or analysis.program is None:
+    source = context.source(params.text_document.uri)
+    if analysis is None or analysis.source is None or analysis.program is None or source is None:
         return None
-    source = analysis.source
     line, column = from_position(source, params.position, context.encoding)
     name = name_at(analysis.program, line, column)
     if name is not None:

@@ -23,9 +23,10 @@ REQUEST_FAILED = -32803
 
 def _name(context: Context, uri: str, where: types.Position) -> tuple[Name, WorldState] | None:
     analysis = context.analysis(uri)
-    if analysis is None or analysis.program is None or analysis.source is None:
+    source = context.source(uri)
+    if analysis is None or analysis.program is None or analysis.source is None or source is None:
         return None
-    line, column = from_position(analysis.source, where, context.encoding)
+    line, column = from_position(source, where, context.encoding)
     name = name_at(analysis.program, line, column)
     if name is None or analysis.world is None:
         return None

@@ -9,8 +9,7 @@ from lsprotocol import types
 from navlang.compile.explain import Row, rows
 from navlang.lang.ast import AvoidBlock, Command, Loop, Statement, head_text, walk
 from navlang.lsp.context import Context
-from navlang.lsp.positions import position, span_range
-from navlang.source import SourceFile
+from navlang.lsp.positions import position, same_lines, span_range
 
 
 def _kind(statement: Statement) -> types.SymbolKind:
@@ -25,9 +24,9 @@ def _kind(statement: Statement) -> types.SymbolKind:
 
 def symbols(context: Context, params: types.DocumentSymbolParams) -> list[types.DocumentSymbol]:
     analysis = context.analysis(params.text_document.uri)
-    if analysis is None or analysis.program is None or analysis.source is None:
+    source, encoding = context.source(params.text_document.uri), context.encoding
+    if analysis is None or analysis.program is None or source is None:
         return []
-    source, encoding = analysis.source, context.encoding
     top: list[types.DocumentSymbol] = []
     # `walk` gives each statement with its depth in source order: the last symbol opened at
     # depth d - 1 is the parent of one at depth d.
@@ -59,22 +58,27 @@ def _label(found: list[Row]) -> str:
 
 def inlay_hints(context: Context, params: types.InlayHintParams) -> list[types.InlayHint]:
     analysis = context.analysis(params.text_document.uri)
-    if analysis is None or analysis.compiled is None or analysis.source is None:
+    source = context.source(params.text_document.uri)
+    if analysis is None or analysis.compiled is None or source is None:
         return []
-    source: SourceFile = analysis.source
     by_start: dict[tuple[int, int], list[Row]] = {}
     for row in rows(analysis.compiled):
         by_start.setdefault((row.line, row.column), []).append(row)
     hints = []
-    first, last = params.range.start.line + 1, params.range.end.line + 1
+    first, last = params.range.start.line, params.range.end.line
+    # The client's line of a statement's end is navlang's, unless a bare CR comes before it.
+    shifted = not same_lines(source)
     for statement, _ in walk(analysis.program.statements if analysis.program else ()):
         found = by_start.get((statement.span.line, statement.span.column))
-        if not found or not first <= statement.span.end_line <= last:
-            continue
         end = statement.span
+        if not found or (not shifted and not first <= end.end_line - 1 <= last):
+            continue
+        where = position(source, end.end_line, end.end_column, context.encoding)
+        if not first <= where.line <= last:
+            continue
         hints.append(
             types.InlayHint(
-                position=position(source, end.end_line, end.end_column, context.encoding),
+                position=where,
                 label=_label(found),
                 kind=types.InlayHintKind.Type,
                 padding_left=True,

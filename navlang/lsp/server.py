@@ -9,7 +9,7 @@ from __future__ import annotations
 import functools
 import os
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Generator, Sequence
 from concurrent.futures import Future
 from functools import partial
 from pathlib import Path
@@ -20,10 +20,15 @@ from pygls.capabilities import get_capability
 from pygls.exceptions import JsonRpcException
 from pygls.lsp.server import LanguageServer
 from pygls.protocol import LanguageServerProtocol
+from pygls.protocol.language_server import lsp_method
+from pygls.workspace import TextDocument
+from pygls.workspace import Workspace as PyglsWorkspace
 
+from navlang import __version__
 from navlang.lsp import completion, edits, hover, navigation, outline
 from navlang.lsp.checker import Checker
 from navlang.lsp.context import Context
+from navlang.lsp.positions import lsp_lines
 from navlang.workspace.engine import BUDGET, Workspace
 
 PROGRAM_SUFFIX = ".nav"
@@ -70,7 +75,7 @@ def build(
 ) -> LanguageServer:
     server = LanguageServer(
         "navlang",
-        "0.1.0",
+        __version__,
         text_document_sync_kind=types.TextDocumentSyncKind.Incremental,
         protocol_cls=_Protocol,
     )
@@ -120,6 +125,7 @@ def build(
     @server.feature(types.TEXT_DOCUMENT_DID_OPEN)
     @guarded(context, "opening a document")
     def did_open(params: types.DidOpenTextDocumentParams) -> None:
+        context.opened(params.text_document.uri)
         sync(params.text_document.uri)
 
     @server.feature(types.TEXT_DOCUMENT_DID_CHANGE)
@@ -134,6 +140,7 @@ def build(
         if path is not None:
             engine.close(path)
             checker.clear(path)
+        context.closed(params.text_document.uri)
 
     @server.feature(types.TEXT_DOCUMENT_DID_SAVE)
     @guarded(context, "taking a save")
@@ -187,16 +194,61 @@ def build(
 
 
 class _Protocol(LanguageServerProtocol):
-    """pygls 2.1.1 keeps the future of every notification its built-in handlers run (`didOpen`,
+    """pygls 2.1.1 with two repairs.
+
+    It keeps the future of every notification its built-in handlers run (`didOpen`,
     `didChange`, ...) in `_request_futures` under a fresh id that no response ever pops: about
-    1.3 kB a keystroke, without end. A notification's future is done when this is called; its
-    entry goes with it (the others are the few requests in flight, so the scan is short)."""
+    1.3 kB a keystroke, without end. A notification's future is done when
+    `_check_handler_result` is called; its entry goes with it (the others are the few requests
+    in flight, so the scan is short).
+
+    Its documents split their text into lines with `str.splitlines`, which also ends a line at
+    U+2028, U+2029, U+0085, form feed, vertical tab and U+001C-U+001E; LSP ends lines only at
+    CR LF, CR and LF. An incremental change below such a character (a form feed between
+    statements, a U+2028 in a comment) was applied a line too high, and the server's text was
+    no longer the editor's. The workspace made at `initialize` makes `_Document`s instead."""
 
     def _check_handler_result(self, future: Future[Any]) -> None:
         for key, pending in list(self._request_futures.items()):
             if pending is future:
                 self._request_futures.pop(key, None)
         super()._check_handler_result(future)
+
+    @lsp_method(types.INITIALIZE)
+    def lsp_initialize(
+        self, params: types.InitializeParams
+    ) -> Generator[Any, Any, types.InitializeResult]:
+        answer = yield from super().lsp_initialize(params)
+        self.workspace.__class__ = _Workspace  # made by pygls, which has no hook for its class
+        return answer
+
+
+class _Document(TextDocument):
+    """A pygls document whose lines are LSP's (`navlang.lsp.positions.lsp_lines`)."""
+
+    @property
+    def lines(self) -> Sequence[str]:
+        return tuple(lsp_lines(self.source))
+
+
+class _Workspace(PyglsWorkspace):
+    """pygls's workspace, holding `_Document`s."""
+
+    def _create_text_document(
+        self,
+        doc_uri: str,
+        source: str | None = None,
+        version: int | None = None,
+        language_id: str | None = None,
+    ) -> TextDocument:
+        return _Document(
+            doc_uri,
+            source=source,
+            version=version,
+            language_id=language_id,
+            sync_kind=self._sync_kind,
+            position_codec=self.position_codec,
+        )
 
 
 def _landmark_sync() -> list[types.Registration]:

@@ -60,11 +60,19 @@ def _go_first(analysis: Analysis, at: Span, diagnostic: Diagnostic) -> list[Fix]
     if not isinstance(statement, Command):
         return []
     name = quote(statement.landmark.text)
-    text = source.line_text(statement.span.line)
+    line = statement.span.line
+    text = source.line_text(line)
     indent = text[: len(text) - len(text.lstrip())]
-    start = source.line_starts[statement.span.line - 1]
+    start = source.line_starts[line - 1]
+    # The line end the file uses there (a CRLF file stays CRLF).
+    end = source.line_starts[line] if line < source.line_count else len(source.text)
+    newline = "\r\n" if source.text[start:end].endswith("\r\n") else "\n"
     return [
-        Fix(f"add `go to {name}` before it", source.span(start, start), f"{indent}go to {name}\n")
+        Fix(
+            f"add `go to {name}` before it",
+            source.span(start, start),
+            f"{indent}go to {name}{newline}",
+        )
     ]
 
 

@@ -53,12 +53,13 @@ def segments_of(compiled: CompiledPath | None, statement: Statement) -> list[Seg
 
 
 def occurrences(programs: list[tuple[Path, str]], name: str) -> list[Occurrence]:
-    """Every use of `name` (compared after NFC normalisation) in the given programs, in order.
-    A program with syntax errors has no tree: its uses are found by its tokens."""
+    """Every use of `name` (compared after NFC normalisation) in the given programs, in order,
+    in the programs' positions (the text read as the front end reads it: without a byte order
+    mark). A program with syntax errors has no tree: its uses are found by its tokens."""
     wanted = normal_name(name)
     found: list[Occurrence] = []
     for path, text in programs:
-        source = SourceFile(str(path), text)
+        source = SourceFile(str(path), text.removeprefix("\ufeff"))
         program = parse(source).program
         used = names(program.statements) if program is not None else landmark_uses(source)
         found += [Occurrence(path, n.span) for n in used if normal_name(n.text) == wanted]

@@ -270,3 +270,64 @@ def test_a_block_opened_on_the_next_line_gets_the_rule() -> None:
     found = front_end(SourceFile("p.nav", text)).diagnostics
     assert found[0].code == "E001" and found[0].help is not None
     assert found[0].help.startswith("a block's `<` goes on the line of its `loop N` or `avoid L`")
+
+
+@pytest.mark.parametrize(
+    ("text", "help_text"),
+    [
+        ("go too exit\n", "did you mean `to`?"),
+        ("go ot exit\n", "did you mean `to`?"),  # two letters swapped
+        ("og to exit\n", "did you mean `go to`?"),
+        ("start ta exit\n", "did you mean `at`?"),
+        ("start att exit\n", "did you mean `at`?"),
+        ("avoid sign withn 2 < go to exit >\n", "did you mean `within`?"),
+        ("avoid sign with 2 m\ngo to exit\n", "did you mean `within`?"),
+        ("wait 5 mins\n", "did you mean `min`?"),
+        ("wait 5 secs\n", "a duration needs its unit: `5 s` or `5 min`"),
+        # A word that is no keyword's misspelling is still a second word of a name.
+        ("avoid loading bay\ngo to exit\n", 'quote a name that contains spaces: `"loading bay"`'),
+    ],
+)
+def test_a_misspelt_keyword_gets_the_keyword(text: str, help_text: str) -> None:
+    found = front_end(SourceFile("p.nav", f"start at door\n{text}")).diagnostics
+    assert found and found[0].code == "E001"
+    assert found[0].help == help_text
+
+
+@pytest.mark.parametrize(
+    ("text", "help_text"),
+    [
+        # A stray closing quote: the name in one pair of quotes, not `"exit""`.
+        ('go to exit"\n', 'write the name inside one pair of quotes: `"exit"`'),
+        ('go to "loading"bay"\n', 'write the name inside one pair of quotes: `"loadingbay"`'),
+        # A number with an exponent is read as a number and a word.
+        ("loop 1e3 < go to exit >\n", "write the number without an exponent: `1000`"),
+        ("wait 2.5e-1 s\n", "write the number without an exponent: `0.25`"),
+        ("avoid sign within 1E2 m\ngo to exit\n", "write the number without an exponent: `100`"),
+        ("wait 1e400 s\n", "write the number without an exponent"),
+        ("go to exit, door\n", "`go to` takes one landmark"),
+    ],
+)
+def test_the_help_says_what_was_meant(text: str, help_text: str) -> None:
+    found = front_end(SourceFile("p.nav", f"start at door\n{text}")).diagnostics
+    assert found and found[0].code == "E001"
+    assert found[0].help is not None and found[0].help.startswith(help_text), found[0].help
+
+
+@pytest.mark.parametrize(
+    ("text", "quoted"),
+    [
+        ("go\t\tto \t exit door\n", "go to exit"),
+        ('go  to\t"loading  bay" door\n', 'go to "loading  bay"'),  # a name as written
+    ],
+)
+def test_the_statement_quoted_in_a_message_has_its_spaces_as_one(text: str, quoted: str) -> None:
+    [found] = front_end(SourceFile("p.nav", f"start at door\n{text}")).diagnostics
+    assert found.message == f"expected `;` or a new line after `{quoted}`, found `door`"
+
+
+def test_visit_lists_a_name_once_after_nfc_normalisation() -> None:
+    text = 'start at door\nvisit "caf\u00e9", exit, "cafe\u0301"\n'
+    found = front_end(SourceFile("p.nav", text)).diagnostics
+    assert [d.code for d in found] == ["E123"]
+    assert found[0].primary is not None and found[0].primary.span.column == 21

@@ -459,3 +459,37 @@ async def test_formatting_counts_lines_as_lsp_does(client: LanguageClient, tmp_p
     assert edits is not None and list(edits) == [
         types.TextEdit(types.Range(types.Position(1, 0), types.Position(2, 0)), "start at dock\n")
     ]
+
+
+@pytest.mark.asyncio
+async def test_a_document_opened_through_a_symlinked_folder(
+    client: LanguageClient, tmp_path: Path
+) -> None:
+    """The client names the document by the path it opened (macOS's `/tmp` is a link to
+    `/private/tmp`): diagnostics and edits must reach that URI, not the file's real path."""
+    real = tmp_path / "real"
+    write_world(real)
+    link = tmp_path / "link"
+    link.symlink_to(real, target_is_directory=True)
+    program = link / "a.nav"
+    open_document(client, program, "start at dock\ngo to gat\n")
+    [unknown] = await diagnostics_for(client, program, 1)
+    assert unknown.code == "E201"
+    where = types.Position(0, len("start at d"))
+    edit = await rename(client, program, where, "quay")
+    assert edit is not None and edit.document_changes is not None
+    [mine] = [
+        c
+        for c in edit.document_changes
+        if isinstance(c, types.TextDocumentEdit) and c.text_document.uri == uri(program)
+    ]
+    assert mine.text_document.version == 1
+    client.text_document_did_close(
+        types.DidCloseTextDocumentParams(types.TextDocumentIdentifier(uri(program)))
+    )
+
+    async def cleared() -> None:
+        while list(client.diagnostics.get(uri(program), [unknown])) != []:
+            await asyncio.sleep(0.01)
+
+    await asyncio.wait_for(cleared(), 30)

@@ -87,6 +87,26 @@ def test_uses_are_found_after_nfc_normalisation(tmp_path: Path) -> None:
     ]
 
 
+def test_uses_in_a_program_that_starts_with_a_byte_order_mark(tmp_path: Path) -> None:
+    """The text is read as the front end reads it: the first statement's name is a use, at
+    the column after the BOM (it used to be a bad character that hid the statement)."""
+    programs = [(tmp_path / "a.nav", "\ufeffstart at dock\ngo to dock\n")]
+    found = occurrences(programs, "dock")
+    assert [(o.span.line, o.span.column) for o in found] == [(1, 10), (2, 7)]
+
+
+def test_the_go_first_fix_keeps_the_files_line_ends(tmp_path: Path) -> None:
+    from navlang.workspace.fixes import fixes
+
+    text = "start at dock\r\ngo to gate\r\n  left at dock\r\nstop at gate\r\n"
+    workspace, program = opened(tmp_path, text, 1)
+    analysis = workspace.analyse(program)
+    assert analysis is not None
+    [turn] = [d for d in analysis.diagnostics if d.code == "E504"]
+    [fix] = fixes(analysis, turn)
+    assert fix.text == "  go to dock\r\n" and (fix.span.line, fix.span.column) == (3, 1)
+
+
 def test_rename_edits_programs_and_every_way_of_writing_the_key(tmp_path: Path) -> None:
     world = write_world(tmp_path, {"dock": 0, "a b": 1, "it's": 2, "gate": 3})
     landmarks = tmp_path / "landmarks.yaml"
