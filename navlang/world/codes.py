@@ -88,6 +88,15 @@ CODES: dict[str, CodeDoc] = {
         '"edges": [[i, j], ...]}`; the file is not valid JSON or does not have this shape.',
         '{"keyposes": [{"id": 0, "R": [[1, 0, 0]], "t": [0, 0, 0]}]}',
     ),
+    "E318": CodeDoc(
+        "pose-graph position too far from the origin",
+        "Every coordinate of a vertex, as the pose graph gives it and after `map_from_world`, "
+        "must lie within 1e12 m of the origin (a million million metres). Beyond that, "
+        "distances and their squares leave float64's range, so the roadmap could not measure "
+        "its edges. A value this large is a unit mistake or a damaged file; the note lists the "
+        "vertices.",
+        "VERTEX_SE2 7 1e200 0.0 0.0",
+    ),
     "W310": CodeDoc(
         "information matrices that are not positive definite",
         "Some g2o edges carry an information matrix that is not positive definite. navlang "
@@ -150,6 +159,15 @@ CODES: dict[str, CodeDoc] = {
         "unknown key in the map YAML",
         "map_server ignores keys it does not know; navlang warns, because it is usually a typo.",
         "ocupied_thresh: 0.65",
+    ),
+    "W321": CodeDoc(
+        "map origin with a yaw",
+        "The map YAML's `origin` has a yaw other than 0. navlang turns the map by it, as "
+        "map_server's OccupancyGrid message says and RViz draws it, but Nav2's costmap and AMCL "
+        "ignore the yaw and use the map unturned, so the obstacles navlang checks the roadmap "
+        "against are not where the robot's planner puts them. Rotate the image instead and "
+        "write a yaw of 0.",
+        "image: map.pgm\nresolution: 0.05\norigin: [-10.0, -5.0, 0.3]",
     ),
     # --- landmark file: E330-E339 ---
     "E330": CodeDoc(

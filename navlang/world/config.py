@@ -22,6 +22,7 @@ from navlang.names import normal_name
 from navlang.source import SourceFile, Span
 from navlang.textlimits import limit_error
 from navlang.world.files import CONFIG_LIMIT, display_name, read_text
+from navlang.world.model import MAX_COORDINATE
 from navlang.world.settings import ActionSpec, RoadmapParams, RobotParams, TurnParams, WorldConfig
 
 POSEGRAPH_FORMATS = ("auto", "g2o", "tum", "kitti", "navlang-json")
@@ -567,6 +568,8 @@ def _matrix4(value: Any) -> str | None:
         return "must be a 4x4 matrix (4 lists of 4 numbers)"
     if not all(_is_number(x) and math.isfinite(x) for row in value for x in row):
         return "must hold finite numbers only"
+    if not all(abs(x) <= MAX_COORDINATE for row in value for x in row):
+        return f"must hold numbers of at most {MAX_COORDINATE:g} in size"
     if [float(x) for x in value[3]] != [0.0, 0.0, 0.0, 1.0]:
         return "must have last row [0, 0, 0, 1]"
     return None

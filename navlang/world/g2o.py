@@ -244,23 +244,25 @@ def _chain(e2: Rows, e3: Rows, ids2: Ints, ids3: Ints) -> tuple[Ints, Floats, Fl
     poses = np.zeros((len(ids), 4, 4))
     seen = np.zeros(len(ids), dtype=bool)
     parts = 0
-    for root in range(len(ids)):
-        if seen[root]:
-            continue
-        parts += 1
-        seen[root] = True
-        poses[root] = np.eye(4)
-        queue = deque([root])
-        while queue:
-            here = queue.popleft()
-            for other, _, k, forward in adjacency[here]:
-                there = row[other]
-                if seen[there]:
-                    continue
-                seen[there] = True
-                step = measured[k] if forward else _inverse(measured[k])
-                poses[there] = poses[here] @ step
-                queue.append(there)
+    # Huge measurements overflow quietly; the loader refuses such positions (E318).
+    with np.errstate(over="ignore", invalid="ignore"):
+        for root in range(len(ids)):
+            if seen[root]:
+                continue
+            parts += 1
+            seen[root] = True
+            poses[root] = np.eye(4)
+            queue = deque([root])
+            while queue:
+                here = queue.popleft()
+                for other, _, k, forward in adjacency[here]:
+                    there = row[other]
+                    if seen[there]:
+                        continue
+                    seen[there] = True
+                    step = measured[k] if forward else _inverse(measured[k])
+                    poses[there] = poses[here] @ step
+                    queue.append(there)
     orientations = quaternions_from_rotations(poses[:, :3, :3])
     return ids.astype(np.int64), poses[:, :3, 3].copy(), orientations, parts
 

@@ -132,10 +132,10 @@ def _written(source: SourceFile, node: Node) -> Span:
     return source.span(start, max(offset(node.end_mark), start + 1))
 
 
-def _keys(tree: Node | None) -> dict[tuple[int, int], Node]:
-    """Every mapping key's node by its 0-based (line, column), the place the round-trip
-    data's `lc.key` gives, which knows only where a key starts."""
-    found: dict[tuple[int, int], Node] = {}
+def _keys(tree: Node | None) -> dict[tuple[int, int], tuple[Node, Node]]:
+    """Every mapping key's node and its value's by the key's 0-based (line, column), the place
+    the round-trip data's `lc.key` gives, which knows only where a key starts."""
+    found: dict[tuple[int, int], tuple[Node, Node]] = {}
     todo = [tree] if tree is not None else []
     seen: set[int] = set()
     while todo:
@@ -145,7 +145,7 @@ def _keys(tree: Node | None) -> dict[tuple[int, int], Node]:
         seen.add(id(node))
         if isinstance(node, MappingNode):
             for key, value in node.value:
-                found[(key.start_mark.line, key.start_mark.column)] = key
+                found[(key.start_mark.line, key.start_mark.column)] = (key, value)
                 todo += [key, value]
         elif isinstance(node, SequenceNode):
             todo += node.value
@@ -214,15 +214,20 @@ def _duplicates(
 
 
 class _Reader:
-    def __init__(self, source: SourceFile, keys: dict[tuple[int, int], Node]) -> None:
+    def __init__(self, source: SourceFile, keys: dict[tuple[int, int], tuple[Node, Node]]) -> None:
         self.source = source
         self.keys = keys
         self.sink = Sink()
 
     def _key_span(self, mapping: Any, key: Any) -> Span:
-        return _written(self.source, self.keys[mapping.lc.key(key)])
+        return _written(self.source, self.keys[mapping.lc.key(key)][0])
 
     def _value_span(self, mapping: Any, key: Any) -> Span:
+        """The value as written when it stands on one line (inside a flow mapping, the rest of
+        the line holds the entry's other keys); else the rest of its first line."""
+        pair = self.keys.get(mapping.lc.key(key))
+        if pair is not None and pair[1].start_mark.line == pair[1].end_mark.line:
+            return _written(self.source, pair[1])
         return self._rest_of_line(*mapping.lc.value(key))
 
     def _item_span(self, items: Any, index: int | None) -> Span | None:

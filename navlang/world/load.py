@@ -22,7 +22,7 @@ from navlang.sizes import approximate_bytes
 from navlang.world.config import load_config
 from navlang.world.files import display_name, file_stamp
 from navlang.world.landmarks import LandmarkEntry, LandmarkFile, read_landmark_file
-from navlang.world.model import Landmark, OccupancyMap, PoseGraph, Rig, World
+from navlang.world.model import MAX_COORDINATE, Landmark, OccupancyMap, PoseGraph, Rig, World
 from navlang.world.plane import frame_problem, map_from_world_line
 from navlang.world.plausible import far_vertices
 from navlang.world.posegraph import framed_orientations
@@ -37,6 +37,8 @@ UP_VECTORS = {
     "-x": (-1.0, 0.0, 0.0),
 }
 RIGID_TOLERANCE = 1e-6
+# A rotation part off a rotation by less than this was typed with rounded entries.
+ROUNDED_TOLERANCE = 1e-2
 
 # Loaded worlds kept per process, by count and by their size (the pose graph's and the map's
 # arrays, `navlang.sizes`), so that a run over many worlds, small or huge, stays bounded; the
@@ -107,8 +109,11 @@ def _load(config: WorldConfig, cache: CacheFolder | None = None) -> World:
     rig = _attempt(sink, lambda: _read_rig(config.rig)) if config.rig else None
     rotation, translation, up = _frame(config, grid_map is not None, sink)
     landmarks: dict[str, Landmark] = {}
-    if posegraph is not None and landmark_file is not None:
-        landmarks = _landmarks(landmark_file, posegraph, rig, sink)
+    positions = None
+    if posegraph is not None:
+        positions = _framed_positions(config, posegraph, rotation, translation, sink)
+        if landmark_file is not None:
+            landmarks = _landmarks(landmark_file, posegraph, rig, sink)
     sink.raise_if_errors()
     assert posegraph is not None
     warnings.extend(posegraph.warnings)
@@ -122,7 +127,7 @@ def _load(config: WorldConfig, cache: CacheFolder | None = None) -> World:
         warnings.extend(grid_map.warnings)
     framed = dataclasses.replace(
         posegraph,
-        positions=posegraph.positions @ rotation.T + translation,
+        positions=positions,
         orientations=framed_orientations(posegraph.orientations, rotation),
     )
     return World(
@@ -133,6 +138,53 @@ def _load(config: WorldConfig, cache: CacheFolder | None = None) -> World:
         up=up,
         warnings=warnings,
     )
+
+
+def _framed_positions(
+    config: WorldConfig, posegraph: PoseGraph, rotation: Any, translation: Any, sink: Sink
+) -> Any:
+    """The positions in frame coordinates. Every coordinate, as read and as framed, must lie
+    within `MAX_COORDINATE` (E318): past it, squared distances and grid coordinates overflow
+    float64 and an edge would get an infinite length, which the search takes for blocked."""
+    raw = np.asarray(posegraph.positions, dtype=np.float64)
+    with np.errstate(over="ignore", invalid="ignore"):
+        framed = raw @ rotation.T + translation
+    for positions, key in ((raw, "posegraph"), (framed, "map_from_world")):
+        far = np.flatnonzero(~(np.abs(positions) <= MAX_COORDINATE).all(axis=1))
+        if far.size:
+            sink.add(_far_from_origin(config, posegraph.ids, positions, far, key))
+            break
+    return framed
+
+
+def _far_from_origin(config: WorldConfig, ids: Any, positions: Any, far: Any, key: str) -> Any:
+    """E318 at the `world.toml` value that put the vertices `far` out of range: the pose graph
+    as read, or `map_from_world`."""
+    from navlang.world.config import value_span
+
+    shown = display_name(config.posegraph)
+    if far.size == 1:
+        which = f"vertex `{int(ids[far[0]])}` of `{shown}`"
+    else:
+        which = f"{far.size} vertices of `{shown}`"
+    if key == "posegraph":
+        message = f"{which} {'lies' if far.size == 1 else 'lie'}"
+        label, frame = "the positions come from this pose graph", ""
+    else:
+        message = f"`map_from_world` takes {which}"
+        label, frame = "this transform", "in frame coordinates: "
+    listed = ", ".join(
+        f"`{int(ids[row])}` at ({', '.join(f'{v + 0.0:g}' for v in positions[row])})"
+        for row in far[:5]
+    )
+    more = f" and {far.size - 5} more" if far.size > 5 else ""
+    message += f" more than {MAX_COORDINATE:g} m from the origin"
+    notes = [f"{frame}{listed}{more}"]
+    help = "positions are in metres; check the file's units and the vertices' coordinates"
+    span = value_span(config.path, "world", key)
+    if span is None:
+        return error("E318", message, file=display_name(config.path), notes=notes, help=help)
+    return error("E318", message, span, label, notes=notes, help=help)
 
 
 def _attempt(sink: Sink, read: Any) -> Any:
@@ -190,9 +242,18 @@ def _frame(
             np.linalg.det(rotation) > 0
         )
         if not rigid:
+            off = float(np.abs(rotation.T @ rotation - np.eye(3)).max())
+            if np.linalg.det(rotation) > 0 and off < ROUNDED_TOLERANCE:
+                # A rotation typed with a few decimals, not a scaling.
+                help = (
+                    f"its rotation part is off a rotation by {off:.1g}, as when entries are "
+                    "rounded: write them with 7 or more decimals (cos 30° = 0.8660254)"
+                )
+            else:
+                help = "remove any scaling, shear or mirroring from the matrix"
             problem(
                 "`map_from_world` must be rigid (a rotation and a translation) when a map is given",
-                "remove any scaling, shear or mirroring from the matrix",
+                help,
             )
         elif not np.allclose(up, (0.0, 0.0, 1.0), atol=1e-6):
             shown = ", ".join(f"{x:g}" for x in np.round(up, 6) + 0.0)

@@ -1,7 +1,8 @@
 """ROS map_server / Nav2 occupancy maps: the YAML, the image, and world <-> cell transforms.
 
-Cell values follow Nav2's map_io: with shade s in [0, 1] (colour channel mean, 1 = white; in
-trinary mode an alpha channel is averaged in as a fourth) and
+Cell values follow Nav2's map_io: with shade s in [0, 1] (colour channel mean over the value
+of white, which is a PNM file's own maxval (`navlang.world.pnm`) and else the image type's
+largest value; in trinary mode an alpha channel is averaged in as a fourth) and
 p = 1 - s (p = s with `negate: 1`): trinary gives 100 where p > occupied_thresh, 0 where
 p < free_thresh, else -1; scale gives the same ends and rint(100 (p - free) / (occ - free))
 between them (transparent pixels -1); raw gives round(255 s) where that is 0..100, else -1.
@@ -25,7 +26,8 @@ from navlang.textlimits import quoted
 from navlang.world.files import IMAGE_LIMIT, display_name, file_stamp, read_bytes, read_text
 from navlang.world.imagecodec import decode
 from navlang.world.imagesize import declared_size
-from navlang.world.model import OccupancyMap
+from navlang.world.model import MAX_COORDINATE, MIN_RESOLUTION, OccupancyMap
+from navlang.world.pnm import decode_pnm
 
 MAX_SIDE = 20_000
 REQUIRED = ("image", "resolution", "origin")
@@ -169,12 +171,19 @@ class _YamlReader:
             self._bad(
                 "resolution",
                 "`resolution` must be a number (metres per pixel)",
-                f"found {_kind(value)}",
+                f"found {_kind(value, number=True)}",
             )
             return 0.0
         if value <= 0:
             self._bad(
                 "resolution", f"`resolution` must be positive, not {value:g}", "metres per pixel"
+            )
+        elif value < MIN_RESOLUTION:
+            # finer cells would take grid coordinates past float64's range
+            self._bad(
+                "resolution",
+                f"`resolution` must be at least {MIN_RESOLUTION:g} m per pixel, not {value:g}",
+                "metres per pixel",
             )
         return float(value)
 
@@ -190,20 +199,45 @@ class _YamlReader:
             self._bad(
                 "origin",
                 "`origin` must be `[x, y, yaw]` (3 finite numbers)",
-                f"found {_kind(value)}",
+                f"found {_kind(value, number=True)}",
             )
             return (0.0, 0.0, 0.0)
+        if not all(abs(x) <= MAX_COORDINATE for x in value[:2]):
+            self._bad(
+                "origin",
+                f"`origin` x and y must be at most {MAX_COORDINATE:g} m from 0",
+                "too far",
+            )
+            return (0.0, 0.0, 0.0)
+        if value[2] != 0:
+            self.warnings.append(
+                warning(
+                    "W321",
+                    f"the map's origin turns it by a yaw of {value[2]:g} rad, which Nav2's "
+                    "costmap and AMCL ignore",
+                    self.where("origin"),
+                    "yaw is not 0",
+                    notes=[
+                        "navlang turns the map by it, as the OccupancyGrid message and RViz do; "
+                        "Nav2 plans on the map unturned (navigation2 issue 1511)"
+                    ],
+                    help="rotate the image and write a yaw of 0, so that every tool reads the "
+                    "map the same way",
+                )
+            )
         return (float(value[0]), float(value[1]), float(value[2]))
 
     def _negate(self, value: Any) -> bool:
         if value in (0, 1) and not isinstance(value, float):
             return bool(value)
-        self._bad("negate", "`negate` must be 0 or 1", f"found {_kind(value)}")
+        self._bad("negate", "`negate` must be 0 or 1", f"found {_kind(value, number=True)}")
         return False
 
     def _threshold(self, key: str, value: Any) -> float | None:
         if not _is_number(value) or not 0.0 <= value <= 1.0:
-            self._bad(key, f"`{key}` must be a number from 0 to 1", f"found {_kind(value)}")
+            self._bad(
+                key, f"`{key}` must be a number from 0 to 1", f"found {_kind(value, number=True)}"
+            )
             return None
         return float(value)
 
@@ -229,13 +263,17 @@ def _is_number(value: Any) -> bool:
     return isinstance(value, int | float) and not isinstance(value, bool)
 
 
-def _kind(value: Any) -> str:
+def _kind(value: Any, *, number: bool = False) -> str:
+    """`value` as "found ..." shows it. Where a number belongs (`number`), text is called text:
+    a quoted `"0.2"` shown as `0.2` would contradict the message."""
     if isinstance(value, bool):
         return "a boolean"
+    if isinstance(value, float) and value.is_integer():
+        return f"`{value!r}`"  # `negate: 0.0` is not `0`
     if _is_number(value):
         return f"`{value:g}`"
     if isinstance(value, str):
-        return f"`{quoted(value)}`"
+        return f'the text "{quoted(value)}"' if number else f"`{quoted(value)}`"
     if isinstance(value, list):
         return f"a list of {len(value)}"
     if value is None:
@@ -275,7 +313,9 @@ def _grid(
             f"{MAX_SIDE} x {MAX_SIDE} limit",
             code="E324",
         )
-    pixels = decode(data)
+    # A PNM file's own maxval is its white (map_server and Nav2 scale by it); OpenCV does not.
+    pnm = decode_pnm(data)
+    pixels, white = pnm if pnm is not None else (decode(data), None)
     if pixels is None or pixels.size == 0:
         raise fail(f"map image `{shown}` cannot be decoded (corrupt or not an image)")
     if max(pixels.shape[:2]) > MAX_SIDE:
@@ -290,15 +330,25 @@ def _grid(
         settings["negate"],
         settings["occupied_thresh"],
         settings["free_thresh"],
+        white,
     )
 
 
 def occupancy_values(
-    pixels: NDArray[Any], mode: str, negate: bool, occupied: float, free: float
+    pixels: NDArray[Any],
+    mode: str,
+    negate: bool,
+    occupied: float,
+    free: float,
+    white: float | None = None,
 ) -> NDArray[np.int8]:
     """Occupancy values of a decoded image (OpenCV layout: rows top-down, BGR[A]), bottom row
-    first."""
-    full = float(np.iinfo(pixels.dtype).max) if pixels.dtype.kind in "ui" else 1.0
+    first. `white` is the value of a white pixel: the image type's largest unless the file
+    says otherwise (a PNM file's maxval)."""
+    if white is not None:
+        full = float(white)
+    else:
+        full = float(np.iinfo(pixels.dtype).max) if pixels.dtype.kind in "ui" else 1.0
     alpha = None
     if pixels.ndim == 3:
         if pixels.shape[2] in (2, 4):
@@ -313,7 +363,8 @@ def occupancy_values(
         # counts darker.
         shade = (3.0 * shade + alpha.astype(np.float64) / full) / 4.0
     if mode == "raw":
-        value = np.round(shade * 255.0)
+        # std::round, as map_io: halves away from zero (a maxval-100 PGM has halves)
+        value = np.floor(shade * 255.0 + 0.5)
         grid = np.where((value >= 0) & (value <= 100), value, -1)
     else:
         p = shade if negate else 1.0 - shade

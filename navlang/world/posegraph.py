@@ -28,13 +28,16 @@ from navlang.world.files import POSEGRAPH_LIMIT, display_name, read_bytes
 from navlang.world.model import PoseGraph
 
 FORMATS = ("g2o", "tum", "kitti", "navlang-json")
+UTF8_BOM = b"\xef\xbb\xbf"
 _BY_SUFFIX = {".g2o": "g2o", ".json": "navlang-json"}
 
 
 def read_posegraph(path: Path, fmt: str = "auto") -> PoseGraph:
     """Read a pose graph. Raises `DiagnosticError` naming file and line for bad input."""
     display = display_name(path)
-    data = read_bytes(path, display, POSEGRAPH_LIMIT)
+    # A byte-order mark (Windows editors write one) is no part of the first line, as in every
+    # other world file (`navlang.world.files.read_text`); line numbers stay the same.
+    data = read_bytes(path, display, POSEGRAPH_LIMIT).removeprefix(UTF8_BOM)
     chosen = detect_format(path, data) if fmt == "auto" else fmt
     if chosen == "navlang-json":
         from navlang.world.posejson import read_navlang_json
@@ -45,7 +48,7 @@ def read_posegraph(path: Path, fmt: str = "auto") -> PoseGraph:
             raise DiagnosticError(
                 [error("E300", f"`{display}` is not UTF-8 text", file=display)]
             ) from None
-        return read_navlang_json(path, text.removeprefix("\ufeff"), display)
+        return read_navlang_json(path, text, display)
 
     from navlang.world.table import TextTable
 

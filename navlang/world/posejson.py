@@ -7,7 +7,8 @@ coordinates), with an optional `yaw` (radians, a turn about +z) or `quaternion` 
 qw]) giving the body's orientation in world coordinates (x forward, z up). Orientations
 (`PoseGraph.orientations`) are known when every keypose gives one: R (camera 0's, turned into
 the body's by `posegraph.body_from_camera`), `yaw` or `quaternion`; else they are None. Other
-keys inside a keypose are ignored. The file is read with the fast C parser; only when
+keys inside a keypose are ignored; a key written twice in any object is an error (JSON readers
+keep the last silently). The file is read with the fast C parser; only when
 something is wrong is it read again with a parser that remembers where each object and list
 starts, so the error can name its line.
 """
@@ -128,9 +129,24 @@ def _positioned_loads(text: str) -> Any:
     return decoder.decode(text)
 
 
+class _RepeatedKey(Exception):
+    """Raised by `_unique_keys` while decoding: an object holds one key twice."""
+
+
+def _unique_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    """`object_pairs_hook` of the fast parse: JSON readers keep the last of two equal keys
+    silently (a keypose written with two `position`s would stand at the second)."""
+    found = dict(pairs)
+    if len(found) != len(pairs):
+        raise _RepeatedKey
+    return found
+
+
 def read_navlang_json(path: Path, text: str, display: str) -> PoseGraph:
     try:
-        data = json.loads(text)
+        data = json.loads(text, object_pairs_hook=_unique_keys)
+    except _RepeatedKey:
+        raise DiagnosticError([_repeated_key(SourceFile(display, text))]) from None
     except json.JSONDecodeError as exc:
         source = SourceFile(display, text)
         at = source.line_starts[exc.lineno - 1] + exc.colno - 1
@@ -145,7 +161,6 @@ def read_navlang_json(path: Path, text: str, display: str) -> PoseGraph:
         ) from None
     except (RecursionError, ValueError) as exc:
         raise limit_error("E317", "pose graph", SourceFile(display, text), exc) from None
-    _no_duplicate_top_keys(SourceFile(display, text), data)
     try:
         return _Reader(path, display, None).read(data)
     except DiagnosticError:
@@ -158,30 +173,42 @@ def read_navlang_json(path: Path, text: str, display: str) -> PoseGraph:
         raise
 
 
-def _no_duplicate_top_keys(source: SourceFile, data: Any) -> None:
-    """A second `keyposes` would silently replace the first; json keeps only the last."""
-    repeated = any(len(re.findall(f'"{key}"\\s*:', source.text)) > 1 for key in TOP_KEYS)
-    if not isinstance(data, dict) or not repeated:
-        return  # the exact scan below is slow on large files; the regex is not
-    start = len(source.text) - len(source.text.lstrip())
-    first: dict[str, int] = {}
-    for key_at, _ in _members(source.text, start):
-        key = json.loads(_token(source.text, key_at))
-        if key in first:
-            there = source.span(first[key], first[key] + len(key) + 2)
-            raise DiagnosticError(
-                [
-                    error(
-                        "E317",
-                        f"key `{key}` appears twice in the pose graph",
-                        source.span(key_at, key_at + len(key) + 2),
-                        "again here",
-                        secondary=[Label(there, "first here")],
-                        help="JSON readers keep one of the two silently; merge them into one",
-                    )
-                ]
+def _repeated_key(source: SourceFile) -> Diagnostic:
+    """The E317 for the first object (in file order of its `{`) that holds a key twice, at
+    both places. Only called once the fast parse found one."""
+    text = source.text
+    for start in _object_starts(text):
+        first: dict[str, int] = {}
+        for key_at, _ in _members(text, start):
+            key = json.loads(_token(text, key_at))
+            if key not in first:
+                first[key] = key_at
+                continue
+            there = source.span(first[key], first[key] + len(_token(text, first[key])))
+            where = "the pose graph" if start == _skip_space(text, 0) else "one object"
+            return error(
+                "E317",
+                f"key `{key}` appears twice in {where}",
+                source.span(key_at, key_at + len(_token(text, key_at))),
+                "again here",
+                secondary=[Label(there, "first here")],
+                help="JSON readers keep one of the two silently; merge them into one",
             )
-        first[key] = key_at
+    # unreachable: the fast parse found a repeated key, and the scan decodes keys as it does
+    return error("E317", "a key appears twice in one object of the pose graph", file=source.name)
+
+
+def _object_starts(text: str) -> Any:
+    """The offset of every `{` outside strings, in file order, in one pass."""
+    i = 0
+    while (found := _STRUCTURE.search(text, i)) is not None:
+        i = found.start()
+        if text[i] == '"':
+            i += len(_token(text, i))
+            continue
+        if text[i] == "{":
+            yield i
+        i += 1
 
 
 def _is_int(value: Any) -> bool:

@@ -254,7 +254,9 @@ def whole_ids(table: TextTable, rows: Rows, columns: Sequence[int], what: str) -
     """Columns of `rows` that hold ids, as int64; ids that are not whole numbers are errors."""
     raw = rows.values[:, list(columns)]
     fraction = raw != np.round(raw)
-    bad = fraction | (np.abs(raw) > 2.0**53)
+    # The values went through float64, where 2^53 + 1 reads as 2^53: an id that reads as
+    # 2^53 may have been written larger.
+    bad = fraction | (np.abs(raw) >= 2.0**53)
     for row, column in np.argwhere(bad)[:MAX_PROBLEMS]:
         line = int(rows.lines[row])
         whole = not fraction[row, column] and bool(np.isfinite(raw[row, column]))
