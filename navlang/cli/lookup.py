@@ -61,7 +61,7 @@ def lookup_listing(args: argparse.Namespace, roadmap: Roadmap, world: World) -> 
     else:
         return None
     if args.report_format == "json":
-        return json.dumps([_json(p) for p in places], indent=2) + "\n"
+        return json.dumps([_json(p) for p in places], indent=2, allow_nan=False) + "\n"
     return _text(title, places)
 
 

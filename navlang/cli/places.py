@@ -25,6 +25,13 @@ def point(text: str) -> tuple[float, ...]:
         raise argparse.ArgumentTypeError(
             f"{text}: expected X,Y or X,Y,Z (numbers in metres, separated by commas)"
         )
+    from navlang.world.model import MAX_COORDINATE
+
+    if any(abs(v) > MAX_COORDINATE for v in values):
+        raise argparse.ArgumentTypeError(
+            f"{text}: a coordinate is over {MAX_COORDINATE:g} m from the origin, as no pose "
+            "graph's may be"
+        )
     return values
 
 

@@ -118,7 +118,7 @@ def run(args: argparse.Namespace) -> int:
     # The text report is for people: on stderr when the diagnostics document holds stdout.
     out = sys.stdout if args.report_format == "json" else human_stream(args)
     if args.report_format == "json":
-        out.write(json.dumps(report, indent=2) + "\n")
+        out.write(json.dumps(report, indent=2, allow_nan=False) + "\n")
     else:
         out.write(report_text(report))
         if export is not None:
@@ -164,6 +164,7 @@ def _export_text(roadmap: Any, world: World, export: Path) -> str:
         require_map_plane(world, "the RMF navigation graph (`--export FILE.nav_graph.yaml`)")
         names = place_names(roadmap.ids.tolist(), world.landmarks)
         return nav_graph_yaml(roadmap, names, world.config.frame)
+    require_map_plane(world, "the DOT picture of the roadmap (`--export FILE.dot`)")
     if too_big_for_dot(roadmap):
         raise UsageError(
             f"the roadmap has {roadmap.node_count} nodes; DOT export is for up to "
