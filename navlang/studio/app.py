@@ -7,6 +7,7 @@ from __future__ import annotations
 import hashlib
 import re
 import threading
+from collections import OrderedDict
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -33,6 +34,9 @@ STATIC_TYPES = {
 }
 IMAGE_TYPES = {".png": "image/png", ".jpg": "image/jpeg", ".jpeg": "image/jpeg"}
 MAX_PROGRAMS = 2000
+# Programs kept open in the engine, the most recently edited: two tabs (or a switch while an
+# analysis runs) each keep theirs, and a long session does not pile them up.
+KEEP_DOCUMENTS = 4
 MAX_READ = 64 * 2**20  # a thumbnail or a landmark file; programs have the front end's limit
 
 
@@ -76,6 +80,11 @@ class Studio:
         self.token = token
         self.panoramas = looking.Panoramas()
         self._landmark_lock = threading.Lock()
+        # A save reads the file, compares its hash and writes: one at a time, so two pages
+        # that opened the same version cannot both write (the second gets the 409).
+        self._save_lock = threading.Lock()
+        self._documents_lock = threading.Lock()
+        self._recent: OrderedDict[Path, None] = OrderedDict()
         self.routes: list[tuple[str, re.Pattern[str], Any]] = [
             ("GET", re.compile(r"/"), self.page),
             ("GET", re.compile(r"/static/(.+)"), self.static),
@@ -221,20 +230,26 @@ class Studio:
         if not isinstance(relative, str) or not relative.endswith(".nav"):
             raise ApiError(400, "a program is a `.nav` path relative to the world's folder")
         path = inside(self.folder, relative)
-        if path is None:
-            raise ApiError(404, f"`{relative}` is not a file inside the world's folder")
+        # The file the path leads to is a program too (not a `.nav` link to world.toml).
+        if path is None or path.suffix != ".nav":
+            raise ApiError(404, f"`{relative}` is not a program inside the world's folder")
         return path
 
     def read_program(self, request: Request) -> Response:
         path = self._program_path(request.query.get("path"))
         data = read_file(path, "the program", PROGRAM_BYTES)
+        shown = request.query["path"]
         if data is None:
-            return Response.of_json({"path": request.query["path"], "text": "", "hash": None})
+            return Response.of_json({"path": shown, "text": "", "hash": None, "bom": False})
         try:
-            text = data.decode("utf-8").removeprefix("\ufeff")
+            text = data.decode("utf-8")
         except UnicodeDecodeError:
             raise ApiError(422, "the program is not UTF-8 text") from None
-        return Response.of_json({"path": request.query["path"], "text": text, "hash": digest(data)})
+        # The text without its byte order mark (the page saves it back when `bom`).
+        bom = text.startswith("\ufeff")
+        return Response.of_json(
+            {"path": shown, "text": text.removeprefix("\ufeff"), "hash": digest(data), "bom": bom}
+        )
 
     def analyse(self, request: Request) -> Response:
         body = request.json()
@@ -242,18 +257,32 @@ class Studio:
         text, version = body.get("text"), body.get("version")
         if not isinstance(text, str) or not isinstance(version, int):
             raise ApiError(400, "`text` must be a string and `version` an integer")
-        # The page edits one program at a time: the one it left would stay open in the engine
-        # (its text, its analysis) for as long as the studio runs.
-        for document in self.engine.documents():
-            if document.path != path.resolve():
-                self.engine.close(document.path)
-        self.engine.change(path, text, version)
+        self._keep_open(path, text, version)
         analysis = self.engine.analyse(path)
-        assert analysis is not None  # just opened
-        payload = analysis_payload(analysis, self.folder)
+        if analysis is None:
+            # Closed since by the requests of KEEP_DOCUMENTS other programs: as a newer
+            # version would, they overtook this one.
+            payload: dict[str, Any] = {"version": version, "superseded": True}
+            payload.update(diagnostics=[], errors=0, path=None, graph=None)
+        else:
+            payload = analysis_payload(analysis, self.folder)
         # The page reloads the map when the world's files changed since it drew it.
         payload["world_stamp"] = world_stamp(self._state(loaded=False))
         return Response.of_json(payload)
+
+    def _keep_open(self, path: Path, text: str, version: int) -> None:
+        """The program's new text in the engine; programs not edited lately are closed (their
+        text and analysis would otherwise stay for as long as the studio runs)."""
+        key = path.resolve()
+        with self._documents_lock:
+            self._recent.pop(key, None)
+            self._recent[key] = None
+            while len(self._recent) > KEEP_DOCUMENTS:
+                self._recent.popitem(last=False)
+            for document in self.engine.documents():
+                if document.path not in self._recent:
+                    self.engine.close(document.path)
+            self.engine.change(path, text, version)
 
     def save(self, request: Request) -> Response:
         """Refuses (409) when the file on disk is not the one the page opened: `hash` is the
@@ -263,15 +292,16 @@ class Studio:
         text, base = body.get("text"), body.get("hash")
         if not isinstance(text, str) or not (base is None or isinstance(base, str)):
             raise ApiError(400, "`text` must be a string and `hash` a string or null")
-        on_disk = read_file(path, "the program", PROGRAM_BYTES)
-        current = None if on_disk is None else digest(on_disk)
-        if current != base:
-            raise ApiError(409, "the file changed on disk since it was opened: reload it first")
         data = text.encode("utf-8")
-        try:
-            write_atomic(path, data, parents=True)
-        except WriteError as exc:
-            raise ApiError(500, str(exc)) from None
+        with self._save_lock:
+            on_disk = read_file(path, "the program", PROGRAM_BYTES)
+            current = None if on_disk is None else digest(on_disk)
+            if current != base:
+                raise ApiError(409, "the file changed on disk since it was opened: reload it first")
+            try:
+                write_atomic(path, data, parents=True)
+            except WriteError as exc:
+                raise ApiError(500, str(exc)) from None
         return Response.of_json({"hash": digest(data)})
 
     # --- landmarks --------------------------------------------------------------------------

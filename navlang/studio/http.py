@@ -16,10 +16,14 @@ from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from typing import Any
 from urllib.parse import parse_qs, unquote, urlsplit
 
-from navlang.studio.security import host_allowed, token_matches
+from navlang.studio.security import host_allowed, origin_allowed, token_matches
 
 TOKEN_HEADER = "X-Navlang-Token"
 MAX_BODY = 8 * 1024 * 1024  # twice the largest program a check accepts
+# Seconds a connection may sit between the bytes of a request (or idle between requests)
+# before it is closed: a client that declares a body and never sends it holds no thread.
+REQUEST_TIMEOUT = 60.0
+JSON_TYPE = "application/json"
 HEADERS = {
     "Cache-Control": "no-store",
     "X-Content-Type-Options": "nosniff",
@@ -49,7 +53,13 @@ class Request:
     def json(self) -> dict[str, Any]:
         try:
             value = json.loads(self.body.decode("utf-8"))
-        except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+            # A `\ud800` escape decodes to a lone surrogate, which no file name or file can
+            # hold: refused here rather than failing in whatever uses the string.
+            json.dumps(value, ensure_ascii=False).encode("utf-8")
+        except UnicodeEncodeError:
+            raise ApiError(400, "the request body holds a lone UTF-16 surrogate") from None
+        except (UnicodeDecodeError, ValueError) as exc:
+            # ValueError: JSONDecodeError, and an integer over Python's 4300 digits.
             raise ApiError(400, f"the request body is not JSON: {exc}") from None
         except RecursionError:
             raise ApiError(400, "the request body's JSON is nested too deeply") from None
@@ -83,6 +93,7 @@ class StudioServer(ThreadingHTTPServer):
         self.token = token
         self.router = router
         self.verbose = False
+        self.request_timeout = REQUEST_TIMEOUT
         # The class's address family is IPv4 only; an IPv6 literal needs its own socket family.
         self.address_family = socket.AF_INET6 if _is_ipv6(host) else socket.AF_INET
         super().__init__((host, port), Handler)
@@ -100,6 +111,11 @@ def _is_ipv6(host: str) -> bool:
 class Handler(BaseHTTPRequestHandler):
     server: StudioServer
     protocol_version = "HTTP/1.1"
+
+    def setup(self) -> None:
+        super().setup()
+        # The standard library closes a connection whose request line or headers time out.
+        self.connection.settimeout(self.server.request_timeout)
 
     def do_GET(self) -> None:
         self._handle("GET")
@@ -127,25 +143,54 @@ class Handler(BaseHTTPRequestHandler):
         self._send(response)
 
     def _answer(self, method: str) -> Response:
-        if not host_allowed(
-            self.headers.get("Host"), self.server.bound_host, self.server.bound_port
-        ):
+        host, port = self.server.bound_host, self.server.bound_port
+        hosts = self.headers.get_all("Host") or []
+        if len(hosts) > 1:
+            raise ApiError(400, "more than one Host header")
+        if not host_allowed(hosts[0] if hosts else None, host, port):
             raise ApiError(403, "the Host header does not name this server")
         parts = urlsplit(self.path)
+        # An absolute target (`GET http://name/...`) names its host itself.
+        if (parts.scheme or parts.netloc) and not host_allowed(parts.netloc, host, port):
+            raise ApiError(403, "the request names another server")
+        # A browser names the page that sent a request: another site's page is refused even
+        # before the token, and the studio's own page is the only one it accepts.
+        origins = self.headers.get_all("Origin") or []
+        if origins and not (len(origins) == 1 and origin_allowed(origins[0], host, port)):
+            raise ApiError(403, "the request comes from another site's page")
         query = {k: v[-1] for k, v in parse_qs(parts.query, keep_blank_values=True).items()}
-        given = self.headers.get(TOKEN_HEADER) or query.get("token")
+        headers = self.headers.get_all(TOKEN_HEADER) or []
+        # `?token=` is for what the page loads by URL (images, scripts): reads only. A post
+        # carries the token in its header, which a form on another site cannot set.
+        given = headers[0] if len(headers) == 1 else None
+        if not headers and method == "GET":
+            given = query.get("token")
         if not token_matches(given, self.server.token):
             raise ApiError(403, "missing or wrong session token (use the URL the studio printed)")
         body = b""
         if method == "POST":
-            try:
-                length = int(self.headers.get("Content-Length") or 0)
-            except ValueError:
-                raise ApiError(400, "bad Content-Length") from None
-            if length < 0 or length > MAX_BODY:
-                raise ApiError(413, f"the request body is over {MAX_BODY} bytes")
-            body = self.rfile.read(length)
+            body = self._body()
         return self.server.router(Request(method, unquote(parts.path), query, body))
+
+    def _body(self) -> bytes:
+        kind = (self.headers.get("Content-Type") or "").split(";")[0].strip().lower()
+        if kind != JSON_TYPE:
+            raise ApiError(415, f"a request body is JSON (Content-Type: {JSON_TYPE})")
+        try:
+            length = int(self.headers.get("Content-Length") or 0)
+        except ValueError:
+            raise ApiError(400, "bad Content-Length") from None
+        if length < 0:
+            raise ApiError(400, "bad Content-Length")
+        if length > MAX_BODY:
+            raise ApiError(413, f"the request body is over {MAX_BODY} bytes")
+        try:
+            body = self.rfile.read(length)
+        except TimeoutError:
+            raise ApiError(408, "the request body did not arrive") from None
+        if len(body) != length:
+            raise ApiError(400, "the request body is shorter than its Content-Length")
+        return body
 
     do_HEAD = do_PUT
 

@@ -8,6 +8,7 @@ import hmac
 import ipaddress
 import secrets
 from pathlib import Path, PurePosixPath
+from urllib.parse import urlsplit
 
 LOOPBACK_NAMES = ("localhost",)
 
@@ -54,6 +55,20 @@ def host_allowed(header: str | None, bound_host: str, port: int) -> bool:
     except ValueError:
         return False
     return bound.is_unspecified or (bound.is_loopback and address == bound)
+
+
+def origin_allowed(origin: str, bound_host: str, port: int) -> bool:
+    """An `Origin` header names the studio's own page: `http://` and a host `host_allowed`
+    accepts, nothing more (`null`, another scheme or site, a path: refused)."""
+    try:
+        parts = urlsplit(origin)
+    except ValueError:
+        return False
+    if parts.scheme != "http" or parts.path or parts.query or parts.fragment:
+        return False
+    if "@" in parts.netloc:
+        return False
+    return host_allowed(parts.netloc, bound_host, port)
 
 
 def inside(root: Path, relative: str) -> Path | None:

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from navlang.files import read_regular
+from navlang.lang.reader import MAX_BYTES as PROGRAM_BYTES
 from navlang.studio.app import Studio
 from navlang.studio.http import StudioServer
 from navlang.studio.security import new_token
@@ -38,8 +40,9 @@ def warm(studio: Studio) -> None:
         return
     path = studio.folder / studio.program
     try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError):
+        # Read as the page's request reads it: a regular file under the program size limit.
+        text = read_regular(path, PROGRAM_BYTES).decode("utf-8")
+    except (OSError, UnicodeDecodeError):  # ReadError is an OSError
         return  # the page reports it when it opens the program
     studio.engine.open(path, text, 0)
     studio.engine.analyse(path)

@@ -48,8 +48,10 @@ class Client:
         host: str | None = "",
         raw: bytes | None = None,
         length: int | None = None,
+        headers: dict[str, str] | None = None,
     ) -> tuple[int, dict[str, str], bytes]:
         connection = http.client.HTTPConnection(self.server.bound_host, self.server.bound_port)
+        extra = headers or {}
         headers = {"Host": self.host if host == "" else host} if host is not None else {}
         given = self.token if token == "" else token
         if given is not None:
@@ -57,6 +59,7 @@ class Client:
         data = raw if raw is not None else None if body is None else json.dumps(body).encode()
         if data is not None:
             headers["Content-Type"] = "application/json"
+        headers.update(extra)
         try:
             connection.putrequest(method, path, skip_host=True)
             for name, value in headers.items():

@@ -481,16 +481,20 @@ def test_a_world_whose_keyframes_are_panoramas(tmp_path: Path) -> None:
         assert reply["entry"]["camera"] is None and reply["entry"]["bbox"][0] == 972
 
 
-def test_the_engine_keeps_only_the_program_being_edited(client: Client) -> None:
-    """Switching programs closes the one left, so a long session does not pile them up."""
-    from navlang.studio.app import Studio
+def test_the_engine_keeps_only_the_programs_edited_lately(client: Client) -> None:
+    """Programs left are closed, the least recently edited first, so a long session does not
+    pile them up (a few stay open: two tabs on two programs each keep theirs)."""
+    from navlang.studio.app import KEEP_DOCUMENTS, Studio
 
     router = client.server.router
     assert isinstance(router, Studio)
-    for name in ("mcs1.nav", "mcs2.nav", "mcs1.nav"):
+    names = ["mcs1.nav", "mcs2.nav", "patrol.nav", "rounds.nav", "scoped.nav", "turns.nav"]
+    assert len(names) > KEEP_DOCUMENTS
+    for name in [*names, "mcs1.nav"]:
         body = {"path": name, "text": "start at door\n", "version": 1}
         assert client.json("POST", "/api/analyse", body)[0] == 200
-        assert [d.path.name for d in router.engine.documents()] == [name]
+    kept = sorted(d.path.name for d in router.engine.documents())
+    assert kept == sorted([*names[-(KEEP_DOCUMENTS - 1) :], "mcs1.nav"])
 
 
 def test_the_studio_has_the_language_servers_quick_fixes(client: Client) -> None:

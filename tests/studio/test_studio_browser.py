@@ -256,18 +256,33 @@ def test_screenshots_show_the_map_and_the_look_around_view(
         assert shot.read_bytes().startswith(b"\x89PNG") and shot.stat().st_size > 10_000
 
 
+def click_in_list(page: Any, selector: str) -> None:
+    """Clicks an element of the landmark list, which the page draws anew whenever the world or
+    the keypose looked at changes (a look-around of an earlier test may still be finishing):
+    found again when it was replaced between finding and clicking."""
+    from selenium.common.exceptions import StaleElementReferenceException
+
+    for _ in range(20):
+        try:
+            page.find_element("css selector", selector).click()
+            return
+        except StaleElementReferenceException:
+            continue
+    raise AssertionError(f"{selector} was replaced 20 times in a row")
+
+
 @pytest.mark.usefixtures("poster")
 def test_rename_and_delete_a_landmark_from_the_list(page: Any, world: Path) -> None:
     landmarks = world / "landmarks.yaml"
     item = '#landmark-list li[data-name="{}"]'
-    page.find_element("css selector", item.format("poster") + " button.rename").click()
+    click_in_list(page, item.format("poster") + " button.rename")
     alert = page.switch_to.alert
     alert.send_keys("notice")
     alert.accept()
     browser.wait_for(lambda: "  notice:" in landmarks.read_text(encoding="utf-8"), what="rename")
     assert "  poster:" not in landmarks.read_text(encoding="utf-8")  # its thumbnail keeps the name
     browser.wait_for(lambda: page.find_elements("css selector", item.format("notice")))
-    page.find_element("css selector", item.format("notice") + " button.delete").click()
+    click_in_list(page, item.format("notice") + " button.delete")
     page.switch_to.alert.accept()
     browser.wait_for(
         lambda: "  notice:" not in landmarks.read_text(encoding="utf-8"), what="delete"

@@ -24,9 +24,24 @@ Studio.api = (function () {
   // Images are fetched by <img>/Image, which cannot send headers: the token goes in the query.
   function imageUrl(path) { return path + (path.includes("?") ? "&" : "?") + "token=" + encodeURIComponent(token); }
 
+  // An image fetched with the header, so that a refusal's message (a broken keyframe image's
+  // diagnostic) reaches the page instead of the browser's "cannot be decoded".
+  async function blob(path) {
+    const response = await fetch(path, { headers: { "X-Navlang-Token": token } });
+    if (!response.ok) {
+      const data = await response.json().catch(() => ({}));
+      const error = new Error(data.error || response.statusText);
+      error.status = response.status;
+      error.data = data;
+      throw error;
+    }
+    return response.blob();
+  }
+
   return {
     get: path => call("GET", path),
     post: (path, body) => call("POST", path, body),
+    blob,
     imageUrl,
   };
 })();

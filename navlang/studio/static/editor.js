@@ -52,9 +52,15 @@ Studio.editor = (function () {
 
   source.addEventListener("input", () => { paint(); handlers.change(source.value); });
   source.addEventListener("scroll", sync);
+  // Tab indents; Escape, then Tab (or Shift-Tab), moves the focus on as everywhere else, so
+  // the keyboard is never caught in the editor.
+  let tabLeaves = false;
   source.addEventListener("keydown", e => {
-    if (e.key === "Tab") { e.preventDefault(); insertAt(source.selectionStart, source.selectionEnd, "    "); }
+    if (e.key === "Escape") { tabLeaves = true; return; }
+    if (e.key === "Tab" && !tabLeaves && !e.shiftKey) { e.preventDefault(); insertAt(source.selectionStart, source.selectionEnd, "    "); }
+    if (!["Shift", "Control", "Alt", "Meta"].includes(e.key)) tabLeaves = false;
   });
+  source.addEventListener("blur", () => { tabLeaves = false; });
 
   function insertAt(start, end, text) {
     source.focus();

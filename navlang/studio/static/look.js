@@ -12,8 +12,8 @@ Studio.look = (function () {
   const message = document.getElementById("look-message");
   const title = document.getElementById("look-title");
   const view = { yaw: 0, pitch: 0, fov: 90, width: canvas.width, height: canvas.height };
-  let pano = null, info = null, cropping = false, box = null, rect = null;
-  const handlers = { move: () => {}, box: () => {} };
+  let pano = null, info = null, cropping = false, box = null, rect = null, opening = 0;
+  const handlers = { move: () => {}, box: () => {}, leave: () => {}, escape: () => {} };
 
   function renderView() {
     const ctx = canvas.getContext("2d");
@@ -126,6 +126,26 @@ Studio.look = (function () {
     }
     drag = null;
   });
+  // The keyboard: arrows turn (10° at a 90° field of view), + and - zoom, Escape leaves
+  // drawing a box.
+  stack.addEventListener("keydown", e => {
+    if (e.target.closest("button")) return;
+    const step = 10 * view.fov / 90;
+    const keys = {
+      ArrowLeft: () => { view.yaw -= step; },
+      ArrowRight: () => { view.yaw += step; },
+      ArrowUp: () => { view.pitch = Math.min(89, view.pitch + step); },
+      ArrowDown: () => { view.pitch = Math.max(-89, view.pitch - step); },
+      "+": () => { view.fov = Math.max(20, view.fov / 1.25); },
+      "=": () => { view.fov = Math.max(20, view.fov / 1.25); },
+      "-": () => { view.fov = Math.min(120, view.fov * 1.25); },
+      Escape: () => handlers.escape(),
+    };
+    if (!(e.key in keys) || e.ctrlKey || e.altKey || e.metaKey) return;
+    e.preventDefault();
+    keys[e.key]();
+    later();
+  });
   stack.addEventListener("wheel", e => {
     e.preventDefault();
     view.fov = Math.max(20, Math.min(120, view.fov * Math.exp(e.deltaY * 0.001)));
@@ -142,24 +162,40 @@ Studio.look = (function () {
     return G.boxOf(points).map(t => Math.round(t * 1e6) / 1e6);
   }
 
-  async function open(node) {
-    title.textContent = "keypose " + node;
-    info = null; box = null; pano = null;
-    info = await Studio.api.get("/api/keyframe/" + node);
-    if (info.images) {
-      message.hidden = true;
-      const img = new Image();
-      img.src = Studio.api.imageUrl("/api/panorama/" + node + ".jpg");
-      await img.decode();
+  // The panorama's pixels, or the reason there are none (the server's diagnostic).
+  async function panorama(node) {
+    try {
+      const bitmap = await createImageBitmap(await Studio.api.blob("/api/panorama/" + node + ".jpg"));
       const c = document.createElement("canvas");
-      c.width = img.naturalWidth; c.height = img.naturalHeight;
+      c.width = bitmap.width; c.height = bitmap.height;
       const ctx = c.getContext("2d");
-      ctx.drawImage(img, 0, 0);
-      pano = { width: c.width, height: c.height, pixels: ctx.getImageData(0, 0, c.width, c.height).data };
-    } else {
-      message.textContent = "keypose " + node + " has no camera images; the arrows lead to the next ones that do";
-      message.hidden = false;
+      ctx.drawImage(bitmap, 0, 0);
+      return { width: c.width, height: c.height, pixels: ctx.getImageData(0, 0, c.width, c.height).data };
+    } catch (e) {
+      const d = ((e.data && e.data.diagnostics) || [])[0];
+      return { problem: d ? d.severity + "[" + d.code + "] " + d.message : e.message };
     }
+  }
+
+  // Opens a keypose; null when another was asked for meanwhile (the last one asked wins, so
+  // fast clicks never leave one keypose's panorama under another's name and arrows).
+  async function open(node) {
+    const mine = ++opening;
+    if (!info || info.node !== node) handlers.leave();
+    title.textContent = "keypose " + node;
+    box = null;
+    const found = await Studio.api.get("/api/keyframe/" + node);
+    if (mine !== opening) return null;
+    const image = found.images ? await panorama(node) : null;
+    if (mine !== opening) return null;
+    info = found;
+    pano = image && !image.problem ? image : null;
+    if (!found.images) {
+      message.textContent = "keypose " + node + " has no camera images; the arrows lead to the next ones that do";
+    } else if (image.problem) {
+      message.textContent = "keypose " + node + ": " + image.problem;
+    }
+    message.hidden = pano !== null;
     render();
     stack.dataset.node = node;
     stack.dataset.ready = "1";
@@ -172,6 +208,8 @@ Studio.look = (function () {
     render,
     onMove(f) { handlers.move = f; },
     onBox(f) { handlers.box = f; },
+    onLeave(f) { handlers.leave = f; },
+    onEscape(f) { handlers.escape = f; },
     setCropping(on) { cropping = on; stack.classList.toggle("cropping", on); if (!on) { box = null; renderOverlay(); } },
     current() { return info; },
     clearBox() { box = null; renderOverlay(); },

@@ -7,7 +7,15 @@
   const status = $("status");
   const timings = window.studioTimings = [];
   window.studioVersion = () => version;
-  let program = null, hash = null, version = 0, session = null, worldStamp = null;
+  // `worldStamp`: the version of the world's files the map shows (null while the first map
+  // is on its way, BROKEN when it did not load); `lastStamp`: that of the last analysis shown.
+  let program = null, hash = null, version = 0, session = null, worldStamp = null, lastStamp = null;
+  // The text as last read or saved (the editor's newlines), the file's line ending and its
+  // byte order mark: a file written with CRLF is saved with CRLF (a textarea turns every
+  // newline into LF), one that starts with a byte order mark keeps it.
+  let saved = "", newline = "\n", bom = "";
+  const dirty = () => program !== null && editor.text() !== saved;
+  const keep = () => !dirty() || confirm("Discard the unsaved edits of " + program + "?");
 
   function say(text, kind) { status.textContent = text; status.className = kind || ""; }
 
@@ -71,11 +79,8 @@
     if (mark) performance.mark("edit-" + v);
     const result = await api.post("/api/analyse", { path: program, text, version: v });
     if (v !== version || result.superseded) return null;
-    if (worldStamp !== null && result.world_stamp !== worldStamp) {
-      // The world's files changed on disk (a landmark added elsewhere): draw them anew.
-      worldStamp = result.world_stamp;
-      loadWorld().catch(e => say(e.message, "error"));
-    }
+    lastStamp = result.world_stamp;
+    if (worldStamp !== null && result.world_stamp !== worldStamp) worldChanged(result.world_stamp);
     showDiagnostics(result.diagnostics);
     // A program with errors keeps the last good path on the map until it compiles again.
     if (result.path || result.errors === 0) {
@@ -95,13 +100,28 @@
     return result;
   }
 
-  async function openProgram(relative) {
+  function showProgram(relative) {
     program = relative;
     $("program-name").textContent = relative;
-    const file = await api.get("/api/file?path=" + encodeURIComponent(relative));
+    $("program-select").value = relative;
+  }
+
+  async function openProgram(relative) {
+    const previous = program;
+    showProgram(relative);
+    let file;
+    try {
+      file = await api.get("/api/file?path=" + encodeURIComponent(relative));
+    } catch (e) {
+      if (previous !== null) showProgram(previous); // the editor still holds that one
+      throw e;
+    }
     hash = file.hash;
+    newline = file.text.includes("\r\n") ? "\r\n" : "\n";
+    bom = file.bom ? "\ufeff" : "";
     editor.set(file.text);
-    await analyse(file.text, false);
+    saved = editor.text();
+    await analyse(editor.text(), false);
   }
 
   async function loadWorld(pending) {
@@ -112,6 +132,32 @@
     select.replaceChildren();
     for (const m of payload.landmarks) option(select, m.written, m.name);
     showLandmarks(payload.landmarks);
+  }
+
+  // The world stamp of a world that did not load: any analysis's stamp differs from it.
+  const BROKEN = {};
+
+  // The world's files changed on disk (a landmark added elsewhere, or a broken world
+  // mended): draw them anew.
+  function worldChanged(stamp) {
+    const failed = worldStamp === BROKEN;
+    worldStamp = stamp;
+    loadWorld().then(() => { if (failed) say(""); }).catch(e => {
+      worldStamp = stamp; // tried at this version: again when it changes
+      say(e.message, "error");
+    });
+  }
+
+  // The first map did not load: the world's diagnostics are what there is to show (an
+  // analysis shows them too), until an analysis finds its files changed. Analyses that came
+  // in while the map was on its way may have seen the files mended already: one more try.
+  function worldFailed(e) {
+    worldStamp = BROKEN;
+    say(e.message, "error");
+    const found = (e.data && e.data.diagnostics) || [];
+    if (lastStamp === null && found.length) showDiagnostics(found.map(d => ({ ...d, here: false, fixes: [] })));
+    if (lastStamp !== null) worldChanged(lastStamp);
+    return false;
   }
 
   function showLandmarks(marks) {
@@ -128,6 +174,12 @@
         li.appendChild(img);
       }
       li.append(m.name + (m.label ? " — " + m.label : "") + " (node " + m.node + ")");
+      const from = m.keyframe !== null && m.keyframe !== undefined ? m.keyframe : m.node;
+      const look = Object.assign(document.createElement("button"), {
+        type: "button", textContent: "Look", className: "look", title: "look around keypose " + from,
+      });
+      look.addEventListener("click", () => { lookAt(from).catch(e => say(e.message, "error")); });
+      li.appendChild(look);
       const rename = Object.assign(document.createElement("button"), { type: "button", textContent: "Rename", className: "rename" });
       rename.addEventListener("click", async () => {
         const name = prompt("New name for " + m.name, m.name);
@@ -157,6 +209,7 @@
 
   async function lookAt(node) {
     const info = await look.open(node);
+    if (!info) return; // another keypose was asked for meanwhile
     map.setCurrent(node, info.landmarks.map(m => m.name));
     showLandmarks(map.landmarks());
   }
@@ -170,16 +223,13 @@
     const chosen = session.program || session.programs[0] || "untitled.nav";
     for (const p of new Set([...session.programs, chosen])) option(programs, p, p);
     programs.value = chosen;
-    programs.addEventListener("change", () => openProgram(programs.value));
+    programs.addEventListener("change", () => {
+      if (!keep()) { programs.value = program; return; }
+      openProgram(programs.value).catch(e => say(e.message, "error"));
+    });
     for (const s of session.statements) option($("palette-command"), s.template, s.title);
-    try {
-      await Promise.all([loadWorld(world), openProgram(chosen)]);
-    } catch (e) {
-      // A world that does not load: its diagnostics are what there is to show.
-      const found = (e.data && e.data.diagnostics) || [];
-      showDiagnostics(found.map(d => ({ ...d, here: false, fixes: [] })));
-      throw e;
-    }
+    const [loaded] = await Promise.all([loadWorld(world).then(() => true, worldFailed), openProgram(chosen)]);
+    if (!loaded) return;
     performance.mark("ready");
     document.body.dataset.ready = "1";
   }
@@ -191,26 +241,32 @@
     $("crop-form").hidden = false;
     $("crop-box").textContent = "box " + box.map(x => x.toFixed(3)).join(", ");
     $("crop-form").dataset.box = JSON.stringify(box);
+    // The keypose the box was drawn on, whatever is shown when the form is sent.
+    $("crop-form").dataset.keyframe = look.current().node;
     $("crop-name").focus();
   });
-  $("crop-mode").addEventListener("click", () => {
-    const on = $("crop-mode").getAttribute("aria-pressed") !== "true";
+  function setCropping(on) {
     $("crop-mode").setAttribute("aria-pressed", String(on));
     $("crop-mode").classList.toggle("selected", on);
     look.setCropping(on);
-    $("look-hint").textContent = on ? "drag a box around the landmark" : "drag to look around, wheel to zoom";
-  });
+    $("look-hint").textContent = on ? "drag a box around the landmark (Escape: stop)" : "drag or arrow keys to look around, wheel or +/- to zoom";
+  }
+  // Leaving drawing (Escape, or moving to another keypose) drops the box and its form.
+  function stopCropping() { $("crop-form").hidden = true; look.clearBox(); setCropping(false); }
+  look.onLeave(stopCropping);
+  look.onEscape(stopCropping);
+  $("crop-form").addEventListener("keydown", e => { if (e.key === "Escape") { e.preventDefault(); stopCropping(); } });
+  $("crop-mode").addEventListener("click", () => setCropping($("crop-mode").getAttribute("aria-pressed") !== "true"));
   $("crop-cancel").addEventListener("click", () => { $("crop-form").hidden = true; look.clearBox(); });
   $("crop-form").addEventListener("submit", async e => {
     e.preventDefault();
-    const info = look.current();
+    const keyframe = Number($("crop-form").dataset.keyframe);
     const body = { name: $("crop-name").value, label: $("crop-label").value || null,
-      keyframe: info.node, box: JSON.parse($("crop-form").dataset.box) };
+      keyframe, box: JSON.parse($("crop-form").dataset.box) };
     if (await landmarkCall("/api/landmarks", body, "saved landmark " + body.name)) {
-      $("crop-form").hidden = true;
       $("crop-name").value = ""; $("crop-label").value = "";
-      $("crop-mode").click();
-      await lookAt(info.node);
+      stopCropping();
+      await lookAt(keyframe);
     }
   });
   $("palette-insert").addEventListener("click", () => {
@@ -219,17 +275,26 @@
     editor.insertStatement(template.split("{landmark}").join(landmark));
   });
   async function save() {
+    const text = editor.text();
     try {
-      const result = await api.post("/api/save", { path: program, text: editor.text(), hash });
+      const result = await api.post("/api/save", { path: program, text: bom + text.split("\n").join(newline), hash });
       hash = result.hash;
+      saved = text;
       say("saved " + program, "ok");
     } catch (e) {
       say(e.status === 409 ? "not saved: " + e.message + " (Reload, or copy your text first)" : e.message, "error");
     }
   }
   $("save").addEventListener("click", save);
-  $("reload").addEventListener("click", () => openProgram(program).then(() => say("read " + program, "ok")));
-  window.addEventListener("keydown", e => { if ((e.ctrlKey || e.metaKey) && e.key === "s") { e.preventDefault(); save(); } });
+  $("reload").addEventListener("click", () => {
+    if (keep()) openProgram(program).then(() => say("read " + program, "ok"), e => say(e.message, "error"));
+  });
+  // Ctrl-S (Cmd-S) saves, also with Caps Lock or Shift held (the key is then "S").
+  window.addEventListener("keydown", e => {
+    if ((e.ctrlKey || e.metaKey) && !e.altKey && e.key.toLowerCase() === "s") { e.preventDefault(); save(); }
+  });
+  // The browser asks before leaving a page with unsaved edits.
+  window.addEventListener("beforeunload", e => { if (dirty()) { e.preventDefault(); e.returnValue = ""; } });
 
   start().catch(e => say(e.message, "error"));
 })();
