@@ -25,7 +25,7 @@ def point(text: str) -> tuple[float, ...]:
         raise argparse.ArgumentTypeError(
             f"{text}: expected X,Y or X,Y,Z (numbers in metres, separated by commas)"
         )
-    from navlang.world.model import MAX_COORDINATE
+    from navlang.world.ranges import MAX_COORDINATE
 
     if any(abs(v) > MAX_COORDINATE for v in values):
         raise argparse.ArgumentTypeError(

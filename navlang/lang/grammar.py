@@ -89,7 +89,28 @@ def generate(text: str) -> str:
 
     gen_standalone(_built(text), output=output)
     body = "\n".join(lines).rstrip("\n")
+    for logged, silent in _SILENT_LOGGER:
+        if logged not in body:  # a lark whose runtime reads otherwise: look again
+            raise RuntimeError(f"lark's standalone runtime no longer has {logged!r}")
+        body = body.replace(logged, silent, 1)
     return f"{_HEADER}{body}\nGRAMMAR = {text!r}\n"
+
+
+# lark's runtime logs through `logging`, at level CRITICAL, which it never logs at: importing
+# `logging` (and `string`'s templates with it) is 8 ms of `navlang check`'s start-up for
+# nothing. The generated file gets a logger that drops every call instead.
+_SILENT_LOGGER = (
+    ("import logging\n", ""),
+    (
+        'logger: logging.Logger = logging.getLogger("lark")\n'
+        "logger.addHandler(logging.StreamHandler())\n",
+        "class _SilentLogger:\n"
+        "    def __getattr__(self, name):\n"
+        "        return lambda *args, **kwargs: None\n"
+        "logger = _SilentLogger()\n",
+    ),
+    ("logger.setLevel(logging.CRITICAL)\n", ""),
+)
 
 
 def _canonical(part: object) -> object:

@@ -22,7 +22,7 @@ from navlang.names import normal_name
 from navlang.source import SourceFile, Span
 from navlang.textlimits import limit_error
 from navlang.world.files import CONFIG_LIMIT, display_name, read_text
-from navlang.world.model import MAX_COORDINATE
+from navlang.world.ranges import MAX_COORDINATE
 from navlang.world.settings import ActionSpec, RoadmapParams, RobotParams, TurnParams, WorldConfig
 
 POSEGRAPH_FORMATS = ("auto", "g2o", "tum", "kitti", "navlang-json")

@@ -22,10 +22,11 @@ from navlang.sizes import approximate_bytes
 from navlang.world.config import load_config
 from navlang.world.files import display_name, file_stamp
 from navlang.world.landmarks import LandmarkEntry, LandmarkFile, read_landmark_file
-from navlang.world.model import MAX_COORDINATE, Landmark, OccupancyMap, PoseGraph, Rig, World
+from navlang.world.model import Landmark, OccupancyMap, PoseGraph, Rig, World
 from navlang.world.plane import frame_problem, map_from_world_line
 from navlang.world.plausible import far_vertices
 from navlang.world.posegraph import framed_orientations
+from navlang.world.ranges import MAX_COORDINATE
 from navlang.world.settings import RoadmapParams, WorldConfig
 
 UP_VECTORS = {

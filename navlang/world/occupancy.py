@@ -26,8 +26,9 @@ from navlang.textlimits import quoted
 from navlang.world.files import IMAGE_LIMIT, display_name, file_stamp, read_bytes, read_text
 from navlang.world.imagecodec import decode
 from navlang.world.imagesize import declared_size
-from navlang.world.model import MAX_COORDINATE, MIN_RESOLUTION, OccupancyMap
+from navlang.world.model import OccupancyMap
 from navlang.world.pnm import decode_pnm
+from navlang.world.ranges import MAX_COORDINATE, MIN_RESOLUTION
 
 MAX_SIDE = 20_000
 REQUIRED = ("image", "resolution", "origin")

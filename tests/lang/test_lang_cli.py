@@ -175,6 +175,29 @@ def test_check_imports_no_numeric_graph_or_parser_generator_libraries(tmp_path: 
     assert done.stdout.strip() == "0 []", done.stdout + done.stderr
 
 
+def test_check_in_a_world_reads_world_toml_without_the_world_model() -> None:
+    # What `check` needs of a world is `world.toml` and the landmark names: the world model's
+    # classes, the map and pose-graph readers and `logging` (lark's runtime used it) are
+    # start-up no check pays for (benchmarks/bench_check.py times it).
+    script = (
+        "import sys\n"
+        "from navlang.cli import main\n"
+        "code = main(['check', 'programs/office/mcs1.nav'])\n"
+        "heavy = ('numpy', 'cv2', 'lark', 'logging', 'navlang.world.model', 'navlang.world.g2o')\n"
+        "print(code, sorted(m for m in heavy if m in sys.modules))\n"
+    )
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    done = subprocess.run(
+        [sys.executable, "-c", script],
+        capture_output=True,
+        text=True,
+        env=env,
+        check=True,
+        cwd=ROOT,
+    )
+    assert done.stdout.strip() == "0 []", done.stdout + done.stderr
+
+
 def _front_end_codes(stderr: str) -> set[str]:
     codes = set(re.findall(r"^(?:error|warning)\[([EW]\d{3})\]", stderr, re.MULTILINE))
     return {c for c in codes if int(c[1:]) < 300}
