@@ -197,8 +197,12 @@ def rename_landmark(text: str, display: str, old: str, new: str) -> str:
     if taken in table:
         raise _taken(table, text, display, taken, "pick another name, or delete that one first")
     position = list(table).index(old)
+    # ruamel keeps the comments on a key's line in the table's slot for that key.
+    comments = table.ca.items.pop(old, None)
     entry = table.pop(old)
     table.insert(position, new, entry)
+    if comments is not None:
+        table.ca.items[new] = comments
     return _dump(yaml, data, _indent(table))
 
 

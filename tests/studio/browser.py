@@ -134,3 +134,25 @@ def edit_timings(driver: Any, program: str, keys: str, timeout: float = 60.0) ->
 def p95(values: list[float]) -> float:
     ordered = sorted(values)
     return ordered[min(len(ordered) - 1, max(0, -(-95 * len(ordered) // 100) - 1))]
+
+
+def js(page: Any, script: str, *args: Any) -> Any:
+    return page.execute_script(script, *args)
+
+
+def click_node(page: Any, node: int) -> None:
+    """Click keypose `node` on the map."""
+    from selenium.webdriver.common.action_chains import ActionChains
+
+    stack = page.find_element("id", "map-stack")
+    x, y = js(page, "return Studio.map.canvasPixel(arguments[0])", node)
+    size = stack.size
+    ActionChains(page).move_to_element_with_offset(
+        stack, int(x - size["width"] / 2), int(y - size["height"] / 2)
+    ).click().perform()
+
+
+def look_node(page: Any) -> str | None:
+    """The keypose the look-around view shows."""
+    node: str | None = js(page, "return document.getElementById('look-stack').dataset.node")
+    return node

@@ -13,6 +13,7 @@ from typing import Any
 import pytest
 
 from tests.studio import browser
+from tests.studio.browser import click_node, js, look_node
 from tests.studio.studio_fixtures import OFFICE, Client, office_copy, serving
 
 why = browser.missing()
@@ -42,10 +43,6 @@ def page(driver: Any, client: Client, world: Path) -> Any:
     return driver
 
 
-def js(page: Any, script: str, *args: Any) -> Any:
-    return page.execute_script(script, *args)
-
-
 def alert_text(page: Any, timeout: float = 3.0) -> str | None:
     """The text of the dialog the page opened (left open), or None when it opened none."""
     from selenium.common.exceptions import NoAlertPresentException
@@ -58,22 +55,6 @@ def alert_text(page: Any, timeout: float = 3.0) -> str | None:
         except NoAlertPresentException:
             time.sleep(0.05)
     return None
-
-
-def click_node(page: Any, node: int) -> None:
-    from selenium.webdriver.common.action_chains import ActionChains
-
-    stack = page.find_element("id", "map-stack")
-    x, y = js(page, "return Studio.map.canvasPixel(arguments[0])", node)
-    size = stack.size
-    ActionChains(page).move_to_element_with_offset(
-        stack, int(x - size["width"] / 2), int(y - size["height"] / 2)
-    ).click().perform()
-
-
-def look_node(page: Any) -> str | None:
-    node: str | None = js(page, "return document.getElementById('look-stack').dataset.node")
-    return node
 
 
 def look_at(page: Any, node: int) -> None:

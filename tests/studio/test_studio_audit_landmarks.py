@@ -47,11 +47,6 @@ def test_a_landmark_added_in_the_studio_is_written_as_landmark_add_writes_it(
     assert thumbnail.read_bytes() == (by_cli / "thumbnails" / "poster.png").read_bytes()
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="landmark_edit.rename_landmark pops the key and inserts the new one, leaving "
-    "behind the comment lines above it (kept in the table's ca.items[old])",
-)
 def test_renaming_keeps_the_comment_above_the_entry(tmp_path: Path) -> None:
     world = _world(tmp_path, "  # the big pillar in the middle\n  pillar:   # measured by hand\n")
     with serving(world, "mcs1.nav") as c:

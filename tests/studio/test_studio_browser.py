@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from tests.studio import browser
+from tests.studio.browser import click_node, js, look_node
 from tests.studio.studio_fixtures import Client
 
 why = browser.missing()
@@ -47,10 +48,6 @@ def poster(page: Any, client: Client, world: Path) -> None:
     assert status == 200, reply
     page.refresh()
     browser.wait_for(lambda: page.execute_script("return document.body.dataset.ready"))
-
-
-def js(page: Any, script: str, *args: Any) -> Any:
-    return page.execute_script(script, *args)
 
 
 def test_the_page_marks_when_it_is_ready_with_the_path_on_the_map(page: Any) -> None:
@@ -103,24 +100,6 @@ def test_the_browsers_geometry_is_navlangs(page: Any) -> None:
                 gv, v[y, x], abs_tol=1e-9
             )
             assert np.allclose(back, [x, y], atol=1e-6)
-
-
-def click_node(page: Any, node: int) -> None:
-    from selenium.webdriver.common.action_chains import ActionChains
-
-    stack = page.find_element("id", "map-stack")
-    x, y = js(page, "return Studio.map.canvasPixel(arguments[0])", node)
-    size = stack.size
-    ActionChains(page).move_to_element_with_offset(
-        stack, int(x - size["width"] / 2), int(y - size["height"] / 2)
-    ).click().perform()
-
-
-def look_node(page: Any) -> str | None:
-    node: str | None = js(
-        page, "const s = document.getElementById('look-stack'); return s.dataset.node"
-    )
-    return node
 
 
 def test_look_around_a_keypose_and_move_to_a_neighbour(page: Any) -> None:
