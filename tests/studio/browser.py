@@ -156,3 +156,19 @@ def look_node(page: Any) -> str | None:
     """The keypose the look-around view shows."""
     node: str | None = js(page, "return document.getElementById('look-stack').dataset.node")
     return node
+
+
+def draw_box(page: Any) -> Any:
+    """Draw a landmark box on the look-around view (60° left, 90° wide); the form it opens."""
+    from selenium.webdriver.common.action_chains import ActionChains
+
+    js(page, "Studio.look.view.yaw = -60; Studio.look.view.fov = 90; Studio.look.render()")
+    page.find_element("id", "crop-mode").click()
+    view = page.find_element("id", "look-view")
+    w, h = view.size["width"], view.size["height"]
+    ActionChains(page).move_to_element_with_offset(
+        view, int(-w * 0.06), int(-h * 0.2)
+    ).click_and_hold().move_by_offset(int(w * 0.12), int(h * 0.2)).release().perform()
+    form = page.find_element("id", "crop-form")
+    wait_for(form.is_displayed, what="the landmark form")
+    return form

@@ -13,7 +13,7 @@ from typing import Any
 import pytest
 
 from tests.studio import browser
-from tests.studio.browser import click_node, js, look_node
+from tests.studio.browser import click_node, draw_box, js, look_node
 from tests.studio.studio_fixtures import OFFICE, Client, office_copy, serving
 
 why = browser.missing()
@@ -205,20 +205,6 @@ def test_fast_clicks_show_the_keypose_clicked_last(page: Any) -> None:
     look_at(page, 5)
     time.sleep(0.3)
     assert js(page, "return document.getElementById('look-view').toDataURL()") == shown
-
-
-def draw_box(page: Any) -> None:
-    from selenium.webdriver.common.action_chains import ActionChains
-
-    js(page, "Studio.look.view.yaw = -60; Studio.look.view.fov = 90; Studio.look.render()")
-    page.find_element("id", "crop-mode").click()
-    view = page.find_element("id", "look-view")
-    w, h = view.size["width"], view.size["height"]
-    ActionChains(page).move_to_element_with_offset(
-        view, int(-w * 0.06), int(-h * 0.2)
-    ).click_and_hold().move_by_offset(int(w * 0.12), int(h * 0.2)).release().perform()
-    form = page.find_element("id", "crop-form")
-    browser.wait_for(form.is_displayed, what="the landmark form")
 
 
 def test_a_box_drawn_at_one_keypose_is_not_saved_at_another(page: Any, world: Path) -> None:

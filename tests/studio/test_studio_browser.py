@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from tests.studio import browser
-from tests.studio.browser import click_node, js, look_node
+from tests.studio.browser import click_node, draw_box, js, look_node
 from tests.studio.studio_fixtures import Client
 
 why = browser.missing()
@@ -126,19 +126,9 @@ def test_look_around_a_keypose_and_move_to_a_neighbour(page: Any) -> None:
 
 
 def test_draw_a_landmark_box_and_name_it(page: Any, world: Path) -> None:
-    from selenium.webdriver.common.action_chains import ActionChains
-
     click_node(page, 12)
     browser.wait_for(lambda: look_node(page) == "12", what="keypose 12 again")
-    js(page, "Studio.look.view.yaw = -60; Studio.look.view.fov = 90; Studio.look.render()")
-    page.find_element("id", "crop-mode").click()
-    view = page.find_element("id", "look-view")
-    w, h = view.size["width"], view.size["height"]
-    ActionChains(page).move_to_element_with_offset(
-        view, int(-w * 0.06), int(-h * 0.2)
-    ).click_and_hold().move_by_offset(int(w * 0.12), int(h * 0.2)).release().perform()
-    form = page.find_element("id", "crop-form")
-    browser.wait_for(form.is_displayed, what="the landmark form")
+    form = draw_box(page)
     page.find_element("id", "crop-name").send_keys("poster")
     page.find_element("id", "crop-label").send_keys("yellow poster")
     form.find_element("css selector", "button[type=submit]").click()

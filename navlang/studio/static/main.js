@@ -74,11 +74,14 @@
     }
   }
 
-  async function analyse(text, mark) {
+  async function analyse(text, mark, tries = 3) {
     const v = ++version;
     if (mark) performance.mark("edit-" + v);
     const result = await api.post("/api/analyse", { path: program, text, version: v });
-    if (v !== version || result.superseded) return null;
+    if (v !== version) return null;
+    // The newest edit was superseded on the server: an older one's request overtook it there
+    // (requests race on their connections), or other programs closed it. Ask again.
+    if (result.superseded) return tries > 1 ? analyse(text, mark, tries - 1) : null;
     lastStamp = result.world_stamp;
     if (worldStamp !== null && result.world_stamp !== worldStamp) worldChanged(result.world_stamp);
     showDiagnostics(result.diagnostics);
